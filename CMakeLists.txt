@@ -1,0 +1,90 @@
+cmake_minimum_required(VERSION 3.16)
+# C is enabled on purpose: Debian's VTK config (pulled in by PCL) needs MPI's C
+# bindings, and find_package(PCL) fails at generate time without it.
+project(pcl_greenseg VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(PCL_GREENSEG_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(PCL_GREENSEG_BUILD_TOOLS "Build the pcl_greenseg command-line tools" ON)
+option(PCL_GREENSEG_WERROR "Treat compiler warnings as errors" OFF)
+
+set(PCL_GREENSEG_PCL_COMPONENTS common io search kdtree features filters sample_consensus segmentation)
+find_package(PCL 1.13 REQUIRED COMPONENTS ${PCL_GREENSEG_PCL_COMPONENTS})
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+
+include(GNUInstallDirs)
+
+set(PCL_GREENSEG_WARNINGS -Wall -Wextra -Wpedantic)
+if(PCL_GREENSEG_WERROR)
+  list(APPEND PCL_GREENSEG_WARNINGS -Werror)
+endif()
+
+add_library(pcl_greenseg
+  src/labels.cpp
+  src/parameters.cpp
+  src/parameters_io.cpp
+  src/plane_estimation.cpp
+  src/range_filter.cpp
+  src/ground_plane_fitter.cpp
+  src/local_surface_estimation.cpp
+  src/normal_consistency_filter.cpp
+  src/curvature_filter.cpp
+  src/seeded_region_growing.cpp
+  src/label_fuser.cpp
+  src/greenseg_pipeline.cpp
+  src/evaluation.cpp
+  src/pcd_io.cpp
+  src/extrinsics.cpp
+)
+add_library(pcl_greenseg::pcl_greenseg ALIAS pcl_greenseg)
+target_compile_features(pcl_greenseg PUBLIC cxx_std_17)
+target_compile_options(pcl_greenseg PRIVATE ${PCL_GREENSEG_WARNINGS})
+set_target_properties(pcl_greenseg PROPERTIES
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
+  POSITION_INDEPENDENT_CODE ON)
+target_include_directories(pcl_greenseg PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# PCL 1.13 exports its include dirs and definitions through variables, not targets.
+target_include_directories(pcl_greenseg SYSTEM PUBLIC ${PCL_INCLUDE_DIRS})
+target_link_libraries(pcl_greenseg
+  PUBLIC pcl_common pcl_io pcl_search pcl_kdtree pcl_features pcl_filters
+         pcl_sample_consensus pcl_segmentation Eigen3::Eigen
+  PRIVATE yaml-cpp)
+
+if(PCL_GREENSEG_BUILD_TOOLS)
+  add_subdirectory(tools)
+endif()
+
+if(PCL_GREENSEG_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(test)
+endif()
+
+# ---- install + exported package ----------------------------------------------------
+include(CMakePackageConfigHelpers)
+install(TARGETS pcl_greenseg EXPORT pcl_greensegTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY include/pcl_greenseg DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT pcl_greensegTargets NAMESPACE pcl_greenseg::
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pcl_greenseg)
+configure_package_config_file(cmake/pcl_greensegConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/pcl_greensegConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pcl_greenseg)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/pcl_greensegConfigVersion.cmake
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/pcl_greensegConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/pcl_greensegConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pcl_greenseg)
+install(DIRECTORY config/ DESTINATION ${CMAKE_INSTALL_DATADIR}/pcl_greenseg/config)

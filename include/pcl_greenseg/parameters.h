@@ -1,0 +1,80 @@
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+namespace pcl_greenseg {
+
+/// How the global ground plane is found before the Eq. 7 refinement.
+enum class PlaneMethod {
+  kRansac,  ///< RANSAC with the horizontal prior (what the paper's results credit)
+  kGpf,     ///< Ground Plane Fitting: lowest-point representative seeds (the method section)
+};
+
+/// What Eq. 6's "z" is when splitting non-ground points into obstacle / above / noise.
+enum class HeightReference {
+  kPlane,     ///< signed distance delta to the fitted plane (robust to mount error and slopes)
+  kBaseLink,  ///< the base_link z coordinate, as Eq. 6 is literally written
+};
+
+/// Which distance min/max_distance_filtered (Table 2) are applied to.
+enum class DistanceReference {
+  kCameraDepth,  ///< depth along the optical axis (optical z), as a depth camera reports it
+  kRange,        ///< Euclidean distance from the camera centre
+};
+
+/// How the region-growing seed of Eq. 17 is chosen.
+enum class SeedRule {
+  kClosest,  ///< Eq. 17 exactly: the candidate closest to the robot in the xy plane
+  kBand,     ///< the connected component with most candidates within seed_band of the closest
+};
+
+/// What happens to base ground rejected by the verification stage (Eq. 21, "obstacle or
+/// noise depending on kappa"): points whose neighbourhood is too sparse for a normal
+/// (|N_i| < n_neighbors, Sec. 3.2.1) are noise; others are noise when kappa > kappa_noise
+/// (isotropic scatter, kappa -> 1/3) and obstacle otherwise.
+struct GreenSegParameters {
+  // ---- Table 2 of the paper ---------------------------------------------------------
+  double max_surface_height = 0.12;     ///< h_ground [m]: plane tolerance (Eqs. 6, 18)
+  double max_incline = 30.0;            ///< theta_max [deg]: horizontal prior (Eqs. 4, 6)
+  double robot_height = 0.5;            ///< H_robot [m]: obstacle / above boundary (Eq. 6)
+  int n_neighbors = 30;                 ///< minimum |N_i| for a local normal (Sec. 3.2.1)
+  double r_neighbors = 0.05;            ///< r [m]: neighbourhood radius (Eq. 10)
+  double rho_min = 0.90;                ///< rho_min: normal consistency (Eq. 14)
+  double kappa_max = 0.05;              ///< kappa_max: curvature threshold (Eq. 16)
+  double r_growing = 0.05;              ///< r_g [m]: region-growing adjacency (Eq. 18)
+  double max_distance_filtered = 3.0;   ///< [m] farthest distance kept (see distance_reference)
+  double min_distance_filtered = 0.3;   ///< [m] nearest distance kept (see distance_reference)
+
+  // ---- Eq. 2 ---------------------------------------------------------------------------
+  double radial_min_distance = 0.3;     ///< d_min [m] on sqrt(x^2 + y^2) in base_link
+
+  // ---- implementation choices ----------------------------------------------------------
+  DistanceReference distance_reference = DistanceReference::kCameraDepth;
+  PlaneMethod plane_method = PlaneMethod::kRansac;
+  HeightReference height_reference = HeightReference::kPlane;
+  int ransac_iterations = 500;          ///< RANSAC hypotheses
+  std::uint32_t ransac_seed = 0x9e3779b9U;  ///< fixed seed: same input, same labels
+  int plane_refinement_iterations = 3;  ///< Eq. 7 refits on the inlier set
+  double gpf_lpr_fraction = 0.05;       ///< GPF: share of lowest points averaged as the LPR
+  double gpf_seed_threshold = 0.10;     ///< GPF: seeds lie below LPR height + this [m]
+  int plane_max_samples = 20000;        ///< points used for the initial fit (fixed stride)
+  SeedRule seed_rule = SeedRule::kBand;
+  double seed_band = 0.5;               ///< [m] width of the xy band for SeedRule::kBand
+  double kappa_noise = 0.25;            ///< rejected ground above this kappa becomes noise
+};
+
+/// Checks ranges and consistency; returns an empty string when valid, otherwise one line
+/// naming the offending parameter.
+std::string validate(const GreenSegParameters& parameters);
+
+std::string toString(PlaneMethod method);
+std::string toString(HeightReference reference);
+std::string toString(DistanceReference reference);
+std::string toString(SeedRule rule);
+bool fromString(const std::string& text, PlaneMethod& out);
+bool fromString(const std::string& text, HeightReference& out);
+bool fromString(const std::string& text, DistanceReference& out);
+bool fromString(const std::string& text, SeedRule& out);
+
+}  // namespace pcl_greenseg

@@ -1,0 +1,91 @@
+#include "pcl_greenseg/parameters.h"
+
+#include <cmath>
+#include <sstream>
+
+namespace pcl_greenseg {
+
+namespace {
+
+bool positiveFinite(double value) { return std::isfinite(value) && value > 0.0; }
+
+std::string describe(const char* name, double value, const char* requirement) {
+  std::ostringstream line;
+  line << "parameter " << name << " = " << value << " must be " << requirement;
+  return line.str();
+}
+
+}  // namespace
+
+std::string validate(const GreenSegParameters& p) {
+  if (!positiveFinite(p.max_surface_height))
+    return describe("max_surface_height", p.max_surface_height, "> 0");
+  if (!(std::isfinite(p.max_incline) && p.max_incline >= 0.0 && p.max_incline < 90.0))
+    return describe("max_incline", p.max_incline, "in [0, 90) degrees");
+  if (!positiveFinite(p.robot_height)) return describe("robot_height", p.robot_height, "> 0");
+  if (p.robot_height <= p.max_surface_height)
+    return describe("robot_height", p.robot_height, "> max_surface_height");
+  if (p.n_neighbors < 3) return describe("n_neighbors", p.n_neighbors, ">= 3");
+  if (!positiveFinite(p.r_neighbors)) return describe("r_neighbors", p.r_neighbors, "> 0");
+  if (!(std::isfinite(p.rho_min) && p.rho_min > 0.0 && p.rho_min <= 1.0))
+    return describe("rho_min", p.rho_min, "in (0, 1]");
+  if (!(std::isfinite(p.kappa_max) && p.kappa_max >= 0.0 && p.kappa_max <= 1.0 / 3.0))
+    return describe("kappa_max", p.kappa_max, "in [0, 1/3]");
+  if (!positiveFinite(p.r_growing)) return describe("r_growing", p.r_growing, "> 0");
+  if (!(std::isfinite(p.min_distance_filtered) && p.min_distance_filtered >= 0.0))
+    return describe("min_distance_filtered", p.min_distance_filtered, ">= 0");
+  if (!(std::isfinite(p.max_distance_filtered) &&
+        p.max_distance_filtered > p.min_distance_filtered))
+    return describe("max_distance_filtered", p.max_distance_filtered, "> min_distance_filtered");
+  if (!(std::isfinite(p.radial_min_distance) && p.radial_min_distance >= 0.0))
+    return describe("radial_min_distance", p.radial_min_distance, ">= 0");
+  if (p.ransac_iterations < 1) return describe("ransac_iterations", p.ransac_iterations, ">= 1");
+  if (p.plane_refinement_iterations < 1)
+    return describe("plane_refinement_iterations", p.plane_refinement_iterations, ">= 1");
+  if (!(std::isfinite(p.gpf_lpr_fraction) && p.gpf_lpr_fraction > 0.0 && p.gpf_lpr_fraction <= 1.0))
+    return describe("gpf_lpr_fraction", p.gpf_lpr_fraction, "in (0, 1]");
+  if (!(std::isfinite(p.gpf_seed_threshold) && p.gpf_seed_threshold >= 0.0))
+    return describe("gpf_seed_threshold", p.gpf_seed_threshold, ">= 0");
+  if (p.plane_max_samples < 3) return describe("plane_max_samples", p.plane_max_samples, ">= 3");
+  if (!(std::isfinite(p.seed_band) && p.seed_band >= 0.0))
+    return describe("seed_band", p.seed_band, ">= 0");
+  if (!(std::isfinite(p.kappa_noise) && p.kappa_noise >= 0.0))
+    return describe("kappa_noise", p.kappa_noise, ">= 0");
+  return {};
+}
+
+std::string toString(PlaneMethod method) { return method == PlaneMethod::kGpf ? "gpf" : "ransac"; }
+std::string toString(HeightReference reference) {
+  return reference == HeightReference::kBaseLink ? "base_link" : "plane";
+}
+std::string toString(DistanceReference reference) {
+  return reference == DistanceReference::kRange ? "range" : "camera_depth";
+}
+std::string toString(SeedRule rule) { return rule == SeedRule::kClosest ? "closest" : "band"; }
+
+bool fromString(const std::string& text, PlaneMethod& out) {
+  if (text == "ransac") out = PlaneMethod::kRansac;
+  else if (text == "gpf") out = PlaneMethod::kGpf;
+  else return false;
+  return true;
+}
+bool fromString(const std::string& text, HeightReference& out) {
+  if (text == "plane") out = HeightReference::kPlane;
+  else if (text == "base_link") out = HeightReference::kBaseLink;
+  else return false;
+  return true;
+}
+bool fromString(const std::string& text, DistanceReference& out) {
+  if (text == "camera_depth") out = DistanceReference::kCameraDepth;
+  else if (text == "range") out = DistanceReference::kRange;
+  else return false;
+  return true;
+}
+bool fromString(const std::string& text, SeedRule& out) {
+  if (text == "closest") out = SeedRule::kClosest;
+  else if (text == "band") out = SeedRule::kBand;
+  else return false;
+  return true;
+}
+
+}  // namespace pcl_greenseg
