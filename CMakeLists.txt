@@ -13,6 +13,7 @@ endif()
 option(PCL_GREENSEG_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(PCL_GREENSEG_BUILD_TOOLS "Build the pcl_greenseg command-line tools" ON)
 option(PCL_GREENSEG_WERROR "Treat compiler warnings as errors" OFF)
+option(BUILD_SHARED_LIBS "Build libpcl_greenseg as a shared library" ON)
 
 set(PCL_GREENSEG_PCL_COMPONENTS common io search kdtree features filters sample_consensus segmentation)
 find_package(PCL 1.13 REQUIRED COMPONENTS ${PCL_GREENSEG_PCL_COMPONENTS})

@@ -4,11 +4,14 @@ target_link_libraries(pcl_greenseg_tool_common PUBLIC pcl_greenseg)
 target_compile_options(pcl_greenseg_tool_common PRIVATE ${PCL_GREENSEG_WARNINGS})
 target_include_directories(pcl_greenseg_tool_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
+# Targets are named tool_<name> (the library already owns the name pcl_greenseg); the
+# executables keep the tool's name.
 function(greenseg_add_tool name)
-  add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE pcl_greenseg_tool_common)
-  target_compile_options(${name} PRIVATE ${PCL_GREENSEG_WARNINGS})
-  install(TARGETS ${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  add_executable(tool_${name} ${ARGN})
+  set_target_properties(tool_${name} PROPERTIES OUTPUT_NAME ${name})
+  target_link_libraries(tool_${name} PRIVATE pcl_greenseg_tool_common)
+  target_compile_options(tool_${name} PRIVATE ${PCL_GREENSEG_WARNINGS})
+  install(TARGETS tool_${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endfunction()
 
 greenseg_add_tool(pcl_greenseg pcl_greenseg.cpp)

@@ -1,0 +1,1 @@
+#include "tool_common.h"
