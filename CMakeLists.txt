@@ -41,6 +41,7 @@ add_library(pcl_greenseg
   src/label_fuser.cpp
   src/greenseg_pipeline.cpp
   src/evaluation.cpp
+  src/evaluation_report.cpp
   src/pcd_io.cpp
   src/extrinsics.cpp
 )

@@ -17,3 +17,4 @@ function(greenseg_add_test name)
 endfunction()
 
 greenseg_add_test(test_labels test_labels.cpp)
+greenseg_add_test(test_evaluation test_evaluation.cpp)

@@ -1,0 +1,34 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "pcl_greenseg/evaluation.h"
+
+namespace pcl_greenseg {
+
+/// One evaluated (prediction, truth) pair; `name` identifies it in per-frame output.
+struct FrameEvaluation {
+  std::string name;
+  ConfusionMatrix matrix;
+};
+
+/// Human-readable report: per-class P/R/F1/IoU and support, the mean row (naming the
+/// classes it averages), the confusion matrix (rows truth, columns predicted; the
+/// "unknown" truth row holds the ignored points) and the missed-obstacle rate.
+std::string formatTable(const ConfusionMatrix& matrix, std::size_t frames);
+
+/// One JSON object:
+/// {"classes": {"ground": {"tp","fp","fn","support","precision","recall","f1","iou"}, ...},
+///  "mean": {same keys, plus "classes": [names averaged]},
+///  "confusion_matrix": {"labels": [5 names], "rows": 5 x 5 counts, truth x predicted},
+///  "missed_obstacle_rate", "points" (in D_GT), "ignored", "frames"}.
+/// Undefined (NaN) scores are written as null, since JSON has no NaN.
+std::string formatJson(const ConfusionMatrix& matrix, std::size_t frames, int indent = 2);
+
+/// CSV with header `frame,class,tp,fp,fn,precision,recall,f1,iou`: for each frame one row
+/// per class of K and a "mean" row, then the same block for the micro-averaged `total`
+/// under frame name "all". Undefined scores are written as "nan" (what pandas and R read).
+std::string formatCsv(const std::vector<FrameEvaluation>& frames, const ConfusionMatrix& total);
+
+}  // namespace pcl_greenseg
