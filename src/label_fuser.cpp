@@ -1,1 +1,6 @@
-// placeholder: implementation in progress
+#include "pcl_greenseg/impl/label_fuser.hpp"
+
+#include <pcl/point_types.h>
+
+template class pcl_greenseg::LabelFuser<pcl::PointXYZL>;
+template class pcl_greenseg::LabelFuser<pcl::PointXYZRGBL>;

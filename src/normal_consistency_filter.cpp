@@ -1,1 +1,10 @@
-// placeholder: implementation in progress
+#include "pcl_greenseg/normal_consistency_filter.h"
+
+#include <pcl/point_types.h>
+
+#include "pcl_greenseg/impl/normal_predicate_filter.hpp"
+
+template class pcl_greenseg::NormalPredicateFilter<pcl::PointXYZL>;
+template class pcl_greenseg::NormalPredicateFilter<pcl::PointXYZRGBL>;
+template class pcl_greenseg::NormalConsistencyFilter<pcl::PointXYZL>;
+template class pcl_greenseg::NormalConsistencyFilter<pcl::PointXYZRGBL>;

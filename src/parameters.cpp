@@ -64,27 +64,39 @@ std::string toString(DistanceReference reference) {
 std::string toString(SeedRule rule) { return rule == SeedRule::kClosest ? "closest" : "band"; }
 
 bool fromString(const std::string& text, PlaneMethod& out) {
-  if (text == "ransac") out = PlaneMethod::kRansac;
-  else if (text == "gpf") out = PlaneMethod::kGpf;
-  else return false;
+  if (text == "ransac")
+    out = PlaneMethod::kRansac;
+  else if (text == "gpf")
+    out = PlaneMethod::kGpf;
+  else
+    return false;
   return true;
 }
 bool fromString(const std::string& text, HeightReference& out) {
-  if (text == "plane") out = HeightReference::kPlane;
-  else if (text == "base_link") out = HeightReference::kBaseLink;
-  else return false;
+  if (text == "plane")
+    out = HeightReference::kPlane;
+  else if (text == "base_link")
+    out = HeightReference::kBaseLink;
+  else
+    return false;
   return true;
 }
 bool fromString(const std::string& text, DistanceReference& out) {
-  if (text == "camera_depth") out = DistanceReference::kCameraDepth;
-  else if (text == "range") out = DistanceReference::kRange;
-  else return false;
+  if (text == "camera_depth")
+    out = DistanceReference::kCameraDepth;
+  else if (text == "range")
+    out = DistanceReference::kRange;
+  else
+    return false;
   return true;
 }
 bool fromString(const std::string& text, SeedRule& out) {
-  if (text == "closest") out = SeedRule::kClosest;
-  else if (text == "band") out = SeedRule::kBand;
-  else return false;
+  if (text == "closest")
+    out = SeedRule::kClosest;
+  else if (text == "band")
+    out = SeedRule::kBand;
+  else
+    return false;
   return true;
 }
 

@@ -15,7 +15,8 @@ TEST(Labels, ZeroIsNeverGround) {
 }
 
 TEST(Labels, SchemesRoundTripTheirClasses) {
-  for (Label l : {Label::kGround, Label::kObstacle, Label::kAbove, Label::kNoise, Label::kUnknown}) {
+  for (Label l :
+       {Label::kGround, Label::kObstacle, Label::kAbove, Label::kNoise, Label::kUnknown}) {
     EXPECT_EQ(decodeLabel(encodeLabel(l, LabelScheme::kGreenSeg), LabelScheme::kGreenSeg), l);
     EXPECT_EQ(decodeLabel(encodeLabel(l, LabelScheme::kReference), LabelScheme::kReference), l);
   }

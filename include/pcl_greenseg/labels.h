@@ -24,7 +24,8 @@ constexpr std::uint32_t toValue(Label label) { return static_cast<std::uint32_t>
 /// Interoperable label numberings, selectable with `-label_scheme`.
 enum class LabelScheme {
   kGreenSeg,     ///< this project: 0 unknown, 1 ground, 2 obstacle, 3 above, 4 noise
-  kReference,    ///< the authors' Python ros2_greenseg: 0 ground, 1 obstacle, 2 above, 3 noise, 255 invalid
+  kReference,    ///< the authors' Python ros2_greenseg: 0 ground, 1 obstacle, 2 above, 3 noise, 255
+                 ///< invalid
   kGroundFloor,  ///< Intel's pointcloud_groundfloor_segmentation: 1 undefined, 2 invalid, 3 ground,
                  ///< 4 elevated, 5 obstacle, 6 above
 };

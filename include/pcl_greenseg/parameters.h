@@ -35,33 +35,33 @@ enum class SeedRule {
 /// (isotropic scatter, kappa -> 1/3) and obstacle otherwise.
 struct GreenSegParameters {
   // ---- Table 2 of the paper ---------------------------------------------------------
-  double max_surface_height = 0.12;     ///< h_ground [m]: plane tolerance (Eqs. 6, 18)
-  double max_incline = 30.0;            ///< theta_max [deg]: horizontal prior (Eqs. 4, 6)
-  double robot_height = 0.5;            ///< H_robot [m]: obstacle / above boundary (Eq. 6)
-  int n_neighbors = 30;                 ///< minimum |N_i| for a local normal (Sec. 3.2.1)
-  double r_neighbors = 0.05;            ///< r [m]: neighbourhood radius (Eq. 10)
-  double rho_min = 0.90;                ///< rho_min: normal consistency (Eq. 14)
-  double kappa_max = 0.05;              ///< kappa_max: curvature threshold (Eq. 16)
-  double r_growing = 0.05;              ///< r_g [m]: region-growing adjacency (Eq. 18)
-  double max_distance_filtered = 3.0;   ///< [m] farthest distance kept (see distance_reference)
-  double min_distance_filtered = 0.3;   ///< [m] nearest distance kept (see distance_reference)
+  double max_surface_height = 0.12;    ///< h_ground [m]: plane tolerance (Eqs. 6, 18)
+  double max_incline = 30.0;           ///< theta_max [deg]: horizontal prior (Eqs. 4, 6)
+  double robot_height = 0.5;           ///< H_robot [m]: obstacle / above boundary (Eq. 6)
+  int n_neighbors = 30;                ///< minimum |N_i| for a local normal (Sec. 3.2.1)
+  double r_neighbors = 0.05;           ///< r [m]: neighbourhood radius (Eq. 10)
+  double rho_min = 0.90;               ///< rho_min: normal consistency (Eq. 14)
+  double kappa_max = 0.05;             ///< kappa_max: curvature threshold (Eq. 16)
+  double r_growing = 0.05;             ///< r_g [m]: region-growing adjacency (Eq. 18)
+  double max_distance_filtered = 3.0;  ///< [m] farthest distance kept (see distance_reference)
+  double min_distance_filtered = 0.3;  ///< [m] nearest distance kept (see distance_reference)
 
   // ---- Eq. 2 ---------------------------------------------------------------------------
-  double radial_min_distance = 0.3;     ///< d_min [m] on sqrt(x^2 + y^2) in base_link
+  double radial_min_distance = 0.3;  ///< d_min [m] on sqrt(x^2 + y^2) in base_link
 
   // ---- implementation choices ----------------------------------------------------------
   DistanceReference distance_reference = DistanceReference::kCameraDepth;
   PlaneMethod plane_method = PlaneMethod::kRansac;
   HeightReference height_reference = HeightReference::kPlane;
-  int ransac_iterations = 500;          ///< RANSAC hypotheses
+  int ransac_iterations = 500;              ///< RANSAC hypotheses
   std::uint32_t ransac_seed = 0x9e3779b9U;  ///< fixed seed: same input, same labels
-  int plane_refinement_iterations = 3;  ///< Eq. 7 refits on the inlier set
-  double gpf_lpr_fraction = 0.05;       ///< GPF: share of lowest points averaged as the LPR
-  double gpf_seed_threshold = 0.10;     ///< GPF: seeds lie below LPR height + this [m]
-  int plane_max_samples = 20000;        ///< points used for the initial fit (fixed stride)
+  int plane_refinement_iterations = 3;      ///< Eq. 7 refits on the inlier set
+  double gpf_lpr_fraction = 0.05;           ///< GPF: share of lowest points averaged as the LPR
+  double gpf_seed_threshold = 0.10;         ///< GPF: seeds lie below LPR height + this [m]
+  int plane_max_samples = 20000;            ///< points used for the initial fit (fixed stride)
   SeedRule seed_rule = SeedRule::kBand;
-  double seed_band = 0.5;               ///< [m] width of the xy band for SeedRule::kBand
-  double kappa_noise = 0.25;            ///< rejected ground above this kappa becomes noise
+  double seed_band = 0.5;     ///< [m] width of the xy band for SeedRule::kBand
+  double kappa_noise = 0.25;  ///< rejected ground above this kappa becomes noise
 };
 
 /// Checks ranges and consistency; returns an empty string when valid, otherwise one line

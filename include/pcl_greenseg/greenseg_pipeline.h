@@ -1,0 +1,57 @@
+#pragma once
+
+#include <optional>
+
+#include <pcl/point_cloud.h>
+#include <Eigen/Geometry>
+
+#include "pcl_greenseg/greenseg_result.h"
+#include "pcl_greenseg/parameters.h"
+
+namespace pcl_greenseg {
+
+enum class Method {
+  kGreenSeg,  ///< base stage + verification (Sec. 3.2): the paper's "Ours"
+  kBase,      ///< the base stage alone (Eqs. 1-8): the paper's "Base" as Sec. 3.2.2 writes it
+};
+
+/// The whole of GreenSeg on one frame, composed from the stage classes:
+/// Eq. 1 transform -> RangeFilter (Eq. 2) -> GroundPlaneFitter (Eqs. 3-8) ->
+/// LocalSurfaceEstimation (10-12, 15) -> NormalConsistencyFilter (13-14) ->
+/// CurvatureFilter (16) -> SeededRegionGrowing (17-19) -> LabelFuser (20-21).
+///
+/// Input frames: with setExtrinsics() the input is in the camera's optical frame and is
+/// brought into base_link by Eq. 1; without it the input is already in base_link, and
+/// setCameraPose() tells where the camera was (for the camera-depth filters). With neither,
+/// the Table 2 distance limits apply to the Euclidean distance from the base_link origin.
+class GreenSegPipeline {
+ public:
+  explicit GreenSegPipeline(const GreenSegParameters& parameters = GreenSegParameters(),
+                            Method method = Method::kGreenSeg);
+
+  /// Throws std::invalid_argument with validate()'s message when the parameters are invalid.
+  void setParameters(const GreenSegParameters& parameters);
+  const GreenSegParameters& getParameters() const { return parameters_; }
+  void setMethod(Method method) { method_ = method; }
+  Method getMethod() const { return method_; }
+
+  /// camera (optical) -> base_link, p_base = R p + t.
+  void setExtrinsics(const Eigen::Isometry3f& camera_to_base) { extrinsics_ = camera_to_base; }
+  void clearExtrinsics() { extrinsics_.reset(); }
+  void setCameraPose(const Eigen::Isometry3f& camera_to_base) { camera_pose_ = camera_to_base; }
+  void clearCameraPose() { camera_pose_.reset(); }
+
+  /// Runs one frame. Any point type with x y z; its other fields are not read.
+  template <typename PointInT>
+  void compute(const pcl::PointCloud<PointInT>& input, GreenSegResult& result) const;
+
+ private:
+  void run(GreenSegResult& result) const;
+
+  GreenSegParameters parameters_;
+  Method method_;
+  std::optional<Eigen::Isometry3f> extrinsics_;
+  std::optional<Eigen::Isometry3f> camera_pose_;
+};
+
+}  // namespace pcl_greenseg

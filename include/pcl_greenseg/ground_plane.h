@@ -1,0 +1,41 @@
+#pragma once
+
+#include <cmath>
+
+#include <pcl/ModelCoefficients.h>
+#include <pcl/point_cloud.h>
+#include <pcl/types.h>
+#include <Eigen/Core>
+
+namespace pcl_greenseg {
+
+/// The plane n^T p + d = 0 of Eq. 3 with unit normal oriented up (n_z >= 0).
+struct GroundPlane {
+  Eigen::Vector3f normal = Eigen::Vector3f::UnitZ();
+  float d = 0.0F;
+
+  /// delta_i of Eq. 5.
+  float signedDistance(const Eigen::Vector3f& p) const { return normal.dot(p) + d; }
+
+  /// theta = arccos(n_z) of Eq. 6, in degrees.
+  double inclineDegrees() const;
+
+  pcl::ModelCoefficients toCoefficients() const;
+  /// False unless there are 4 finite values with a non-zero normal.
+  static bool fromCoefficients(const pcl::ModelCoefficients& coefficients, GroundPlane& plane);
+};
+
+/// Eq. 7: the least-squares plane of the indexed points — normal = eigenvector of the
+/// smallest eigenvalue of their covariance, d = -n^T centroid — oriented up. Accumulates in
+/// double and centres before the outer products. False if fewer than 3 points or they are
+/// collinear/identical (no unique plane).
+template <typename PointT>
+bool fitPlaneLeastSquares(const pcl::PointCloud<PointT>& cloud, const pcl::Indices& indices,
+                          GroundPlane& plane);
+
+/// Indices (a subset of `indices`) with |delta| <= tolerance.
+template <typename PointT>
+void planeInliers(const pcl::PointCloud<PointT>& cloud, const pcl::Indices& indices,
+                  const GroundPlane& plane, float tolerance, pcl::Indices& inliers);
+
+}  // namespace pcl_greenseg

@@ -1,0 +1,43 @@
+#pragma once
+
+#include <Eigen/Eigenvalues>
+
+#include "pcl_greenseg/ground_plane.h"
+
+namespace pcl_greenseg {
+
+template <typename PointT>
+bool fitPlaneLeastSquares(const pcl::PointCloud<PointT>& cloud, const pcl::Indices& indices,
+                          GroundPlane& plane) {
+  if (indices.size() < 3) return false;
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (const auto i : indices) centroid += cloud[i].getVector3fMap().template cast<double>();
+  centroid /= static_cast<double>(indices.size());
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+  for (const auto i : indices) {
+    const Eigen::Vector3d q = cloud[i].getVector3fMap().template cast<double>() - centroid;
+    covariance.noalias() += q * q.transpose();
+  }
+  covariance /= static_cast<double>(indices.size());
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(covariance);
+  if (solver.info() != Eigen::Success) return false;
+  const Eigen::Vector3d eigenvalues = solver.eigenvalues();  // ascending
+  // A unique plane needs two independent in-plane directions.
+  if (!(eigenvalues(1) > 1e-12 * std::max(1.0, eigenvalues(2)))) return false;
+  Eigen::Vector3d normal = solver.eigenvectors().col(0).normalized();
+  if (normal.z() < 0.0) normal = -normal;
+  plane.normal = normal.cast<float>();
+  plane.d = static_cast<float>(-normal.dot(centroid));
+  return true;
+}
+
+template <typename PointT>
+void planeInliers(const pcl::PointCloud<PointT>& cloud, const pcl::Indices& indices,
+                  const GroundPlane& plane, float tolerance, pcl::Indices& inliers) {
+  inliers.clear();
+  for (const auto i : indices)
+    if (std::abs(plane.signedDistance(cloud[i].getVector3fMap())) <= tolerance)
+      inliers.push_back(i);
+}
+
+}  // namespace pcl_greenseg

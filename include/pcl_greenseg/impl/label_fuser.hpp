@@ -1,0 +1,39 @@
+#pragma once
+
+#include <cmath>
+
+#include "pcl_greenseg/label_fuser.h"
+#include "pcl_greenseg/labels.h"
+
+namespace pcl_greenseg {
+
+template <typename PointT>
+void LabelFuser<PointT>::applyFilter(pcl::PointCloud<PointT>& output) {
+  output = *this->input_;
+  obstacles_.clear();
+  const bool has_normals = normals_ && normals_->size() == this->input_->size();
+  std::vector<bool> verified(this->input_->size(), false);
+  for (const auto i : region_)
+    if (i >= 0 && static_cast<std::size_t>(i) < verified.size()) verified[i] = true;
+
+  for (const auto i : *this->indices_) {
+    auto& point = output[i];
+    const Label base = labelFromValue(point.label);
+    if (base == Label::kObstacle) {
+      obstacles_.push_back(i);
+      continue;
+    }
+    if (base != Label::kGround || verified[i]) continue;
+    // Rejected ground (Eq. 21).
+    bool noise = true;
+    if (has_normals) {
+      const pcl::Normal& m = (*normals_)[i];
+      noise =
+          !std::isfinite(m.normal_x) || !std::isfinite(m.curvature) || m.curvature > kappa_noise_;
+    }
+    point.label = toValue(noise ? Label::kNoise : Label::kObstacle);
+    if (!noise || obstacles_include_noise_) obstacles_.push_back(i);
+  }
+}
+
+}  // namespace pcl_greenseg

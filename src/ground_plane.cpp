@@ -1,0 +1,48 @@
+#include "pcl_greenseg/impl/ground_plane.hpp"
+
+#include <algorithm>
+
+#include <pcl/point_types.h>
+
+namespace pcl_greenseg {
+
+double GroundPlane::inclineDegrees() const {
+  const double nz = std::clamp(static_cast<double>(normal.z()), -1.0, 1.0);
+  return std::acos(std::abs(nz)) * 180.0 / M_PI;
+}
+
+pcl::ModelCoefficients GroundPlane::toCoefficients() const {
+  pcl::ModelCoefficients coefficients;
+  coefficients.values = {normal.x(), normal.y(), normal.z(), d};
+  return coefficients;
+}
+
+bool GroundPlane::fromCoefficients(const pcl::ModelCoefficients& coefficients, GroundPlane& plane) {
+  if (coefficients.values.size() != 4) return false;
+  Eigen::Vector3f n(coefficients.values[0], coefficients.values[1], coefficients.values[2]);
+  float d = coefficients.values[3];
+  const float norm = n.norm();
+  if (!std::isfinite(norm) || !std::isfinite(d) || norm <= 0.0F) return false;
+  n /= norm;
+  d /= norm;
+  if (n.z() < 0.0F) {
+    n = -n;
+    d = -d;
+  }
+  plane.normal = n;
+  plane.d = d;
+  return true;
+}
+
+template bool fitPlaneLeastSquares<pcl::PointXYZL>(const pcl::PointCloud<pcl::PointXYZL>&,
+                                                   const pcl::Indices&, GroundPlane&);
+template bool fitPlaneLeastSquares<pcl::PointXYZRGBL>(const pcl::PointCloud<pcl::PointXYZRGBL>&,
+                                                      const pcl::Indices&, GroundPlane&);
+template void planeInliers<pcl::PointXYZL>(const pcl::PointCloud<pcl::PointXYZL>&,
+                                           const pcl::Indices&, const GroundPlane&, float,
+                                           pcl::Indices&);
+template void planeInliers<pcl::PointXYZRGBL>(const pcl::PointCloud<pcl::PointXYZRGBL>&,
+                                              const pcl::Indices&, const GroundPlane&, float,
+                                              pcl::Indices&);
+
+}  // namespace pcl_greenseg

@@ -1,0 +1,162 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "pcl_greenseg/ground_plane_fitter.h"
+#include "synthetic_scenes.h"
+
+namespace pcl_greenseg::test {
+namespace {
+
+constexpr float kStep = 0.012F;  // keeps grid distances off r = r_g = 0.05 exactly
+
+GreenSegParameters parametersFor(PlaneMethod method) {
+  GreenSegParameters p;
+  p.plane_method = method;
+  return p;
+}
+
+class GroundPlaneFitterTest : public ::testing::TestWithParam<PlaneMethod> {};
+
+TEST_P(GroundPlaneFitterTest, RecoversATiltedPlaneExactly) {
+  auto cloud = pcl::make_shared<Cloud>();
+  const float slope = std::tan(10.0F * static_cast<float>(M_PI) / 180.0F);
+  addFloor(*cloud, 0.5F, 2.0F, -0.5F, 0.5F, kStep, 0.05F, slope);
+  finishUnorganized(*cloud);
+  GroundPlaneFitter<pcl::PointXYZL> fitter;
+  fitter.setParameters(parametersFor(GetParam()));
+  fitter.setInputCloud(cloud);
+  pcl::PointIndices inliers;
+  pcl::ModelCoefficients coefficients;
+  ASSERT_TRUE(fitter.segment(inliers, coefficients));
+  ASSERT_EQ(coefficients.values.size(), 4U);
+  // z = 0.05 + slope (x - 0.5)  <=>  -slope x + z + (0.5 slope - 0.05) = 0
+  const Eigen::Vector3f expected = Eigen::Vector3f(-slope, 0.0F, 1.0F).normalized();
+  EXPECT_NEAR(coefficients.values[0], expected.x(), 1e-5);
+  EXPECT_NEAR(coefficients.values[1], expected.y(), 1e-5);
+  EXPECT_NEAR(coefficients.values[2], expected.z(), 1e-5);
+  EXPECT_NEAR(coefficients.values[3], (0.5F * slope - 0.05F) * expected.z(), 1e-5);
+  EXPECT_NEAR(fitter.getPlane().inclineDegrees(), 10.0, 1e-3);
+  EXPECT_EQ(inliers.indices.size(), cloud->size());
+}
+
+TEST_P(GroundPlaneFitterTest, LabelsEq6OnFloorBoxAndBeam) {
+  auto cloud = pcl::make_shared<Cloud>();
+  addFloor(*cloud, 0.5F, 2.0F, -0.5F, 0.5F, kStep);
+  const std::size_t floor_end = cloud->size();
+  addBox(*cloud, 1.0F, 1.2F, -0.1F, 0.1F, 0.3F, kStep);
+  const std::size_t box_end = cloud->size();
+  cloud->push_back(point(1.5F, 0.0F, 0.8F));   // beam above the robot
+  cloud->push_back(point(1.5F, 0.2F, -0.3F));  // multipath ghost below the floor
+  cloud->push_back(nanPoint());
+  finishUnorganized(*cloud);
+
+  GroundPlaneFitter<pcl::PointXYZL> fitter;
+  fitter.setParameters(parametersFor(GetParam()));
+  fitter.setInputCloud(cloud);
+  Cloud labelled;
+  fitter.label(labelled);
+  ASSERT_EQ(labelled.size(), cloud->size());
+  ASSERT_TRUE(fitter.planeFound());
+  EXPECT_NEAR(fitter.getPlane().normal.z(), 1.0F, 1e-4);
+  // The box walls' lowest rows sit inside the band and pull Eq. 7 up by several millimetres.
+  EXPECT_NEAR(fitter.getPlane().d, 0.0F, 1e-2);
+  for (std::size_t i = 0; i < floor_end; ++i) {
+    ASSERT_EQ(labelled[i].label, toValue(Label::kGround));
+  }
+  for (std::size_t i = floor_end; i < box_end; ++i) {
+    const float delta = fitter.getPlane().signedDistance(labelled[i].getVector3fMap());
+    const Label expected = delta <= 0.12F ? Label::kGround : Label::kObstacle;
+    ASSERT_EQ(labelled[i].label, toValue(expected)) << "box point z = " << labelled[i].z;
+  }
+  EXPECT_EQ(labelled[box_end].label, toValue(Label::kAbove));
+  EXPECT_EQ(labelled[box_end + 1].label, toValue(Label::kNoise));
+  EXPECT_EQ(labelled[box_end + 2].label, toValue(Label::kUnknown));
+}
+
+TEST_P(GroundPlaneFitterTest, RampInsideMaxInclineIsGround) {
+  auto cloud = pcl::make_shared<Cloud>();
+  addFloor(*cloud, 0.5F, 2.0F, -0.5F, 0.5F, kStep, 0.0F,
+           std::tan(25.0F * static_cast<float>(M_PI) / 180.0F));
+  finishUnorganized(*cloud);
+  GroundPlaneFitter<pcl::PointXYZL> fitter;
+  fitter.setParameters(parametersFor(GetParam()));
+  fitter.setInputCloud(cloud);
+  Cloud labelled;
+  fitter.label(labelled);
+  ASSERT_TRUE(fitter.planeFound());
+  for (const auto& p : labelled) {
+    ASSERT_EQ(p.label, toValue(Label::kGround));
+  }
+}
+
+TEST_P(GroundPlaneFitterTest, RampBeyondMaxInclineGivesNoGround) {
+  auto cloud = pcl::make_shared<Cloud>();
+  addFloor(*cloud, 0.5F, 1.5F, -0.5F, 0.5F, kStep, 0.0F,
+           std::tan(40.0F * static_cast<float>(M_PI) / 180.0F));
+  finishUnorganized(*cloud);
+  GroundPlaneFitter<pcl::PointXYZL> fitter;
+  fitter.setParameters(parametersFor(GetParam()));
+  fitter.setInputCloud(cloud);
+  pcl::PointIndices inliers;
+  pcl::ModelCoefficients coefficients;
+  EXPECT_FALSE(fitter.segment(inliers, coefficients));
+  EXPECT_TRUE(inliers.indices.empty());
+  EXPECT_TRUE(coefficients.values.empty());
+  Cloud labelled;
+  fitter.label(labelled);
+  for (const auto& p : labelled) {
+    ASSERT_NE(p.label, toValue(Label::kGround));
+  }
+}
+
+TEST_P(GroundPlaneFitterTest, DeterministicAndIndexRespecting) {
+  auto cloud = pcl::make_shared<Cloud>();
+  addFloor(*cloud, 0.5F, 2.0F, -0.5F, 0.5F, kStep);
+  addScatter(*cloud, 3000, 0.5F, 2.0F, -0.5F, 0.5F, -0.2F, 0.6F);
+  finishUnorganized(*cloud);
+  auto indices = pcl::make_shared<pcl::Indices>();
+  for (std::size_t i = 0; i < cloud->size(); i += 2) indices->push_back(static_cast<int>(i));
+  Cloud first, second;
+  for (Cloud* out : {&first, &second}) {
+    GroundPlaneFitter<pcl::PointXYZL> fitter;
+    fitter.setParameters(parametersFor(GetParam()));
+    fitter.setInputCloud(cloud);
+    fitter.setIndices(indices);
+    fitter.label(*out);
+  }
+  for (std::size_t i = 0; i < cloud->size(); ++i) {
+    ASSERT_EQ(first[i].label, second[i].label);
+    if (i % 2 == 1) {
+      ASSERT_EQ(first[i].label, toValue(Label::kUnknown));
+    }  // not indexed
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Methods, GroundPlaneFitterTest,
+                         ::testing::Values(PlaneMethod::kRansac, PlaneMethod::kGpf),
+                         [](const auto& info) { return toString(info.param); });
+
+TEST(ClassifyBase, HeightReferences) {
+  GroundPlane tilted;
+  tilted.normal = Eigen::Vector3f(0.0F, 0.0F, 1.0F);
+  tilted.d = -0.2F;                           // floor at z = 0.2
+  const Eigen::Vector3f p(1.0F, 0.0F, 0.4F);  // delta 0.2, z 0.4
+  EXPECT_EQ(classifyBase(p, &tilted, 0.12F, 0.5F, HeightReference::kPlane), Label::kObstacle);
+  EXPECT_EQ(classifyBase(p, &tilted, 0.12F, 0.5F, HeightReference::kBaseLink), Label::kObstacle);
+  const Eigen::Vector3f q(1.0F, 0.0F, 0.65F);  // delta 0.45 (obstacle), z 0.65 (above)
+  EXPECT_EQ(classifyBase(q, &tilted, 0.12F, 0.5F, HeightReference::kPlane), Label::kObstacle);
+  EXPECT_EQ(classifyBase(q, &tilted, 0.12F, 0.5F, HeightReference::kBaseLink), Label::kAbove);
+  const Eigen::Vector3f below(1.0F, 0.0F, 0.0F);  // delta -0.2
+  EXPECT_EQ(classifyBase(below, &tilted, 0.12F, 0.5F, HeightReference::kPlane), Label::kNoise);
+  // Without a plane nothing is ground; heights are base_link z.
+  EXPECT_EQ(
+      classifyBase(Eigen::Vector3f(1, 0, 0.0F), nullptr, 0.12F, 0.5F, HeightReference::kPlane),
+      Label::kNoise);
+  EXPECT_EQ(
+      classifyBase(Eigen::Vector3f(1, 0, 0.3F), nullptr, 0.12F, 0.5F, HeightReference::kPlane),
+      Label::kObstacle);
+}
+
+}  // namespace
+}  // namespace pcl_greenseg::test
