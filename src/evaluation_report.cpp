@@ -46,11 +46,11 @@ void tableRow(std::ostringstream& out, const std::string& name, const ClassMetri
 
 // ---- json ----------------------------------------------------------------------------
 
-nlohmann::json score(double value) {
-  return std::isnan(value) ? nlohmann::json() : nlohmann::json(value);
+nlohmann::ordered_json score(double value) {
+  return std::isnan(value) ? nlohmann::ordered_json() : nlohmann::ordered_json(value);
 }
 
-nlohmann::json toJson(const ClassMetrics& m) {
+nlohmann::ordered_json toJson(const ClassMetrics& m) {
   return {{"tp", m.tp},
           {"fp", m.fp},
           {"fn", m.fn},
@@ -120,29 +120,30 @@ std::string formatTable(const ConfusionMatrix& matrix, std::size_t frames) {
 }
 
 std::string formatJson(const ConfusionMatrix& matrix, std::size_t frames, int indent) {
-  nlohmann::json classes = nlohmann::json::object();
+  nlohmann::ordered_json classes = nlohmann::ordered_json::object();
   for (Label k : kEvaluatedClasses) classes[toString(k)] = toJson(matrix.metrics(k));
 
-  nlohmann::json mean = toJson(matrix.mean());
-  mean["classes"] = nlohmann::json::array();
+  nlohmann::ordered_json mean = toJson(matrix.mean());
+  mean["classes"] = nlohmann::ordered_json::array();
   for (Label k : matrix.supportedClasses()) mean["classes"].push_back(toString(k));
 
-  nlohmann::json labels = nlohmann::json::array();
-  nlohmann::json rows = nlohmann::json::array();
+  nlohmann::ordered_json labels = nlohmann::ordered_json::array();
+  nlohmann::ordered_json rows = nlohmann::ordered_json::array();
   for (Label t : kAllLabels) {
     labels.push_back(toString(t));
-    nlohmann::json row = nlohmann::json::array();
+    nlohmann::ordered_json row = nlohmann::ordered_json::array();
     for (Label p : kAllLabels) row.push_back(matrix.count(t, p));
     rows.push_back(row);
   }
 
-  const nlohmann::json report = {{"classes", classes},
-                                 {"mean", mean},
-                                 {"confusion_matrix", {{"labels", labels}, {"rows", rows}}},
-                                 {"missed_obstacle_rate", score(matrix.missedObstacleRate())},
-                                 {"points", matrix.total()},
-                                 {"ignored", matrix.ignored()},
-                                 {"frames", frames}};
+  const nlohmann::ordered_json report = {
+      {"classes", classes},
+      {"mean", mean},
+      {"confusion_matrix", {{"labels", labels}, {"rows", rows}}},
+      {"missed_obstacle_rate", score(matrix.missedObstacleRate())},
+      {"points", matrix.total()},
+      {"ignored", matrix.ignored()},
+      {"frames", frames}};
   return report.dump(indent);
 }
 

@@ -18,3 +18,7 @@ endfunction()
 
 greenseg_add_test(test_labels test_labels.cpp)
 greenseg_add_test(test_evaluation test_evaluation.cpp)
+greenseg_add_test(test_eval_tool test_eval_tool.cpp)
+if(TARGET tool_pcl_greenseg_eval)
+  add_dependencies(test_eval_tool tool_pcl_greenseg_eval)
+endif()

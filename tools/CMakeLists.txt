@@ -15,3 +15,4 @@ function(greenseg_add_tool name)
 endfunction()
 
 greenseg_add_tool(pcl_greenseg pcl_greenseg.cpp)
+greenseg_add_tool(pcl_greenseg_eval pcl_greenseg_eval.cpp)

@@ -1,0 +1,227 @@
+// Runs the built pcl_greenseg_eval binary on tiny hand-made PCD files.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <pcl/conversions.h>
+#include <pcl/io/pcd_io.h>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+#include <nlohmann/json.hpp>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr std::uint32_t U = 0, G = 1, O = 2, A = 3;  // greenseg numbering
+
+// The same ten points as test_evaluation's hand-computed case.
+const std::vector<std::uint32_t> kTruth = {G, G, G, O, O, O, O, A, A, U};
+const std::vector<std::uint32_t> kPred = {G, G, G, G, O, O, O, A, O, A};
+
+struct Result {
+  int status = -1;
+  std::string out, err;
+};
+
+std::string readFile(const fs::path& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+std::string quote(const std::string& arg) {
+  std::string quoted = "'";
+  for (char c : arg) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return quoted + "'";
+}
+
+std::size_t lineCount(const std::string& text) {
+  std::size_t lines = 0;
+  for (char c : text) lines += c == '\n' ? 1 : 0;
+  return lines;
+}
+
+class EvalTool : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() /
+           ("pcl_greenseg_eval_" + std::to_string(::getpid()) + "_" + info->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  // Binary PCD with x y z and the labels in a field called `field`.
+  fs::path writeCloud(const fs::path& name, const std::vector<std::uint32_t>& labels,
+                      const std::string& field = "label") {
+    pcl::PointCloud<pcl::PointXYZL> cloud;
+    for (std::size_t i = 0; i < labels.size(); ++i) {
+      pcl::PointXYZL p;
+      p.x = static_cast<float>(i);
+      p.y = 0.0F;
+      p.z = 1.0F;
+      p.label = labels[i];
+      cloud.push_back(p);
+    }
+    pcl::PCLPointCloud2 blob;
+    pcl::toPCLPointCloud2(cloud, blob);
+    for (auto& f : blob.fields)
+      if (f.name == "label") f.name = field;
+    const fs::path path = dir_ / name;
+    fs::create_directories(path.parent_path());
+    EXPECT_EQ(pcl::io::savePCDFile(path.string(), blob, Eigen::Vector4f::Zero(),
+                                   Eigen::Quaternionf::Identity(), true),
+              0);
+    return path;
+  }
+
+  Result run(const std::vector<std::string>& args) {
+    std::string command = quote(std::string(PCL_GREENSEG_TOOLS_DIR) + "/pcl_greenseg_eval");
+    for (const std::string& a : args) command += " " + quote(a);
+    const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
+    command += " > " + quote(out.string()) + " 2> " + quote(err.string());
+    Result r;
+    const int raw = std::system(command.c_str());
+    r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+    r.out = readFile(out);
+    r.err = readFile(err);
+    return r;
+  }
+
+  fs::path dir_;
+};
+
+}  // namespace
+
+TEST_F(EvalTool, JsonMatchesHandComputedScores) {
+  const Result r = run(
+      {writeCloud("pred.pcd", kPred).string(), writeCloud("truth.pcd", kTruth).string(), "-json"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(r.err.empty()) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_DOUBLE_EQ(j["classes"]["ground"]["precision"].get<double>(), 0.75);
+  EXPECT_DOUBLE_EQ(j["classes"]["ground"]["recall"].get<double>(), 1.0);
+  EXPECT_DOUBLE_EQ(j["classes"]["obstacle"]["iou"].get<double>(), 0.6);
+  EXPECT_DOUBLE_EQ(j["classes"]["above"]["recall"].get<double>(), 0.5);
+  EXPECT_TRUE(j["classes"]["noise"]["precision"].is_null());
+  EXPECT_DOUBLE_EQ(j["mean"]["iou"].get<double>(), (0.75 + 0.6 + 0.5) / 3.0);
+  EXPECT_DOUBLE_EQ(j["missed_obstacle_rate"].get<double>(), 0.25);
+  EXPECT_EQ(j["confusion_matrix"]["rows"][2][1].get<int>(), 1);
+  EXPECT_EQ(j["points"].get<int>(), 9);
+  EXPECT_EQ(j["frames"].get<int>(), 1);
+}
+
+TEST_F(EvalTool, DefaultPrintsTable) {
+  const Result r =
+      run({writeCloud("pred.pcd", kPred).string(), writeCloud("truth.pcd", kTruth).string()});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("precision"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("confusion matrix"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("missed obstacle rate: 0.2500"), std::string::npos) << r.out;
+}
+
+TEST_F(EvalTool, SchemesAndFieldNames) {
+  // mOSD truth in a field "gt"; prediction in the reference numbering (0 ground, 1 obstacle).
+  const Result r = run({writeCloud("pred.pcd", {0, 0, 1, 1, 0}).string(),
+                        writeCloud("truth.pcd", {0, 5, 15, 23, 23}, "gt").string(), "-truth_map",
+                        "mosd", "-label_scheme", "reference", "-truth_field", "gt", "-json"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["points"].get<int>(), 3);
+  EXPECT_EQ(j["ignored"].get<int>(), 2);
+  EXPECT_DOUBLE_EQ(j["classes"]["ground"]["precision"].get<double>(), 0.5);
+  EXPECT_DOUBLE_EQ(j["missed_obstacle_rate"].get<double>(), 0.5);
+}
+
+TEST_F(EvalTool, FoldersMicroAverageAndWriteCsv) {
+  writeCloud("pred/a.pcd", {G, G, O});
+  writeCloud("truth/a.pcd", {G, O, O});
+  writeCloud("pred/b.pcd", {O, G});
+  writeCloud("truth/b.pcd", {O, G});
+  const fs::path csv = dir_ / "scores.csv";
+  const Result r = run({"-pred_dir", (dir_ / "pred").string(), "-truth_dir",
+                        (dir_ / "truth").string(), "-csv", csv.string(), "-json"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["frames"].get<int>(), 2);
+  EXPECT_EQ(j["classes"]["ground"]["tp"].get<int>(), 2);
+  EXPECT_EQ(j["classes"]["ground"]["fp"].get<int>(), 1);
+  EXPECT_DOUBLE_EQ(j["classes"]["obstacle"]["recall"].get<double>(), 2.0 / 3.0);
+  const std::string text = readFile(csv);
+  EXPECT_EQ(lineCount(text), 1U + 3U * 5U) << text;
+  EXPECT_NE(text.find("\na.pcd,ground,1,1,0,0.5,1,"), std::string::npos) << text;
+  EXPECT_LT(text.find("\na.pcd,"), text.find("\nb.pcd,"));
+  EXPECT_NE(text.find("\nall,ground,2,1,0,"), std::string::npos) << text;
+}
+
+TEST_F(EvalTool, FrameWithoutTruthIsAnErrorLine) {
+  writeCloud("pred/a.pcd", {G});
+  writeCloud("truth/a.pcd", {G});
+  writeCloud("pred/lonely.pcd", {G});
+  const Result r = run(
+      {"-pred_dir", (dir_ / "pred").string(), "-truth_dir", (dir_ / "truth").string(), "-json"});
+  EXPECT_NE(r.status, 0);
+  EXPECT_EQ(lineCount(r.err), 1U) << r.err;
+  EXPECT_NE(r.err.find("lonely.pcd"), std::string::npos) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["frames"].get<int>(), 1);  // the others still count
+}
+
+TEST_F(EvalTool, MismatchedSizesFail) {
+  const Result r = run({writeCloud("pred.pcd", {G, G}).string(),
+                        writeCloud("truth.pcd", {G, G, G}).string(), "-json"});
+  EXPECT_NE(r.status, 0);
+  EXPECT_EQ(lineCount(r.err), 1U) << r.err;
+  EXPECT_NE(r.err.find("3 points"), std::string::npos) << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+}
+
+TEST_F(EvalTool, MissingFileFails) {
+  const Result r =
+      run({(dir_ / "nope.pcd").string(), writeCloud("truth.pcd", {G}).string(), "-json"});
+  EXPECT_NE(r.status, 0);
+  EXPECT_EQ(lineCount(r.err), 1U) << r.err;
+  EXPECT_NE(r.err.find("nope.pcd"), std::string::npos) << r.err;
+}
+
+TEST_F(EvalTool, MissingFieldFails) {
+  const Result r = run({writeCloud("pred.pcd", {G}).string(), writeCloud("truth.pcd", {G}).string(),
+                        "-truth_field", "gt"});
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.err.find("'gt'"), std::string::npos) << r.err;
+}
+
+TEST_F(EvalTool, BadArgumentsFail) {
+  const std::string pred = writeCloud("pred.pcd", {G}).string();
+  const std::string truth = writeCloud("truth.pcd", {G}).string();
+  for (const std::vector<std::string>& args : {std::vector<std::string>{},
+                                               {pred},
+                                               {pred, truth, "-jsn"},
+                                               {pred, truth, "-csv"},
+                                               {pred, truth, "-truth_map", "bogus"},
+                                               {pred, truth, "-label_scheme", "mosd"},
+                                               {"-pred_dir", dir_.string()}}) {
+    const Result r = run(args);
+    EXPECT_NE(r.status, 0) << ::testing::PrintToString(args);
+    EXPECT_EQ(lineCount(r.err), 1U) << r.err;
+  }
+}
+
+TEST_F(EvalTool, HelpListsOptionsWithDefaults) {
+  const Result r = run({"-h"});
+  EXPECT_EQ(r.status, 0);
+  for (const char* option : {"-truth_map", "-label_scheme", "-truth_field", "-pred_field",
+                             "-pred_dir", "-truth_dir", "-csv", "-json"})
+    EXPECT_NE(r.out.find(option), std::string::npos) << option;
+  EXPECT_NE(r.out.find("(default: greenseg)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("(default: label)"), std::string::npos) << r.out;
+}
