@@ -220,8 +220,9 @@ TEST_F(EvalTool, HelpListsOptionsWithDefaults) {
   const Result r = run({"-h"});
   EXPECT_EQ(r.status, 0);
   for (const char* option : {"-truth_map", "-label_scheme", "-truth_field", "-pred_field",
-                             "-pred_dir", "-truth_dir", "-csv", "-json"})
+                             "-pred_dir", "-truth_dir", "-csv", "-json"}) {
     EXPECT_NE(r.out.find(option), std::string::npos) << option;
+  }
   EXPECT_NE(r.out.find("(default: greenseg)"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("(default: label)"), std::string::npos) << r.out;
 }

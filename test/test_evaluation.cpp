@@ -160,7 +160,9 @@ TEST(ConfusionMatrix, NeverPredictedSupportedClassCountsZeroPrecisionInMean) {
 
 TEST(ConfusionMatrix, PredictedUnknownIsOnlyAFalseNegative) {
   const ConfusionMatrix m = evaluate({G, O}, {U, U});
-  for (Label k : pcl_greenseg::kEvaluatedClasses) EXPECT_EQ(m.metrics(k).fp, 0U);
+  for (Label k : pcl_greenseg::kEvaluatedClasses) {
+    EXPECT_EQ(m.metrics(k).fp, 0U);
+  }
   EXPECT_EQ(m.metrics(Label::kGround).fn, 1U);
   EXPECT_EQ(m.metrics(Label::kObstacle).fn, 1U);
   EXPECT_DOUBLE_EQ(m.missedObstacleRate(), 0.0);
