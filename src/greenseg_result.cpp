@@ -1,6 +1,9 @@
 #include "pcl_greenseg/greenseg_result.h"
 
+#include <nlohmann/json.hpp>
+
 #include <iomanip>
+#include <limits>
 #include <sstream>
 
 namespace pcl_greenseg {
@@ -69,6 +72,35 @@ std::string GreenSegResult::summary() const {
   for (const auto& timing : timings) line << ' ' << timing.stage << ' ' << timing.ms;
   line << " total " << total_ms;
   return line.str();
+}
+
+std::string GreenSegResult::summaryJson() const {
+  nlohmann::ordered_json json;
+  json["points"] = cloud->size();
+  json["valid_points"] = valid_points;
+  nlohmann::ordered_json labels;
+  for (Label label :
+       {Label::kGround, Label::kObstacle, Label::kAbove, Label::kNoise, Label::kUnknown})
+    labels[toString(label)] = label_counts[toValue(label)];
+  json["labels"] = labels;
+  nlohmann::ordered_json plane_json;
+  plane_json["found"] = plane_found;
+  if (plane_found) {
+    plane_json["coefficients"] = {plane.normal.x(), plane.normal.y(), plane.normal.z(), plane.d};
+    plane_json["incline_deg"] = plane.inclineDegrees();
+  }
+  json["plane"] = plane_json;
+  json["stages"] = {{"base_ground", base_ground_points},
+                    {"rho_candidates", rho_candidates},
+                    {"kappa_candidates", kappa_candidates},
+                    {"region", region_points},
+                    {"obstacles", obstacle_indices.size()}};
+  json["seed"] = seed;
+  nlohmann::ordered_json timings_json;
+  for (const auto& timing : timings) timings_json[timing.stage] = timing.ms;
+  timings_json["total"] = total_ms;
+  json["timings_ms"] = timings_json;
+  return json.dump();
 }
 
 }  // namespace pcl_greenseg

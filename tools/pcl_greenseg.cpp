@@ -1,1 +1,150 @@
-int main() { return 0; }
+// pcl_greenseg: GreenSeg ground segmentation of PCD files (one file, or a folder).
+
+#include <exception>
+#include <iostream>
+
+#include <pcl/console/print.h>
+
+#include "pcl_greenseg/greenseg_pipeline.h"
+#include "tool_common.h"
+
+namespace gs = pcl_greenseg;
+namespace tools = pcl_greenseg::tools;
+
+namespace {
+
+constexpr const char* kTool = "pcl_greenseg";
+
+std::vector<tools::OptionSpec> options() {
+  std::vector<tools::OptionSpec> list = {
+      {"-h", "", "print this help", ""},
+      {"-method", "greenseg|base", "the full pipeline, or the base stage alone (Eqs. 1-8)",
+       "greenseg"},
+      {"-obstacles", "F.pcd", "also write the obstacle cloud P_obs^RG (Eq. 21)", ""},
+      {"-input_dir", "D", "process every .pcd of a folder (with -output_dir)", ""},
+      {"-output_dir", "D", "where batch outputs go, same file names", ""},
+      {"-obstacles_dir", "D", "batch: also write <name> obstacle clouds there", ""},
+      {"-json", "", "print the summary as one JSON object per frame on stdout", ""},
+      tools::labelSchemeOption(),
+  };
+  list = tools::join(list, tools::extrinsicsOptions());
+  return tools::join(list, tools::parameterOptions());
+}
+
+struct Settings {
+  gs::GreenSegParameters parameters;
+  gs::Method method = gs::Method::kGreenSeg;
+  gs::LabelScheme scheme = gs::LabelScheme::kGreenSeg;
+  tools::ExtrinsicsSource extrinsics;
+  bool json = false;
+};
+
+/// One frame: load, segment, write. Returns false with a one-line error.
+bool processFrame(const Settings& settings, const std::string& input, const std::string& output,
+                  const std::string& obstacles, std::string& error) {
+  tools::Frame frame;
+  if (!tools::loadFrame(input, frame, error)) return false;
+  std::optional<gs::Extrinsics> extrinsics;
+  if (!settings.extrinsics.lookup(input, extrinsics, error)) return false;
+
+  gs::GreenSegPipeline pipeline(settings.parameters, settings.method);
+  if (extrinsics) {
+    pipeline.setExtrinsics(extrinsics->cast<float>());
+  } else if (const auto pose = tools::viewpointPose(frame.pcd)) {
+    pipeline.setCameraPose(*pose);  // a cloud this tool wrote: base_link, camera in VIEWPOINT
+  }
+  gs::GreenSegResult result;
+  pipeline.compute(*frame.cloud, result);
+
+  if (!tools::saveCloud(output, result.toGreenSegCloud(settings.scheme), error)) return false;
+  if (!obstacles.empty()) {
+    auto obstacle_cloud = result.obstacleCloud();
+    for (auto& point : obstacle_cloud)
+      point.label = gs::encodeLabel(gs::labelFromValue(point.label), settings.scheme);
+    if (!tools::saveCloud(obstacles, obstacle_cloud, error)) return false;
+  }
+  if (settings.json) {
+    std::cout << result.summaryJson() << std::endl;
+  } else {
+    std::cout << tools::baseName(input) << ": " << result.summary() << std::endl;
+  }
+  return true;
+}
+
+int run(int argc, char** argv) {
+  const auto option_list = options();
+  if (argc < 2 || tools::Arguments(argc, argv).has("-h")) {
+    tools::printHelp(std::cout, kTool,
+                     "input.pcd output.pcd [options]\n       " + std::string(kTool) +
+                         " -input_dir D -output_dir D [options]",
+                     "GreenSeg ground segmentation: labels every point ground (1), obstacle (2),\n"
+                     "above (3), noise (4) or unknown (0) and writes x y z rgb label rho kappa.",
+                     option_list);
+    return argc < 2 ? 1 : 0;
+  }
+  std::vector<std::string> positional;
+  std::string error;
+  if (!tools::checkArguments(argc, argv, option_list, positional, error))
+    return tools::fail(kTool, error);
+  const tools::Arguments arguments(argc, argv);
+
+  Settings settings;
+  if (const auto method = arguments.value("-method")) {
+    if (*method == "greenseg")
+      settings.method = gs::Method::kGreenSeg;
+    else if (*method == "base")
+      settings.method = gs::Method::kBase;
+    else
+      return tools::fail(kTool, "-method '" + *method + "' is not one of greenseg, base");
+  }
+  settings.json = arguments.has("-json");
+  if (!tools::parseLabelScheme(arguments, settings.scheme, error) ||
+      !tools::parseParameterOptions(arguments, settings.parameters, error) ||
+      !tools::parseExtrinsicsOptions(arguments, settings.extrinsics, error))
+    return tools::fail(kTool, error);
+
+  const auto input_dir = arguments.value("-input_dir");
+  const auto output_dir = arguments.value("-output_dir");
+  if (input_dir || output_dir) {
+    if (!input_dir || !output_dir || !positional.empty())
+      return tools::fail(kTool, "batch mode takes -input_dir D -output_dir D and no file names");
+    std::vector<std::string> files;
+    if (!tools::listPCDFiles(*input_dir, files, error)) return tools::fail(kTool, error);
+    if (files.empty()) return tools::fail(kTool, *input_dir + ": no .pcd files");
+    const auto obstacles_dir = arguments.value("-obstacles_dir");
+    if (!tools::ensureFolder(*output_dir, error) ||
+        (obstacles_dir && !tools::ensureFolder(*obstacles_dir, error)))
+      return tools::fail(kTool, error);
+    std::size_t failed = 0;
+    for (std::size_t k = 0; k < files.size(); ++k) {
+      const std::string name = tools::baseName(files[k]);
+      std::cerr << "[" << (k + 1) << "/" << files.size() << "] " << name << std::endl;
+      const std::string obstacles = obstacles_dir ? tools::joinPath(*obstacles_dir, name) : "";
+      if (!processFrame(settings, files[k], tools::joinPath(*output_dir, name), obstacles, error)) {
+        tools::fail(kTool, error);  // one bad frame is reported; the batch goes on
+        ++failed;
+      }
+    }
+    if (failed > 0)
+      return tools::fail(
+          kTool, std::to_string(failed) + " of " + std::to_string(files.size()) + " frames failed");
+    return 0;
+  }
+
+  if (positional.size() != 2) return tools::fail(kTool, "need input.pcd output.pcd (see -h)");
+  if (!processFrame(settings, positional[0], positional[1],
+                    arguments.value("-obstacles").value_or(""), error))
+    return tools::fail(kTool, error);
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);  // our errors are one line each
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    return tools::fail(kTool, e.what());
+  }
+}

@@ -52,6 +52,11 @@ struct GreenSegResult {
 
   /// One line: points per label, the plane, ms per stage.
   std::string summary() const;
+
+  /// The same as one JSON object: {"points", "valid_points", "labels": {name: count},
+  /// "plane": {"found", "coefficients": [nx, ny, nz, d], "incline_deg"}, "stages": counts
+  /// per verification step, "seed", "timings_ms": {stage: ms, ..., "total"}}.
+  std::string summaryJson() const;
 };
 
 }  // namespace pcl_greenseg
