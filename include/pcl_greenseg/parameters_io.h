@@ -1,6 +1,8 @@
 #pragma once
 
+#include <cstddef>
 #include <string>
+#include <vector>
 
 #include "pcl_greenseg/parameters.h"
 
@@ -17,5 +19,37 @@ bool parseParameters(const std::string& yaml, GreenSegParameters& parameters, st
 
 /// Every parameter as YAML, with a comment per key (Table 2 name and unit).
 std::string toYaml(const GreenSegParameters& parameters);
+
+// ---- helpers shared by the library's text formats (parameters, extrinsics, PCD headers) --
+
+/// Strict, locale-independent number parse of the whole of `text` ("0.5", "-2e-3", "+1");
+/// "1.5abc", "1,5", "", "nan" and "inf" are rejected: every text format of the library needs
+/// finite numbers, and a typo must never read as a truncated value.
+bool parseNumber(const std::string& text, double& out);
+
+/// The shortest text that parseNumber reads back as exactly `value` ("0.12", "30.0").
+std::string formatNumber(double value);
+
+/// One key of a flat YAML mapping, the shape of every YAML file this library reads.
+struct YamlEntry {
+  std::string key;
+  int line = 0;                     ///< 1-based line of the key
+  std::vector<std::string> values;  ///< the scalar, or the items of a sequence; empty = null
+  bool sequence = false;
+  bool quoted = false;  ///< some value was written in quotes: a string, never a number
+
+  /// "'key' (line N)", how error messages name the entry.
+  std::string where() const;
+};
+
+/// Parses `yaml` (YAML or JSON) as a mapping whose values are scalars or sequences of
+/// scalars, in file order. An empty document (or only comments) is an empty mapping. Syntax
+/// errors, non-mapping documents, repeated keys and nested mappings give one line in `error`.
+bool parseFlatYaml(const std::string& yaml, std::vector<YamlEntry>& entries, std::string& error);
+
+/// The entry's values as numbers (parseNumber); `count` of them, or a single scalar when
+/// `count` is 0. Quoted strings, nulls and a wrong count are errors naming the entry.
+bool yamlNumbers(const YamlEntry& entry, std::size_t count, std::vector<double>& out,
+                 std::string& error);
 
 }  // namespace pcl_greenseg

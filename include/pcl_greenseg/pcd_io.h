@@ -2,10 +2,10 @@
 
 #include <string>
 
-#include <Eigen/Geometry>
 #include <pcl/PCLPointCloud2.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
+#include <Eigen/Geometry>
 
 namespace pcl_greenseg {
 
@@ -36,5 +36,9 @@ bool savePCDAtomic(const std::string& path, const pcl::PCLPointCloud2& blob,
 
 /// Writes `text` to `path` through a temporary file and rename.
 bool writeTextFileAtomic(const std::string& path, const std::string& text, std::string& error);
+
+/// Reads a whole (configuration-sized, at most 64 MiB) regular file; an empty file gives an
+/// empty `text`. Returns false with a one-line `error` naming the file.
+bool readTextFile(const std::string& path, std::string& text, std::string& error);
 
 }  // namespace pcl_greenseg

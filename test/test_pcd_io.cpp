@@ -1,0 +1,377 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <random>
+#include <string>
+
+#include <pcl/conversions.h>
+
+#include "pcl_greenseg/pcd_io.h"
+
+namespace fs = std::filesystem;
+using pcl_greenseg::loadPCD;
+using pcl_greenseg::PCDCloud;
+using pcl_greenseg::readTextFile;
+using pcl_greenseg::savePCDAtomic;
+using pcl_greenseg::toXYZL;
+using pcl_greenseg::writeTextFileAtomic;
+
+namespace {
+
+const std::string kXyzHeader = "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n";
+
+class PcdIo : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    char pattern[] = "/tmp/pcl_greenseg_pcd_io.XXXXXX";
+    ASSERT_NE(::mkdtemp(pattern), nullptr);
+    dir_ = pattern;
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  std::string writeFile(const std::string& name, const std::string& bytes) const {
+    const std::string path = (dir_ / name).string();
+    std::ofstream(path, std::ios::binary) << bytes;
+    return path;
+  }
+
+  /// Every failure must be one line naming the file, whatever the input.
+  void expectLoadFails(const std::string& path, const std::string& expected) const {
+    PCDCloud cloud;
+    std::string error;
+    EXPECT_FALSE(loadPCD(path, cloud, error));
+    EXPECT_EQ(error.rfind(path + ": ", 0), 0U) << error;
+    EXPECT_EQ(error.find('\n'), std::string::npos) << error;
+    EXPECT_NE(error.find(expected), std::string::npos) << "error: " << error;
+  }
+
+  std::size_t filesInDir() const {
+    return static_cast<std::size_t>(std::distance(fs::directory_iterator(dir_), {}));
+  }
+
+  fs::path dir_;
+};
+
+/// 4 x 3 organized cloud with distinct coordinates, labels and one NaN point.
+pcl::PointCloud<pcl::PointXYZL> organizedCloud() {
+  pcl::PointCloud<pcl::PointXYZL> cloud(4, 3);
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    cloud[i].x = 0.25f * static_cast<float>(i) - 1.0f;
+    cloud[i].y = -0.5f * static_cast<float>(i) + 0.125f;
+    cloud[i].z = 1.0f + 1e-3f * static_cast<float>(i);
+    cloud[i].label = static_cast<std::uint32_t>(i + 7);
+  }
+  cloud[5].x = cloud[5].y = cloud[5].z = std::numeric_limits<float>::quiet_NaN();
+  cloud.is_dense = false;
+  return cloud;
+}
+
+/// The file keeps every field bit for bit (PCL drops the struct padding, so compare values).
+void expectSameValues(const pcl::PCLPointCloud2& blob,
+                      const pcl::PointCloud<pcl::PointXYZL>& expected) {
+  pcl::PointCloud<pcl::PointXYZL> actual;
+  pcl::fromPCLPointCloud2(blob, actual);
+  ASSERT_EQ(actual.width, expected.width);
+  ASSERT_EQ(actual.height, expected.height);
+  for (std::size_t i = 0; i < expected.size(); ++i) {
+    EXPECT_EQ(std::memcmp(actual[i].data, expected[i].data, 3 * sizeof(float)), 0) << i;
+    EXPECT_EQ(actual[i].label, expected[i].label) << i;
+  }
+}
+
+TEST_F(PcdIo, RoundTripsAnOrganizedCloud) {
+  const pcl::PointCloud<pcl::PointXYZL> original = organizedCloud();
+  pcl::PCLPointCloud2 blob;
+  pcl::toPCLPointCloud2(original, blob);
+  const Eigen::Vector4f origin(0.5f, -1.25f, 2.0f, 0.0f);
+  const Eigen::Quaternionf orientation(0.5f, 0.5f, -0.5f, 0.5f);
+  const std::string path = (dir_ / "cloud.pcd").string();
+  std::string error;
+  ASSERT_TRUE(savePCDAtomic(path, blob, origin, orientation, error)) << error;
+  EXPECT_EQ(filesInDir(), 1U) << "the temporary file must be gone";
+
+  PCDCloud loaded;
+  ASSERT_TRUE(loadPCD(path, loaded, error)) << error;
+  EXPECT_EQ(loaded.blob.width, 4U);
+  EXPECT_EQ(loaded.blob.height, 3U);
+  expectSameValues(loaded.blob, original);
+  EXPECT_FALSE(loaded.blob.is_dense);
+  EXPECT_TRUE(loaded.sensor_origin.isApprox(origin));
+  EXPECT_TRUE(loaded.sensor_orientation.coeffs().isApprox(orientation.coeffs()));
+
+  pcl::PointCloud<pcl::PointXYZL> xyzl;
+  ASSERT_TRUE(toXYZL(loaded.blob, xyzl, error)) << error;
+  ASSERT_EQ(xyzl.width, 4U);
+  ASSERT_EQ(xyzl.height, 3U);
+  EXPECT_FALSE(xyzl.is_dense);
+  for (std::size_t i = 0; i < original.size(); ++i) {
+    if (i == 5) {
+      EXPECT_TRUE(std::isnan(xyzl[i].x) && std::isnan(xyzl[i].y) && std::isnan(xyzl[i].z));
+    } else {
+      EXPECT_EQ(xyzl[i].x, original[i].x) << i;
+      EXPECT_EQ(xyzl[i].y, original[i].y) << i;
+      EXPECT_EQ(xyzl[i].z, original[i].z) << i;
+    }
+    EXPECT_EQ(xyzl[i].label, 0U) << "the file's own labels are never copied";
+  }
+}
+
+TEST_F(PcdIo, SaveReplacesAnExistingFile) {
+  pcl::PCLPointCloud2 blob;
+  pcl::toPCLPointCloud2(organizedCloud(), blob);
+  const std::string path = writeFile("cloud.pcd", "old content");
+  std::string error;
+  ASSERT_TRUE(
+      savePCDAtomic(path, blob, Eigen::Vector4f::Zero(), Eigen::Quaternionf::Identity(), error))
+      << error;
+  PCDCloud loaded;
+  ASSERT_TRUE(loadPCD(path, loaded, error)) << error;
+  expectSameValues(loaded.blob, organizedCloud());
+}
+
+TEST_F(PcdIo, EmptyCloudRoundTrips) {
+  pcl::PointCloud<pcl::PointXYZL> empty;
+  pcl::PCLPointCloud2 blob;
+  pcl::toPCLPointCloud2(empty, blob);
+  const std::string path = (dir_ / "empty.pcd").string();
+  std::string error;
+  ASSERT_TRUE(
+      savePCDAtomic(path, blob, Eigen::Vector4f::Zero(), Eigen::Quaternionf::Identity(), error))
+      << error;
+  PCDCloud loaded;
+  ASSERT_TRUE(loadPCD(path, loaded, error)) << error;
+  EXPECT_TRUE(loaded.blob.data.empty());
+  pcl::PointCloud<pcl::PointXYZL> xyzl;
+  ASSERT_TRUE(toXYZL(loaded.blob, xyzl, error)) << error;
+  EXPECT_TRUE(xyzl.empty());
+}
+
+TEST_F(PcdIo, LoadsTheRealMosdFrame) {
+  const std::string path = PCL_GREENSEG_SHARED_DATA_DIR "/mosd_learn/learn0.pcd";
+  if (!fs::exists(path)) GTEST_SKIP() << path << " is not available";
+  PCDCloud cloud;
+  std::string error;
+  ASSERT_TRUE(loadPCD(path, cloud, error)) << error;
+  EXPECT_EQ(cloud.blob.width, 640U);
+  EXPECT_EQ(cloud.blob.height, 480U);
+  ASSERT_EQ(cloud.blob.fields.size(), 5U);
+  EXPECT_EQ(cloud.blob.fields[0].name, "label");
+  pcl::PointCloud<pcl::PointXYZL> xyzl;
+  ASSERT_TRUE(toXYZL(cloud.blob, xyzl, error)) << error;
+  ASSERT_EQ(xyzl.size(), 307200U);
+  EXPECT_EQ(xyzl.width, 640U);
+  EXPECT_EQ(xyzl.height, 480U);
+  std::size_t finite = 0;
+  for (const pcl::PointXYZL& p : xyzl) {
+    if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z)) ++finite;
+    EXPECT_EQ(p.label, 0U);
+  }
+  EXPECT_GT(finite, 100000U);
+  EXPECT_EQ(xyzl.is_dense, finite == xyzl.size());
+}
+
+TEST_F(PcdIo, ReadsAsciiWithoutPointsLine) {
+  // POINTS may be left out: it is WIDTH x HEIGHT.
+  const std::string path =
+      writeFile("ascii.pcd", kXyzHeader + "WIDTH 2\nHEIGHT 1\nDATA ascii\n1 2 3\n4.5 -5 6e-1\n");
+  PCDCloud cloud;
+  std::string error;
+  ASSERT_TRUE(loadPCD(path, cloud, error)) << error;
+  pcl::PointCloud<pcl::PointXYZL> xyzl;
+  ASSERT_TRUE(toXYZL(cloud.blob, xyzl, error)) << error;
+  ASSERT_EQ(xyzl.size(), 2U);
+  EXPECT_EQ(xyzl[1].x, 4.5f);
+  EXPECT_EQ(xyzl[1].y, -5.0f);
+  EXPECT_EQ(xyzl[1].z, 0.6f);
+  EXPECT_TRUE(xyzl.is_dense);
+}
+
+TEST_F(PcdIo, IgnoresHeaderLookalikesInsideBinaryData) {
+  // PCL's own header parser reads on after DATA and would take this as a 10^9-point claim.
+  std::string data(12, '\0');
+  const float one = 1.0f;
+  std::memcpy(&data[0], &one, sizeof(one));
+  const std::string path = writeFile(
+      "lookalike.pcd",
+      kXyzHeader + "WIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA binary\n\nPOINTS 1000000000\n" + data);
+  PCDCloud cloud;
+  std::string error;
+  ASSERT_TRUE(loadPCD(path, cloud, error)) << error;
+  EXPECT_EQ(cloud.blob.width, 2U);
+  EXPECT_EQ(cloud.blob.data.size(), 24U);
+}
+
+TEST_F(PcdIo, RejectsMissingFilesDirectoriesAndEmptyFiles) {
+  expectLoadFails((dir_ / "missing.pcd").string(), "No such file");
+  fs::create_directory(dir_ / "folder.pcd");
+  expectLoadFails((dir_ / "folder.pcd").string(), "directory");
+  expectLoadFails(writeFile("empty.pcd", ""), "empty");
+}
+
+TEST_F(PcdIo, RejectsRandomBytes) {
+  std::mt19937 random(12345);
+  for (int trial = 0; trial < 20; ++trial) {
+    std::string bytes(static_cast<std::size_t>(1 + trial * 997), '\0');
+    for (char& c : bytes) c = static_cast<char>(random());
+    const std::string path = writeFile("random" + std::to_string(trial) + ".pcd", bytes);
+    expectLoadFails(path, "");
+  }
+  expectLoadFails(writeFile("text.pcd", "hello world\n"), "unknown header keyword 'hello'");
+}
+
+TEST_F(PcdIo, RejectsClaimsTheDataCannotHold) {
+  const std::string claim = "WIDTH 1000000000\nHEIGHT 1\nPOINTS 1000000000\n";
+  expectLoadFails(writeFile("ascii.pcd", kXyzHeader + claim + "DATA ascii\n1 2 3\n"),
+                  "header claims 1000000000 points (3 values each) but the file holds 6 bytes");
+  expectLoadFails(
+      writeFile("binary.pcd", kXyzHeader + claim + "DATA binary\n" + std::string(12, '\0')),
+      "header claims 1000000000 points of 12 bytes (12000000000 bytes) but the file "
+      "holds 12 bytes of data");
+  expectLoadFails(
+      writeFile("binary_compressed.pcd",
+                kXyzHeader + claim + "DATA binary_compressed\n" + std::string(16, '\0')),
+      "compressed block unpacks to 0 bytes");
+  // A huge COUNT inflates every point the same way.
+  expectLoadFails(writeFile("count.pcd",
+                            "FIELDS v\nSIZE 1\nTYPE U\nCOUNT 100000000\n"
+                            "WIDTH 1\nPOINTS 1\nDATA ascii\n1\n"),
+                  "header claims 1 points (100000000 values each)");
+  expectLoadFails(writeFile("wide.pcd",
+                            "FIELDS v\nSIZE 8\nTYPE F\nCOUNT 4000000000\n"
+                            "WIDTH 1\nPOINTS 1\nDATA binary\n1\n"),
+                  "points of 32000000000 bytes are too large");
+}
+
+TEST_F(PcdIo, RejectsMisshapenAsciiData) {
+  const std::string header = kXyzHeader + "WIDTH 3\nDATA ascii\n";
+  expectLoadFails(writeFile("missing.pcd", header + "1.000000 2 3\n4 5 6.0000000\n"),
+                  "header claims 3 points but the data has 2");
+  expectLoadFails(writeFile("short.pcd", header + "1 2 3\n\n4 5\n7 8 9\n"),
+                  "data line 3: 2 values, expected 3");
+  expectLoadFails(writeFile("extra.pcd", header + "1 2 3\n4 5 6\n7 8 9\n1 1 1\n"),
+                  "data line 4: more points than the header's 3");
+}
+
+TEST_F(PcdIo, RejectsTruncatedBinaryData) {
+  expectLoadFails(writeFile("truncated.pcd", kXyzHeader + "WIDTH 10\nHEIGHT 1\nPOINTS 10\n" +
+                                                 "DATA binary\n" + std::string(60, '\0')),
+                  "(120 bytes) but the file holds 60 bytes of data");
+}
+
+TEST_F(PcdIo, RejectsTruncatedAndCorruptCompressedData) {
+  pcl::PCLPointCloud2 blob;
+  pcl::toPCLPointCloud2(organizedCloud(), blob);
+  const std::string path = (dir_ / "good.pcd").string();
+  std::string error;
+  ASSERT_TRUE(
+      savePCDAtomic(path, blob, Eigen::Vector4f::Zero(), Eigen::Quaternionf::Identity(), error))
+      << error;
+  std::string text;
+  ASSERT_TRUE(readTextFile(path, text, error)) << error;
+  const std::size_t data_start = text.find("DATA binary_compressed\n") + 23;
+  ASSERT_LT(data_start + 8, text.size());
+
+  expectLoadFails(writeFile("cut.pcd", text.substr(0, text.size() - 5)), "compressed block claims");
+  expectLoadFails(writeFile("no_sizes.pcd", text.substr(0, data_start + 5)),
+                  "lacks its 8-byte size header");
+  std::string corrupt = text;
+  for (std::size_t i = data_start + 8; i < corrupt.size(); ++i) corrupt[i] = '\xff';
+  expectLoadFails(writeFile("corrupt.pcd", corrupt), "corrupt");
+}
+
+TEST_F(PcdIo, RejectsInconsistentHeaders) {
+  expectLoadFails(writeFile("grid.pcd", kXyzHeader + "WIDTH 3\nHEIGHT 2\nPOINTS 5\nDATA ascii\n"),
+                  "WIDTH x HEIGHT = 3 x 2 = 6 but POINTS is 5");
+  expectLoadFails(writeFile("sizes.pcd",
+                            "FIELDS x y z\nSIZE 4 4\nTYPE F F F\nWIDTH 1\nDATA ascii\n"
+                            "1 2 3\n"),
+                  "FIELDS, SIZE, TYPE and COUNT list 3, 2, 3 and 3 entries");
+  expectLoadFails(writeFile("size3.pcd", "FIELDS x\nSIZE 3\nTYPE F\nWIDTH 1\nDATA ascii\n1\n"),
+                  "bad SIZE value '3'");
+  expectLoadFails(writeFile("type.pcd", "FIELDS x\nSIZE 4\nTYPE Q\nWIDTH 1\nDATA ascii\n1\n"),
+                  "bad TYPE value 'Q'");
+  expectLoadFails(writeFile("half.pcd", "FIELDS x\nSIZE 2\nTYPE F\nWIDTH 1\nDATA ascii\n1\n"),
+                  "TYPE F needs SIZE 4 or 8");
+  expectLoadFails(writeFile("kind.pcd", kXyzHeader + "WIDTH 1\nDATA binary_lzma\n"),
+                  "DATA must be ascii, binary or binary_compressed");
+  expectLoadFails(writeFile("nodata.pcd", kXyzHeader + "WIDTH 1\nPOINTS 1\n"), "no DATA line");
+  expectLoadFails(writeFile("twice.pcd", kXyzHeader + "WIDTH 1\nWIDTH 1\nDATA ascii\n1 2 3\n"),
+                  "line 7: second WIDTH line");
+  expectLoadFails(writeFile("negative.pcd", kXyzHeader + "WIDTH -1\nDATA ascii\n1 2 3\n"),
+                  "WIDTH needs one integer");
+}
+
+TEST_F(PcdIo, ToXyzlNeedsFloatXyz) {
+  const std::string path = writeFile(
+      "abc.pcd", "FIELDS a b c\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nPOINTS 1\nDATA ascii\n1 2 3\n");
+  PCDCloud cloud;
+  std::string error;
+  ASSERT_TRUE(loadPCD(path, cloud, error)) << error;
+  pcl::PointCloud<pcl::PointXYZL> xyzl;
+  EXPECT_FALSE(toXYZL(cloud.blob, xyzl, error));
+  EXPECT_EQ(error, "the cloud has no field 'x' (fields: a b c)");
+
+  const std::string doubles =
+      writeFile("double.pcd", "FIELDS x y z\nSIZE 8 8 8\nTYPE F F F\nWIDTH 1\nDATA ascii\n1 2 3\n");
+  ASSERT_TRUE(loadPCD(doubles, cloud, error)) << error;
+  EXPECT_FALSE(toXYZL(cloud.blob, xyzl, error));
+  EXPECT_EQ(error, "field 'x' is not a single float32 (datatype 8, count 1)");
+
+  cloud.blob.data.resize(4);  // a blob from elsewhere that lies about its size
+  cloud.blob.fields[0].datatype = cloud.blob.fields[1].datatype = cloud.blob.fields[2].datatype =
+      pcl::PCLPointField::FLOAT32;
+  EXPECT_FALSE(toXYZL(cloud.blob, xyzl, error));
+  EXPECT_NE(error.find("cannot hold 1 x 1 points"), std::string::npos) << error;
+}
+
+TEST_F(PcdIo, SaveIntoMissingDirectoryFailsAndLeavesNothing) {
+  pcl::PCLPointCloud2 blob;
+  pcl::toPCLPointCloud2(organizedCloud(), blob);
+  const std::string path = (dir_ / "no_such_dir" / "out.pcd").string();
+  std::string error;
+  EXPECT_FALSE(
+      savePCDAtomic(path, blob, Eigen::Vector4f::Zero(), Eigen::Quaternionf::Identity(), error));
+  EXPECT_EQ(error.rfind(path + ": cannot create ", 0), 0U) << error;
+  EXPECT_NE(error.find("No such file or directory"), std::string::npos) << error;
+  EXPECT_EQ(filesInDir(), 0U);
+
+  // Renaming over a directory fails after the temporary file was written: it must go.
+  fs::create_directory(dir_ / "taken.pcd");
+  EXPECT_FALSE(savePCDAtomic((dir_ / "taken.pcd").string(), blob, Eigen::Vector4f::Zero(),
+                             Eigen::Quaternionf::Identity(), error));
+  EXPECT_NE(error.find("cannot rename"), std::string::npos) << error;
+  EXPECT_EQ(filesInDir(), 1U);
+}
+
+TEST_F(PcdIo, SaveRejectsInconsistentBlobs) {
+  pcl::PCLPointCloud2 blob;
+  pcl::toPCLPointCloud2(organizedCloud(), blob);
+  blob.data.resize(blob.data.size() - 1);
+  std::string error;
+  EXPECT_FALSE(savePCDAtomic((dir_ / "bad.pcd").string(), blob, Eigen::Vector4f::Zero(),
+                             Eigen::Quaternionf::Identity(), error));
+  EXPECT_NE(error.find("do not match 4 x 3 points"), std::string::npos) << error;
+  EXPECT_EQ(filesInDir(), 0U);
+}
+
+TEST_F(PcdIo, TextFilesRoundTripAtomically) {
+  const std::string path = writeFile("notes.txt", "old");
+  std::string error;
+  ASSERT_TRUE(writeTextFileAtomic(path, "line one\nline two\n", error)) << error;
+  std::string text;
+  ASSERT_TRUE(readTextFile(path, text, error)) << error;
+  EXPECT_EQ(text, "line one\nline two\n");
+  EXPECT_EQ(filesInDir(), 1U);
+
+  EXPECT_FALSE(readTextFile(dir_.string(), text, error));
+  EXPECT_EQ(error, dir_.string() + ": is a directory, not a file");
+  EXPECT_FALSE(writeTextFileAtomic((dir_ / "missing" / "x.txt").string(), "x", error));
+}
+
+}  // namespace
