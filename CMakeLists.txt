@@ -19,6 +19,7 @@ set(PCL_GREENSEG_PCL_COMPONENTS common io search kdtree features filters sample_
 find_package(PCL 1.13 REQUIRED COMPONENTS ${PCL_GREENSEG_PCL_COMPONENTS})
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 
 include(GNUInstallDirs)
 
@@ -31,7 +32,7 @@ add_library(pcl_greenseg
   src/labels.cpp
   src/parameters.cpp
   src/parameters_io.cpp
-  src/plane_estimation.cpp
+  src/ground_plane.cpp
   src/range_filter.cpp
   src/ground_plane_fitter.cpp
   src/local_surface_estimation.cpp
@@ -40,6 +41,7 @@ add_library(pcl_greenseg
   src/seeded_region_growing.cpp
   src/label_fuser.cpp
   src/greenseg_pipeline.cpp
+  src/greenseg_result.cpp
   src/evaluation.cpp
   src/evaluation_report.cpp
   src/pcd_io.cpp
@@ -59,7 +61,7 @@ target_include_directories(pcl_greenseg SYSTEM PUBLIC ${PCL_INCLUDE_DIRS})
 target_link_libraries(pcl_greenseg
   PUBLIC pcl_common pcl_io pcl_search pcl_kdtree pcl_features pcl_filters
          pcl_sample_consensus pcl_segmentation Eigen3::Eigen
-  PRIVATE yaml-cpp)
+  PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
 
 if(PCL_GREENSEG_BUILD_TOOLS)
   add_subdirectory(tools)

@@ -23,7 +23,8 @@ plane_method: ransac                # ransac | gpf: how the global ground plane 
 height_reference: plane             # plane | base_link: Eq. 6's z: distance to the plane, or base_link z
 ransac_iterations: 500              # RANSAC hypotheses
 ransac_seed: 0x9e3779b9             # fixed RANSAC seed: same input, same labels
-plane_refinement_iterations: 3      # Eq. 7 refits on the inlier set
+plane_refinement_iterations: 10     # most Eq. 7 refits while the inlier set still changes
+gpf_iterations: 3                   # GPF: refits of the seed plane on its inliers
 gpf_lpr_fraction: 0.05              # GPF: share of lowest points averaged as the LPR
 gpf_seed_threshold: 0.1             # GPF [m]: seeds lie below LPR height + this
 plane_max_samples: 20000            # points used for the initial plane fit (fixed stride)

@@ -46,6 +46,7 @@ std::string validate(const GreenSegParameters& p) {
     return describe("gpf_lpr_fraction", p.gpf_lpr_fraction, "in (0, 1]");
   if (!(std::isfinite(p.gpf_seed_threshold) && p.gpf_seed_threshold >= 0.0))
     return describe("gpf_seed_threshold", p.gpf_seed_threshold, ">= 0");
+  if (p.gpf_iterations < 1) return describe("gpf_iterations", p.gpf_iterations, ">= 1");
   if (p.plane_max_samples < 3) return describe("plane_max_samples", p.plane_max_samples, ">= 3");
   if (!(std::isfinite(p.seed_band) && p.seed_band >= 0.0))
     return describe("seed_band", p.seed_band, ">= 0");

@@ -55,9 +55,10 @@ struct GreenSegParameters {
   HeightReference height_reference = HeightReference::kPlane;
   int ransac_iterations = 500;              ///< RANSAC hypotheses
   std::uint32_t ransac_seed = 0x9e3779b9U;  ///< fixed seed: same input, same labels
-  int plane_refinement_iterations = 3;      ///< Eq. 7 refits on the inlier set
+  int plane_refinement_iterations = 10;     ///< most Eq. 7 refits while the inliers still change
   double gpf_lpr_fraction = 0.05;           ///< GPF: share of lowest points averaged as the LPR
   double gpf_seed_threshold = 0.10;         ///< GPF: seeds lie below LPR height + this [m]
+  int gpf_iterations = 3;                   ///< GPF: refits of the seed plane on its inliers
   int plane_max_samples = 20000;            ///< points used for the initial fit (fixed stride)
   SeedRule seed_rule = SeedRule::kBand;
   double seed_band = 0.5;     ///< [m] width of the xy band for SeedRule::kBand

@@ -70,7 +70,7 @@ bool GroundPlaneFitter<PointT>::fitGpf(const pcl::Indices& sample, GroundPlane& 
   if (!fitPlaneLeastSquares(*input_, seeds, plane)) return false;
   const auto h_ground = static_cast<float>(parameters_.max_surface_height);
   pcl::Indices inliers;
-  for (int iteration = 0; iteration < parameters_.plane_refinement_iterations; ++iteration) {
+  for (int iteration = 0; iteration < parameters_.gpf_iterations; ++iteration) {
     planeInliers(*input_, sample, plane, h_ground, inliers);
     if (!fitPlaneLeastSquares(*input_, inliers, plane)) return false;
   }
@@ -103,18 +103,21 @@ bool GroundPlaneFitter<PointT>::segment(pcl::PointIndices& inliers,
   const bool hypothesis = parameters_.plane_method == PlaneMethod::kGpf ? fitGpf(sample, plane)
                                                                         : fitRansac(sample, plane);
   if (hypothesis && withinIncline(plane)) {
-    // Eq. 7: least squares on P_ground^(0), repeated as the inlier set settles.
+    // Eq. 7, iterated to its fixed point: refit on P_ground^(0) until the inlier set stops
+    // changing. The final plane is then exactly the least-squares plane of the final ground
+    // set, so anyone can recompute it from the labels (the stage tools do).
     const auto h_ground = static_cast<float>(parameters_.max_surface_height);
+    planeInliers(*input_, finite, plane, h_ground, inliers.indices);
+    pcl::Indices previous;
     bool refined = true;
-    for (int iteration = 0; iteration < parameters_.plane_refinement_iterations && refined;
-         ++iteration) {
-      planeInliers(*input_, finite, plane, h_ground, inliers.indices);
+    for (int iteration = 0; iteration < parameters_.plane_refinement_iterations; ++iteration) {
       refined = fitPlaneLeastSquares(*input_, inliers.indices, plane);
-    }
-    if (refined && withinIncline(plane)) {
+      if (!refined) break;
+      previous.swap(inliers.indices);
       planeInliers(*input_, finite, plane, h_ground, inliers.indices);
-      plane_found_ = !inliers.indices.empty();
+      if (inliers.indices == previous) break;
     }
+    plane_found_ = refined && withinIncline(plane) && !inliers.indices.empty();
   }
   if (plane_found_) {
     plane_ = plane;
