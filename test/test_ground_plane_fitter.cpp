@@ -137,6 +137,30 @@ INSTANTIATE_TEST_SUITE_P(Methods, GroundPlaneFitterTest,
                          ::testing::Values(PlaneMethod::kRansac, PlaneMethod::kGpf),
                          [](const auto& info) { return toString(info.param); });
 
+// Why RANSAC is the default: multipath ghosts below the floor (the greenhouse artefact the
+// paper is about) are the "lowest points" that Ground Plane Fitting seeds from.
+TEST(GroundPlaneFitter, RansacIgnoresGhostsThatCaptureGpf) {
+  auto cloud = pcl::make_shared<Cloud>();
+  addFloor(*cloud, 0.5F, 2.0F, -0.5F, 0.5F, kStep);
+  const std::size_t floor_points = cloud->size();
+  addScatter(*cloud, 300, 0.6F, 1.9F, -0.4F, 0.4F, -0.6F, -0.3F, 99U);  // 2.8 % of the points
+  finishUnorganized(*cloud);
+  pcl::PointIndices inliers;
+  pcl::ModelCoefficients coefficients;
+  GroundPlaneFitter<pcl::PointXYZL> ransac;
+  ransac.setParameters(parametersFor(PlaneMethod::kRansac));
+  ransac.setInputCloud(cloud);
+  ASSERT_TRUE(ransac.segment(inliers, coefficients));
+  EXPECT_NEAR(ransac.getPlane().d, 0.0F, 1e-4);
+  EXPECT_EQ(inliers.indices.size(), floor_points);
+
+  GroundPlaneFitter<pcl::PointXYZL> gpf;
+  gpf.setParameters(parametersFor(PlaneMethod::kGpf));
+  gpf.setInputCloud(cloud);
+  gpf.segment(inliers, coefficients);
+  EXPECT_LT(inliers.indices.size(), floor_points / 10);  // GPF settles among the ghosts
+}
+
 TEST(ClassifyBase, HeightReferences) {
   GroundPlane tilted;
   tilted.normal = Eigen::Vector3f(0.0F, 0.0F, 1.0F);
