@@ -7,7 +7,6 @@
 // transform [R|t] (Eq. 1).
 
 #include <cstdio>
-#include <limits>
 
 #include <pcl/common/transforms.h>
 
@@ -73,14 +72,9 @@ int main(int argc, char** argv) {
   surface.setSurfaceIndices(valid);
   surface.setRadiusSearch(p.r_neighbors);
   surface.setMinNeighbours(p.n_neighbors);
-  pcl::PointCloud<pcl::Normal> local;
-  surface.compute(local);
-  // The filters take one normal per cloud point.
-  pcl::Normal none;
-  none.normal_x = none.normal_y = none.normal_z = none.curvature = std::numeric_limits<float>::quiet_NaN();
+  // One normal per cloud point (NaN where none was asked for), as the filters take them.
   auto normals = pcl::make_shared<pcl::PointCloud<pcl::Normal>>();
-  normals->assign(labelled->size(), none);
-  for (std::size_t k = 0; k < ground->size(); ++k) (*normals)[(*ground)[k]] = local[k];
+  surface.computeAligned(*normals);
 
   // Eqs. 13-14 and 16.
   pcl_greenseg::NormalConsistencyFilter<Point> rho_filter;

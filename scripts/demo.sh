@@ -1,20 +1,29 @@
 #!/usr/bin/env bash
 # The main job on bundled real data: builds pcl_greenseg, segments the bundled Kinect
-# table-top frames (data/mosd, with their calibrated mounts) and scores them against
-# their labels. Labelled clouds land in out/demo/ -- open them with
+# frames -- two labelled table-top scenes (data/mosd, calibrated mounts), scored against
+# their labels, and a floor scene (data/pcl_floor, mount estimated from its floor) -- with
+# the base stage and with GreenSeg. Labelled clouds land in out/demo/; open them with
 #   pcl_viewer out/demo/greenseg/learn0.pcd
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${BUILD_DIR:-$root/build}
 "$root/scripts/build.sh"
 out=$root/out/demo
-data=$root/data/mosd
+tools=$build/tools
 for method in base greenseg; do
   mkdir -p "$out/$method" "$out/$method-obstacles"
   echo "== $method =="
-  "$build/tools/pcl_greenseg" -input_dir "$data" -output_dir "$out/$method" \
-    -obstacles_dir "$out/$method-obstacles" -extrinsics_table "$data/extrinsics_calibrated.txt" \
-    -method "$method"
-  "$build/tools/pcl_greenseg_eval" -pred_dir "$out/$method" -truth_dir "$data" -truth_map mosd
+  "$tools/pcl_greenseg" -input_dir "$root/data/mosd" -output_dir "$out/$method" \
+    -obstacles_dir "$out/$method-obstacles" -method "$method" \
+    -extrinsics_table "$root/data/mosd/extrinsics_calibrated.txt"
+  "$tools/pcl_greenseg_eval" -pred_dir "$out/$method" -truth_dir "$root/data/mosd" -truth_map mosd
+  "$tools/pcl_greenseg" -input_dir "$root/data/pcl_floor" -output_dir "$out/$method" \
+    -obstacles_dir "$out/$method-obstacles" -method "$method" \
+    -extrinsics_table "$root/data/pcl_floor/extrinsics_estimated.txt"
 done
-echo "labelled clouds: $out/{base,greenseg}/*.pcd (pcl_viewer shows their colours)"
+for name in learn0 learn33 frame_20121214T142255.814212; do
+  "$tools/pcl_greenseg_label_image" "$out/base/$name.pcd" "$out/greenseg/$name.pcd" \
+    "$out/${name}_base_vs_greenseg.png"
+done
+echo "labelled clouds: $out/{base,greenseg}/*.pcd (pcl_viewer shows their colours);"
+echo "label images, Base | GreenSeg: $out/*_base_vs_greenseg.png"

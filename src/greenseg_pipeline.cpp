@@ -77,7 +77,7 @@ void GreenSegPipeline::run(GreenSegResult& result) const {
   result.neighbours.assign(n, 0);
   pcl::Normal no_surface;
   no_surface.normal_x = no_surface.normal_y = no_surface.normal_z = no_surface.curvature = kNaN;
-  result.normals->assign(n, no_surface);
+  result.normals->assign(n, no_surface);  // computeAligned overwrites it when there is ground
   result.normals->width = cloud->width;
   result.normals->height = cloud->height;
   StageClock clock(result);
@@ -121,15 +121,9 @@ void GreenSegPipeline::run(GreenSegResult& result) const {
     surface.setSurfaceIndices(valid);
     surface.setRadiusSearch(p.r_neighbors);
     surface.setMinNeighbours(p.n_neighbors);
-    pcl::PointCloud<pcl::Normal> local;
-    surface.compute(local);
-    const auto& counts = surface.getNeighbourCounts();
-    for (std::size_t k = 0; k < base_ground->size(); ++k) {
-      const auto i = (*base_ground)[k];
-      (*result.normals)[i] = local[k];
-      result.neighbours[i] = static_cast<std::uint32_t>(counts[k]);
-      result.rho[i] = normalConsistency(local[k], result.plane.normal);  // Eq. 13
-    }
+    surface.computeAligned(*result.normals, &result.neighbours);
+    for (const auto i : *base_ground)
+      result.rho[i] = normalConsistency((*result.normals)[i], result.plane.normal);  // Eq. 13
     clock.lap("local_surface");
 
     NormalConsistencyFilter<Point> rho_filter;  // Eq. 14

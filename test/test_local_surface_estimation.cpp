@@ -68,6 +68,29 @@ TEST(LocalSurfaceEstimation, NeighbourhoodIsOverTheSurfaceNotTheIndices) {
   EXPECT_TRUE(std::isnan(normals[0].curvature));
 }
 
+TEST(LocalSurfaceEstimation, ComputeAlignedLaysNormalsOutPerInputPoint) {
+  auto cloud = pcl::make_shared<Cloud>();
+  addFloor(*cloud, 0.5F, 1.0F, -0.2F, 0.2F, kStep);
+  cloud->width = 43;
+  cloud->height = static_cast<std::uint32_t>(cloud->size() / 43);
+  ASSERT_EQ(static_cast<std::size_t>(cloud->width) * cloud->height, cloud->size());
+  LocalSurfaceEstimation<pcl::PointXYZL> estimation;
+  estimation.setInputCloud(cloud);
+  estimation.setIndices(pcl::make_shared<pcl::Indices>(pcl::Indices{10 * 43 + 20, 5}));
+  estimation.setRadiusSearch(0.05);
+  pcl::PointCloud<pcl::Normal> normals;
+  std::vector<std::uint32_t> counts;
+  estimation.computeAligned(normals, &counts);
+  ASSERT_EQ(normals.size(), cloud->size());
+  EXPECT_EQ(normals.width, cloud->width);
+  EXPECT_EQ(normals.height, cloud->height);
+  EXPECT_NEAR(normals[10 * 43 + 20].normal_z, 1.0F, 1e-6);
+  EXPECT_EQ(counts[10 * 43 + 20], 57U);
+  EXPECT_GT(counts[5], 0U);  // an edge point: half a disc
+  EXPECT_TRUE(std::isnan(normals[6].normal_z));  // not asked for
+  EXPECT_EQ(counts[6], 0U);
+}
+
 TEST(LocalSurfaceEstimation, EdgeAndScatterHaveCurvature) {
   auto cloud = pcl::make_shared<Cloud>();
   addFloor(*cloud, 0.5F, 1.0F, -0.2F, 0.2F, kStep);

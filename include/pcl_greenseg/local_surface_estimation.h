@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstdint>
 #include <vector>
 
 #include <pcl/features/feature.h>
@@ -38,6 +39,12 @@ class LocalSurfaceEstimation : public pcl::Feature<PointT, pcl::Normal> {
 
   /// |N_i| of every output point, in output order, after compute().
   const std::vector<int>& getNeighbourCounts() const { return neighbour_counts_; }
+
+  /// compute(), laid out the way the verification filters take normals: one normal per
+  /// *input* point (same width and height), NaN where no index asked for one; `counts` (if
+  /// given) likewise holds |N_i| per input point, 0 elsewhere.
+  void computeAligned(pcl::PointCloud<pcl::Normal>& normals,
+                      std::vector<std::uint32_t>* counts = nullptr);
 
  protected:
   bool initCompute() override;

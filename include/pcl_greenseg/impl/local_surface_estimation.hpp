@@ -88,4 +88,28 @@ void LocalSurfaceEstimation<PointT>::computeFeature(PointCloudOut& output) {
   }
 }
 
+template <typename PointT>
+void LocalSurfaceEstimation<PointT>::computeAligned(pcl::PointCloud<pcl::Normal>& normals,
+                                                    std::vector<std::uint32_t>* counts) {
+  constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+  pcl::Normal none;
+  none.normal_x = none.normal_y = none.normal_z = none.curvature = kNaN;
+  const std::size_t n = this->input_ ? this->input_->size() : 0;
+  normals.assign(n, none);
+  if (this->input_) {
+    normals.width = this->input_->width;
+    normals.height = this->input_->height;
+    normals.header = this->input_->header;
+  }
+  if (counts) counts->assign(n, 0);
+  PointCloudOut local;
+  this->compute(local);
+  if (local.size() != this->indices_->size()) return;  // compute() failed
+  for (std::size_t k = 0; k < local.size(); ++k) {
+    const auto i = (*this->indices_)[k];
+    normals[i] = local[k];
+    if (counts) (*counts)[i] = static_cast<std::uint32_t>(neighbour_counts_[k]);
+  }
+}
+
 }  // namespace pcl_greenseg
