@@ -243,6 +243,29 @@ TEST(GreenSegPipeline, HardButWellFormedClouds) {
   EXPECT_EQ(result.cloud->width, lying.size());
 }
 
+TEST(GreenSegPipeline, RampInsideMaxInclineIsGroundBeyondItNothingIs) {
+  for (const float degrees : {25.0F, 40.0F}) {
+    Cloud ramp;
+    addFloor(ramp, 0.5F, 1.5F, -0.4F, 0.4F, kStep, 0.0F,
+             std::tan(degrees * static_cast<float>(M_PI) / 180.0F));
+    finishUnorganized(ramp);
+    GreenSegPipeline pipeline(sceneParameters());
+    GreenSegResult result;
+    pipeline.compute(ramp, result);
+    const std::size_t ground = result.label_counts[toValue(Label::kGround)];
+    if (degrees < 30.0F) {
+      ASSERT_TRUE(result.plane_found);
+      EXPECT_NEAR(result.plane.inclineDegrees(), degrees, 1e-2);
+      // All but the corners, whose quarter discs hold fewer than n_neighbors points.
+      EXPECT_EQ(ground + result.label_counts[toValue(Label::kNoise)], ramp.size());
+      EXPECT_GT(ground, ramp.size() * 95 / 100);
+    } else {
+      EXPECT_FALSE(result.plane_found);
+      EXPECT_EQ(ground, 0U);
+    }
+  }
+}
+
 TEST(GreenSegPipeline, RejectsInvalidParameters) {
   GreenSegParameters p;
   p.rho_min = 1.5;
