@@ -31,3 +31,25 @@ greenseg_add_test(test_pipeline test_pipeline.cpp)
 greenseg_add_test(test_pcd_io test_pcd_io.cpp)
 greenseg_add_test(test_extrinsics test_extrinsics.cpp)
 greenseg_add_test(test_parameters_io test_parameters_io.cpp)
+
+# A user's project: install the package, build samples/ against it, run both samples.
+add_test(NAME samples_build_against_installed_package
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/samples_check
+          -DCLOUD=${PCL_GREENSEG_TEST_DATA_DIR}/mosd_learn0_160x120.pcd
+          -DTRANSFORM=0.004584,-0.600485,0.799623,0.000000,-0.999971,-0.007634,-0.000000,0.000000,0.006104,-0.799600,-0.600502,0.612619
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/build_samples.cmake)
+set_tests_properties(samples_build_against_installed_package PROPERTIES TIMEOUT 1200)
+greenseg_add_test(test_real_data test_real_data.cpp)
+greenseg_add_test(test_tool_pcl_greenseg test_tool_pcl_greenseg.cpp)
+if(TARGET tool_pcl_greenseg)
+  add_dependencies(test_tool_pcl_greenseg tool_pcl_greenseg)
+endif()
+greenseg_add_test(test_stage_tools test_stage_tools.cpp)
+foreach(tool pcl_greenseg pcl_greenseg_ground_plane pcl_greenseg_local_surface
+        pcl_greenseg_normal_consistency pcl_greenseg_curvature pcl_greenseg_region_growing
+        pcl_greenseg_fuse)
+  if(TARGET tool_${tool})
+    add_dependencies(test_stage_tools tool_${tool})
+  endif()
+endforeach()
