@@ -120,6 +120,10 @@ TEST_F(PclGreenSegTool, OutputIntoMissingFolderFailsWithOneLine) {
   EXPECT_FALSE(fs::exists(dir_ / "no"));
 }
 
+TEST_F(PclGreenSegTool, FailedObstacleWriteLeavesNoLabelledCloud) {
+  expectCleanFailure(path("scene.pcd"), {"-obstacles", path("no/such/folder/obstacles.pcd")});
+}
+
 TEST_F(PclGreenSegTool, HardButValidCloudsAreLabelledWithoutAPlane) {
   constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
   Cloud all_nan;

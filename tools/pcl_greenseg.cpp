@@ -1,5 +1,6 @@
 // pcl_greenseg: GreenSeg ground segmentation of PCD files (one file, or a folder).
 
+#include <cstdio>
 #include <exception>
 #include <iostream>
 
@@ -48,11 +49,7 @@ bool processFrame(const Settings& settings, const std::string& input, const std:
   if (!settings.extrinsics.lookup(input, extrinsics, error)) return false;
 
   gs::GreenSegPipeline pipeline(settings.parameters, settings.method);
-  if (extrinsics) {
-    pipeline.setExtrinsics(extrinsics->cast<float>());
-  } else if (const auto pose = tools::viewpointPose(frame.pcd)) {
-    pipeline.setCameraPose(*pose);  // a cloud this tool wrote: base_link, camera in VIEWPOINT
-  }
+  tools::setFramePose(pipeline, frame, extrinsics);
   gs::GreenSegResult result;
   pipeline.compute(*frame.cloud, result);
 
@@ -61,7 +58,10 @@ bool processFrame(const Settings& settings, const std::string& input, const std:
     auto obstacle_cloud = result.obstacleCloud();
     for (auto& point : obstacle_cloud)
       point.label = gs::encodeLabel(gs::labelFromValue(point.label), settings.scheme);
-    if (!tools::saveCloud(obstacles, obstacle_cloud, error)) return false;
+    if (!tools::saveCloud(obstacles, obstacle_cloud, error)) {
+      std::remove(output.c_str());  // a frame is written whole or not at all
+      return false;
+    }
   }
   if (settings.json) {
     std::cout << result.summaryJson() << std::endl;

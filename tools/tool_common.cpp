@@ -213,7 +213,10 @@ bool parseLabelScheme(const Arguments& arguments, LabelScheme& scheme, std::stri
 bool loadFrame(const std::string& path, Frame& frame, std::string& error, bool verbose) {
   const auto start = std::chrono::steady_clock::now();
   if (!loadPCD(path, frame.pcd, error)) return false;
-  if (!toXYZL(frame.pcd.blob, *frame.cloud, error)) return false;
+  if (!toXYZL(frame.pcd.blob, *frame.cloud, error)) {
+    error = path + ": " + error;
+    return false;
+  }
   frame.cloud->sensor_origin_ = frame.pcd.sensor_origin;
   frame.cloud->sensor_orientation_ = frame.pcd.sensor_orientation;
   frame.load_ms =

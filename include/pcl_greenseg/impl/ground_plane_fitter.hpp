@@ -103,9 +103,10 @@ bool GroundPlaneFitter<PointT>::segment(pcl::PointIndices& inliers,
   const bool hypothesis = parameters_.plane_method == PlaneMethod::kGpf ? fitGpf(sample, plane)
                                                                         : fitRansac(sample, plane);
   if (hypothesis && withinIncline(plane)) {
-    // Eq. 7, iterated to its fixed point: refit on P_ground^(0) until the inlier set stops
-    // changing. The final plane is then exactly the least-squares plane of the final ground
-    // set, so anyone can recompute it from the labels (the stage tools do).
+    // Eq. 7, iterated towards its fixed point: refit on P_ground^(0) until the inlier set
+    // stops changing (at most plane_refinement_iterations times). Once converged the plane is
+    // exactly the least-squares plane of the final ground set, so anyone can recompute it
+    // from the labels (the stage tools do, and warn when it did not converge).
     const auto h_ground = static_cast<float>(parameters_.max_surface_height);
     planeInliers(*input_, finite, plane, h_ground, inliers.indices);
     pcl::Indices previous;
