@@ -20,6 +20,9 @@ find_package(PCL 1.13 REQUIRED COMPONENTS ${PCL_GREENSEG_PCL_COMPONENTS})
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+# 16-bit depth images (and colour images) of the depth adapter.
+find_package(PNG REQUIRED)
+find_package(TIFF REQUIRED)
 
 include(GNUInstallDirs)
 
@@ -46,6 +49,10 @@ add_library(pcl_greenseg
   src/evaluation_report.cpp
   src/pcd_io.cpp
   src/extrinsics.cpp
+  src/camera_intrinsics.cpp
+  src/intrinsics_io.cpp
+  src/depth_image_io.cpp
+  src/realsense_depth_adapter.cpp
 )
 add_library(pcl_greenseg::pcl_greenseg ALIAS pcl_greenseg)
 target_compile_features(pcl_greenseg PUBLIC cxx_std_17)
@@ -62,6 +69,7 @@ target_link_libraries(pcl_greenseg
   PUBLIC pcl_common pcl_io pcl_search pcl_kdtree pcl_features pcl_filters
          pcl_sample_consensus pcl_segmentation Eigen3::Eigen
   PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
+target_link_libraries(pcl_greenseg PRIVATE PNG::PNG TIFF::TIFF)
 
 if(PCL_GREENSEG_BUILD_TOOLS)
   add_subdirectory(tools)

@@ -53,3 +53,8 @@ foreach(tool pcl_greenseg pcl_greenseg_ground_plane pcl_greenseg_local_surface
     add_dependencies(test_stage_tools tool_${tool})
   endif()
 endforeach()
+greenseg_add_test(test_camera_intrinsics test_camera_intrinsics.cpp)
+greenseg_add_test(test_intrinsics_io test_intrinsics_io.cpp)
+greenseg_add_test(test_depth_image_io test_depth_image_io.cpp)
+target_link_libraries(test_depth_image_io PRIVATE PNG::PNG TIFF::TIFF)  # writes its own fixtures
+greenseg_add_test(test_realsense_depth_adapter test_realsense_depth_adapter.cpp)

@@ -33,7 +33,8 @@ struct CameraIntrinsics {
   std::string validate() const;
 
   /// The ray (x, y, 1) of pixel (u, v), undistorted as librealsense's
-  /// rs2_deproject_pixel_to_point does for this model.
+  /// rs2_deproject_pixel_to_point does for this model. NaN where the model has no ray that
+  /// projects back onto the pixel (a Brown-Conrady polynomial that folds over in the corners).
   Eigen::Vector3f ray(double u, double v) const;
 };
 
