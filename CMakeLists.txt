@@ -23,6 +23,14 @@ find_package(nlohmann_json 3 REQUIRED)
 # 16-bit depth images (and colour images) of the depth adapter.
 find_package(PNG REQUIRED)
 find_package(TIFF REQUIRED)
+# Decompression of RealSense .bag chunks (ROS bag 2.0: LZ4 frames or BZ2); Debian ships
+# liblz4 without a CMake config, so it is found directly.
+find_package(BZip2 REQUIRED)
+find_path(LZ4_INCLUDE_DIR lz4frame.h)
+find_library(LZ4_LIBRARY NAMES lz4)
+if(NOT LZ4_INCLUDE_DIR OR NOT LZ4_LIBRARY)
+  message(FATAL_ERROR "liblz4 not found (Debian: liblz4-dev)")
+endif()
 
 include(GNUInstallDirs)
 
@@ -53,6 +61,12 @@ add_library(pcl_greenseg
   src/intrinsics_io.cpp
   src/depth_image_io.cpp
   src/realsense_depth_adapter.cpp
+  src/bag_record_header.cpp
+  src/bag_file.cpp
+  src/bag_chunk_codec.cpp
+  src/ros_bag_reader.cpp
+  src/ros_messages.cpp
+  src/realsense_bag.cpp
 )
 add_library(pcl_greenseg::pcl_greenseg ALIAS pcl_greenseg)
 target_compile_features(pcl_greenseg PUBLIC cxx_std_17)
@@ -70,6 +84,8 @@ target_link_libraries(pcl_greenseg
          pcl_sample_consensus pcl_segmentation Eigen3::Eigen
   PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
 target_link_libraries(pcl_greenseg PRIVATE PNG::PNG TIFF::TIFF)
+target_link_libraries(pcl_greenseg PRIVATE BZip2::BZip2 ${LZ4_LIBRARY})
+target_include_directories(pcl_greenseg SYSTEM PRIVATE ${LZ4_INCLUDE_DIR})
 
 if(PCL_GREENSEG_BUILD_TOOLS)
   add_subdirectory(tools)

@@ -58,3 +58,11 @@ greenseg_add_test(test_intrinsics_io test_intrinsics_io.cpp)
 greenseg_add_test(test_depth_image_io test_depth_image_io.cpp)
 target_link_libraries(test_depth_image_io PRIVATE PNG::PNG TIFF::TIFF)  # writes its own fixtures
 greenseg_add_test(test_realsense_depth_adapter test_realsense_depth_adapter.cpp)
+# RealSense .bag reading: the tests write their own small bags (BZ2 and LZ4 compressed) and
+# compare the real recording's first depth frame with its PNG export (read with libpng).
+find_package(PNG REQUIRED)
+foreach(bag_test test_ros_bag_reader test_ros_messages test_realsense_bag)
+  greenseg_add_test(${bag_test} ${bag_test}.cpp)
+  target_link_libraries(${bag_test} PRIVATE BZip2::BZip2 ${LZ4_LIBRARY} PNG::PNG)
+  target_include_directories(${bag_test} SYSTEM PRIVATE ${LZ4_INCLUDE_DIR})
+endforeach()
