@@ -1,5 +1,5 @@
 # Shared parsing and I/O for the thin command-line tools.
-add_library(pcl_greenseg_tool_common STATIC tool_common.cpp)
+add_library(pcl_greenseg_tool_common STATIC tool_common.cpp depth_source.cpp)
 target_link_libraries(pcl_greenseg_tool_common PUBLIC pcl_greenseg)
 target_compile_options(pcl_greenseg_tool_common PRIVATE ${PCL_GREENSEG_WARNINGS})
 target_include_directories(pcl_greenseg_tool_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -23,3 +23,4 @@ greenseg_add_tool(pcl_greenseg_normal_consistency pcl_greenseg_normal_consistenc
 greenseg_add_tool(pcl_greenseg_curvature pcl_greenseg_curvature.cpp)
 greenseg_add_tool(pcl_greenseg_region_growing pcl_greenseg_region_growing.cpp)
 greenseg_add_tool(pcl_greenseg_fuse pcl_greenseg_fuse.cpp)
+greenseg_add_tool(pcl_greenseg_depth2pcd pcl_greenseg_depth2pcd.cpp)

@@ -1,4 +1,5 @@
-// pcl_greenseg: GreenSeg ground segmentation of PCD files (one file, or a folder).
+// pcl_greenseg: GreenSeg ground segmentation of PCD files (one file, or a folder), of depth
+// images and of RealSense .bag recordings.
 
 #include <cstdio>
 #include <exception>
@@ -6,6 +7,7 @@
 
 #include <pcl/console/print.h>
 
+#include "depth_source.h"
 #include "pcl_greenseg/greenseg_pipeline.h"
 #include "tool_common.h"
 
@@ -23,11 +25,13 @@ std::vector<tools::OptionSpec> options() {
        "greenseg"},
       {"-obstacles", "F.pcd", "also write the obstacle cloud P_obs^RG (Eq. 21)", ""},
       {"-input_dir", "D", "process every .pcd of a folder (with -output_dir)", ""},
-      {"-output_dir", "D", "where batch outputs go, same file names", ""},
+      {"-output_dir", "D", "where batch outputs go: same file names, frame_NNNNNN.pcd for a .bag",
+       ""},
       {"-obstacles_dir", "D", "batch: also write <name> obstacle clouds there", ""},
       {"-json", "", "print the summary as one JSON object per frame on stdout", ""},
       tools::labelSchemeOption(),
   };
+  list = tools::join(list, tools::depthInputOptions());
   list = tools::join(list, tools::extrinsicsOptions());
   return tools::join(list, tools::parameterOptions());
 }
@@ -40,19 +44,13 @@ struct Settings {
   bool json = false;
 };
 
-/// One frame: load, segment, write. Returns false with a one-line error.
-bool processFrame(const Settings& settings, const std::string& input, const std::string& output,
-                  const std::string& obstacles, std::string& error) {
-  tools::Frame frame;
-  if (!tools::loadFrame(input, frame, error)) return false;
-  std::optional<gs::Extrinsics> extrinsics;
-  if (!settings.extrinsics.lookup(input, extrinsics, error)) return false;
-
-  gs::GreenSegPipeline pipeline(settings.parameters, settings.method);
-  tools::setFramePose(pipeline, frame, extrinsics);
+/// Segments one cloud and writes its outputs; `name` heads the summary line.
+template <typename PointT>
+bool segmentAndWrite(const Settings& settings, const gs::GreenSegPipeline& pipeline,
+                     const pcl::PointCloud<PointT>& cloud, const std::string& name,
+                     const std::string& output, const std::string& obstacles, std::string& error) {
   gs::GreenSegResult result;
-  pipeline.compute(*frame.cloud, result);
-
+  pipeline.compute(cloud, result);
   if (!tools::saveCloud(output, result.toGreenSegCloud(settings.scheme), error)) return false;
   if (!obstacles.empty()) {
     auto obstacle_cloud = result.obstacleCloud();
@@ -66,9 +64,61 @@ bool processFrame(const Settings& settings, const std::string& input, const std:
   if (settings.json) {
     std::cout << result.summaryJson() << std::endl;
   } else {
-    std::cout << tools::baseName(input) << ": " << result.summary() << std::endl;
+    std::cout << name << ": " << result.summary() << std::endl;
   }
   return true;
+}
+
+/// One PCD file: load, segment, write. Returns false with a one-line error.
+bool processFile(const Settings& settings, const std::string& input, const std::string& output,
+                 const std::string& obstacles, std::string& error) {
+  tools::Frame frame;
+  if (!tools::loadFrame(input, frame, error)) return false;
+  std::optional<gs::Extrinsics> extrinsics;
+  if (!settings.extrinsics.lookup(input, extrinsics, error)) return false;
+  gs::GreenSegPipeline pipeline(settings.parameters, settings.method);
+  tools::setFramePose(pipeline, frame, extrinsics);
+  return segmentAndWrite(settings, pipeline, *frame.cloud, tools::baseName(input), output,
+                         obstacles, error);
+}
+
+/// A depth image or a recording: every frame through the pipeline in the optical frame.
+int processDepth(const Settings& settings, const tools::Arguments& arguments,
+                 const std::vector<std::string>& positional) {
+  std::string error;
+  if (settings.extrinsics.use_table)
+    return tools::fail(kTool, "-extrinsics_table goes with .pcd files");
+  tools::DepthSource source;
+  if (!source.open(arguments, error)) return tools::fail(kTool, error);
+  const auto output_dir = arguments.value("-output_dir");
+  const auto obstacles_dir = arguments.value("-obstacles_dir");
+  if (source.isSequence() ? (!output_dir || !positional.empty())
+                          : (output_dir || positional.size() != 1))
+    return tools::fail(kTool, source.isSequence() ? "-bag writes into -output_dir D (no file names)"
+                                                  : "-depth F writes one output.pcd");
+  if ((output_dir && !tools::ensureFolder(*output_dir, error)) ||
+      (obstacles_dir && !tools::ensureFolder(*obstacles_dir, error)))
+    return tools::fail(kTool, error);
+
+  gs::GreenSegPipeline pipeline(settings.parameters, settings.method);
+  if (settings.extrinsics.fixed)
+    pipeline.setExtrinsics(settings.extrinsics.fixed->cast<float>());
+  else
+    std::fprintf(stderr, "%s: no extrinsics: the camera frame is taken as base_link\n", kTool);
+  tools::DepthCloud frame;
+  std::size_t frames = 0;
+  while (source.next(frame, error)) {
+    const std::string output =
+        output_dir ? tools::joinPath(*output_dir, frame.name) : positional[0];
+    const std::string obstacles = obstacles_dir ? tools::joinPath(*obstacles_dir, frame.name)
+                                                : arguments.value("-obstacles").value_or("");
+    if (!segmentAndWrite(settings, pipeline, *frame.cloud, frame.name, output, obstacles, error))
+      return tools::fail(kTool, error);
+    ++frames;
+  }
+  if (!error.empty()) return tools::fail(kTool, error);  // after the frames before the damage
+  if (frames == 0) return tools::fail(kTool, "the input holds no depth frame");
+  return 0;
 }
 
 int run(int argc, char** argv) {
@@ -76,7 +126,9 @@ int run(int argc, char** argv) {
   if (argc < 2 || tools::Arguments(argc, argv).has("-h")) {
     tools::printHelp(std::cout, kTool,
                      "input.pcd output.pcd [options]\n       " + std::string(kTool) +
-                         " -input_dir D -output_dir D [options]",
+                         " -input_dir D -output_dir D [options]\n       " + std::string(kTool) +
+                         " -depth F.png -intrinsics K output.pcd [options]\n       " +
+                         std::string(kTool) + " -bag F.bag -output_dir D [options]",
                      "GreenSeg ground segmentation: labels every point ground (1), obstacle (2),\n"
                      "above (3), noise (4) or unknown (0) and writes x y z rgb label rho kappa.",
                      option_list);
@@ -103,6 +155,8 @@ int run(int argc, char** argv) {
       !tools::parseExtrinsicsOptions(arguments, settings.extrinsics, error))
     return tools::fail(kTool, error);
 
+  if (tools::hasDepthInput(arguments)) return processDepth(settings, arguments, positional);
+
   const auto input_dir = arguments.value("-input_dir");
   const auto output_dir = arguments.value("-output_dir");
   if (input_dir || output_dir) {
@@ -120,7 +174,7 @@ int run(int argc, char** argv) {
       const std::string name = tools::baseName(files[k]);
       std::cerr << "[" << (k + 1) << "/" << files.size() << "] " << name << std::endl;
       const std::string obstacles = obstacles_dir ? tools::joinPath(*obstacles_dir, name) : "";
-      if (!processFrame(settings, files[k], tools::joinPath(*output_dir, name), obstacles, error)) {
+      if (!processFile(settings, files[k], tools::joinPath(*output_dir, name), obstacles, error)) {
         tools::fail(kTool, error);  // one bad frame is reported; the batch goes on
         ++failed;
       }
@@ -132,8 +186,8 @@ int run(int argc, char** argv) {
   }
 
   if (positional.size() != 2) return tools::fail(kTool, "need input.pcd output.pcd (see -h)");
-  if (!processFrame(settings, positional[0], positional[1],
-                    arguments.value("-obstacles").value_or(""), error))
+  if (!processFile(settings, positional[0], positional[1],
+                   arguments.value("-obstacles").value_or(""), error))
     return tools::fail(kTool, error);
   return 0;
 }

@@ -1,16 +1,19 @@
 // pcl_greenseg_label_image: an organized labelled cloud as a PNG in the sensor's view,
 // one colour per label; several clouds side by side (e.g. Base | GreenSeg).
 
+#include <algorithm>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 
 #include <pcl/PCLImage.h>
 #include <pcl/console/print.h>
 #include <pcl/io/png_io.h>
 #include <unistd.h>
 
+#include "pcl_greenseg/depth_image_io.h"
 #include "pcl_greenseg/evaluation.h"
 #include "tool_common.h"
 
@@ -26,6 +29,7 @@ int run(int argc, char** argv) {
   const std::vector<tools::OptionSpec> options = {
       {"-h", "", "print this help", ""},
       {"-field", "name", "the label field to draw", "label"},
+      {"-rgb", "F.png", "put this colour image (same size) first, e.g. the camera's view", ""},
       tools::labelSchemeOption(),
   };
   if (argc < 3 || tools::Arguments(argc, argv).has("-h")) {
@@ -37,7 +41,8 @@ int run(int argc, char** argv) {
   }
   std::vector<std::string> positional;
   std::string error;
-  if (!tools::checkArguments(argc, argv, options, positional, error)) return tools::fail(kTool, error);
+  if (!tools::checkArguments(argc, argv, options, positional, error))
+    return tools::fail(kTool, error);
   const tools::Arguments arguments(argc, argv);
   gs::LabelScheme scheme = gs::LabelScheme::kGreenSeg;
   if (!tools::parseLabelScheme(arguments, scheme, error)) return tools::fail(kTool, error);
@@ -61,20 +66,39 @@ int run(int argc, char** argv) {
     panels.push_back(std::move(labels));
   }
 
+  std::optional<gs::ColorImage> color;
+  if (const auto rgb = arguments.value("-rgb")) {
+    gs::ColorImage loaded;
+    if (!gs::loadColorImage(*rgb, loaded, error)) return tools::fail(kTool, error);
+    if (loaded.width != width || loaded.height != height)
+      return tools::fail(kTool, *rgb + ": size differs from the clouds");
+    color = std::move(loaded);
+  }
+  const std::size_t count = panels.size() + (color ? 1 : 0);
+
   pcl::PCLImage image;
   image.encoding = "rgb8";
   image.height = height;
-  image.width = static_cast<std::uint32_t>(panels.size()) * (width + kGap) - kGap;
+  image.width = static_cast<std::uint32_t>(count) * (width + kGap) - kGap;
   image.step = image.width * 3;
   image.data.assign(static_cast<std::size_t>(image.step) * image.height, 255);
+  const auto pixel = [&](std::size_t panel, std::uint32_t u, std::uint32_t v) {
+    return &image.data[v * image.step + (panel * (width + kGap) + u) * 3];
+  };
+  if (color) {
+    for (std::uint32_t v = 0; v < height; ++v)
+      for (std::uint32_t u = 0; u < width; ++u)
+        std::copy_n(&color->rgb[(static_cast<std::size_t>(v) * width + u) * 3], 3, pixel(0, u, v));
+  }
+  const std::size_t first = color ? 1 : 0;
   for (std::size_t k = 0; k < panels.size(); ++k)
     for (std::uint32_t v = 0; v < height; ++v)
       for (std::uint32_t u = 0; u < width; ++u) {
-        const auto color = gs::labelColor(gs::decodeLabel(panels[k][v * width + u], scheme));
-        auto* pixel = &image.data[v * image.step + (k * (width + kGap) + u) * 3];
-        pixel[0] = color.r;
-        pixel[1] = color.g;
-        pixel[2] = color.b;
+        const auto c = gs::labelColor(gs::decodeLabel(panels[k][v * width + u], scheme));
+        auto* p = pixel(first + k, u, v);
+        p[0] = c.r;
+        p[1] = c.g;
+        p[2] = c.b;
       }
 
   // savePNGFile reports nothing: write beside the target, check, then rename.
@@ -90,7 +114,7 @@ int run(int argc, char** argv) {
     std::filesystem::remove(temporary, code);
     return tools::fail(kTool, output + ": " + code.message());
   }
-  std::printf("%s: %u x %u, %zu panel(s)\n", output.c_str(), image.width, image.height, panels.size());
+  std::printf("%s: %u x %u, %zu panel(s)\n", output.c_str(), image.width, image.height, count);
   return 0;
 }
 

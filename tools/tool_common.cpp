@@ -248,6 +248,10 @@ bool saveCloud(const std::string& path, const pcl::PointCloud<PointT>& cloud, st
 
 template bool saveCloud<PointGreenSeg>(const std::string&, const pcl::PointCloud<PointGreenSeg>&,
                                        std::string&);
+template bool saveCloud<pcl::PointXYZ>(const std::string&, const pcl::PointCloud<pcl::PointXYZ>&,
+                                       std::string&);
+template bool saveCloud<pcl::PointXYZRGB>(const std::string&,
+                                          const pcl::PointCloud<pcl::PointXYZRGB>&, std::string&);
 template bool saveCloud<pcl::PointXYZL>(const std::string&, const pcl::PointCloud<pcl::PointXYZL>&,
                                         std::string&);
 

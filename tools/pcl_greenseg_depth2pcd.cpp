@@ -1,0 +1,88 @@
+// pcl_greenseg_depth2pcd: depth images or RealSense .bag recordings to organized PCD files.
+
+#include <cstdio>
+#include <exception>
+#include <iostream>
+
+#include <pcl/common/io.h>
+#include <pcl/console/print.h>
+
+#include "depth_source.h"
+#include "tool_common.h"
+
+namespace gs = pcl_greenseg;
+namespace tools = pcl_greenseg::tools;
+
+namespace {
+
+constexpr const char* kTool = "pcl_greenseg_depth2pcd";
+
+bool write(const std::string& path, const tools::DepthCloud& frame, std::string& error) {
+  if (frame.has_color) return tools::saveCloud(path, *frame.cloud, error);
+  pcl::PointCloud<pcl::PointXYZ> xyz;  // no colour given: no rgb field to mislead a viewer
+  pcl::copyPointCloud(*frame.cloud, xyz);
+  return tools::saveCloud(path, xyz, error);
+}
+
+int run(int argc, char** argv) {
+  std::vector<tools::OptionSpec> options = {
+      {"-h", "", "print this help", ""},
+      {"-output_dir", "D", "with -bag: one frame_NNNNNN.pcd per depth frame, in frame order", ""},
+  };
+  options = tools::join(options, tools::depthInputOptions());
+  options = tools::join(options, tools::extrinsicsOptions());
+  if (argc < 2 || tools::Arguments(argc, argv).has("-h")) {
+    tools::printHelp(
+        std::cout, kTool,
+        "-depth F.png -intrinsics K output.pcd [options]\n       " + std::string(kTool) +
+            " -bag F.bag -output_dir D [options]",
+        "Deprojects 16-bit depth (librealsense's model) into organized clouds: in the\n"
+        "camera's optical frame, or in base_link with an extrinsics option (Eq. 1).",
+        options);
+    return argc < 2 ? 1 : 0;
+  }
+  std::vector<std::string> positional;
+  std::string error;
+  if (!tools::checkArguments(argc, argv, options, positional, error))
+    return tools::fail(kTool, error);
+  const tools::Arguments arguments(argc, argv);
+  tools::ExtrinsicsSource extrinsics;
+  if (!tools::parseExtrinsicsOptions(arguments, extrinsics, error))
+    return tools::fail(kTool, error);
+  if (extrinsics.use_table) return tools::fail(kTool, "-extrinsics_table goes with .pcd files");
+
+  tools::DepthSource source;
+  if (!source.open(arguments, error)) return tools::fail(kTool, error);
+  if (extrinsics.fixed) source.setExtrinsics(extrinsics.fixed->cast<float>());
+  const auto output_dir = arguments.value("-output_dir");
+  if (source.isSequence() ? (!output_dir || !positional.empty())
+                          : (output_dir || positional.size() != 1))
+    return tools::fail(kTool, source.isSequence() ? "-bag writes into -output_dir D (no file names)"
+                                                  : "-depth F writes one output.pcd");
+  if (output_dir && !tools::ensureFolder(*output_dir, error)) return tools::fail(kTool, error);
+
+  tools::DepthCloud frame;
+  std::size_t frames = 0;
+  while (source.next(frame, error)) {
+    const std::string output =
+        output_dir ? tools::joinPath(*output_dir, frame.name) : positional[0];
+    if (!write(output, frame, error)) return tools::fail(kTool, error);
+    std::printf("%s: %ux%u, %s\n", output.c_str(), frame.cloud->width, frame.cloud->height,
+                extrinsics.fixed ? "base_link" : "optical frame");
+    ++frames;
+  }
+  if (!error.empty()) return tools::fail(kTool, error);
+  if (frames == 0) return tools::fail(kTool, "the input holds no depth frame");
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    return tools::fail(kTool, e.what());
+  }
+}
