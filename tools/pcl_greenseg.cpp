@@ -44,12 +44,13 @@ struct Settings {
   bool json = false;
 };
 
-/// Segments one cloud and writes its outputs; `name` heads the summary line.
+/// Segments one cloud and writes its outputs; `name` heads the summary line. `result` is
+/// reused frame after frame, so a sequence does not reallocate its buffers.
 template <typename PointT>
 bool segmentAndWrite(const Settings& settings, const gs::GreenSegPipeline& pipeline,
                      const pcl::PointCloud<PointT>& cloud, const std::string& name,
-                     const std::string& output, const std::string& obstacles, std::string& error) {
-  gs::GreenSegResult result;
+                     const std::string& output, const std::string& obstacles,
+                     gs::GreenSegResult& result, std::string& error) {
   pipeline.compute(cloud, result);
   if (!tools::saveCloud(output, result.toGreenSegCloud(settings.scheme), error)) return false;
   if (!obstacles.empty()) {
@@ -78,8 +79,9 @@ bool processFile(const Settings& settings, const std::string& input, const std::
   if (!settings.extrinsics.lookup(input, extrinsics, error)) return false;
   gs::GreenSegPipeline pipeline(settings.parameters, settings.method);
   tools::setFramePose(pipeline, frame, extrinsics);
+  gs::GreenSegResult result;
   return segmentAndWrite(settings, pipeline, *frame.cloud, tools::baseName(input), output,
-                         obstacles, error);
+                         obstacles, result, error);
 }
 
 /// A depth image or a recording: every frame through the pipeline in the optical frame.
@@ -105,14 +107,16 @@ int processDepth(const Settings& settings, const tools::Arguments& arguments,
     pipeline.setExtrinsics(settings.extrinsics.fixed->cast<float>());
   else
     std::fprintf(stderr, "%s: no extrinsics: the camera frame is taken as base_link\n", kTool);
-  tools::DepthCloud frame;
+  tools::DepthCloud frame;  // the adapter refills the same cloud every frame
+  gs::GreenSegResult result;
   std::size_t frames = 0;
   while (source.next(frame, error)) {
     const std::string output =
         output_dir ? tools::joinPath(*output_dir, frame.name) : positional[0];
     const std::string obstacles = obstacles_dir ? tools::joinPath(*obstacles_dir, frame.name)
                                                 : arguments.value("-obstacles").value_or("");
-    if (!segmentAndWrite(settings, pipeline, *frame.cloud, frame.name, output, obstacles, error))
+    if (!segmentAndWrite(settings, pipeline, *frame.cloud, frame.name, output, obstacles, result,
+                         error))
       return tools::fail(kTool, error);
     ++frames;
   }
