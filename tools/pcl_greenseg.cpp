@@ -2,10 +2,7 @@
 // images and of RealSense .bag recordings.
 
 #include <cstdio>
-#include <exception>
 #include <iostream>
-
-#include <pcl/console/print.h>
 
 #include "depth_source.h"
 #include "pcl_greenseg/greenseg_pipeline.h"
@@ -198,11 +195,4 @@ int run(int argc, char** argv) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);  // our errors are one line each
-  try {
-    return run(argc, argv);
-  } catch (const std::exception& e) {
-    return tools::fail(kTool, e.what());
-  }
-}
+int main(int argc, char** argv) { return tools::runTool(kTool, argc, argv, run); }

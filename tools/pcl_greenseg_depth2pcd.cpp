@@ -1,11 +1,9 @@
 // pcl_greenseg_depth2pcd: depth images or RealSense .bag recordings to organized PCD files.
 
 #include <cstdio>
-#include <exception>
 #include <iostream>
 
 #include <pcl/common/io.h>
-#include <pcl/console/print.h>
 
 #include "depth_source.h"
 #include "tool_common.h"
@@ -78,11 +76,4 @@ int run(int argc, char** argv) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
-  try {
-    return run(argc, argv);
-  } catch (const std::exception& e) {
-    return tools::fail(kTool, e.what());
-  }
-}
+int main(int argc, char** argv) { return tools::runTool(kTool, argc, argv, run); }

@@ -1,7 +1,6 @@
 // Scores predicted labels against truth labels (Eqs. 22-25), for one pair of clouds or
 // micro-averaged over two folders of same-name clouds.
 #include <algorithm>
-#include <exception>
 #include <filesystem>
 #include <iostream>
 #include <string>
@@ -19,6 +18,8 @@
 namespace fs = std::filesystem;
 namespace pg = pcl_greenseg;
 using pcl_greenseg::tools::OptionSpec;
+
+namespace tools = pcl_greenseg::tools;
 
 namespace {
 
@@ -184,10 +185,4 @@ int run(int argc, char** argv) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  try {
-    return run(argc, argv);
-  } catch (const std::exception& e) {
-    return pcl_greenseg::tools::fail(kTool, e.what());
-  }
-}
+int main(int argc, char** argv) { return tools::runTool(kTool, argc, argv, run); }

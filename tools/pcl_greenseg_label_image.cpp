@@ -3,13 +3,11 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <exception>
 #include <filesystem>
 #include <iostream>
 #include <optional>
 
 #include <pcl/PCLImage.h>
-#include <pcl/console/print.h>
 #include <pcl/io/png_io.h>
 #include <unistd.h>
 
@@ -120,11 +118,4 @@ int run(int argc, char** argv) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
-  try {
-    return run(argc, argv);
-  } catch (const std::exception& e) {
-    return tools::fail(kTool, e.what());
-  }
-}
+int main(int argc, char** argv) { return tools::runTool(kTool, argc, argv, run); }
