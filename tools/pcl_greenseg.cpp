@@ -28,7 +28,9 @@ std::vector<tools::OptionSpec> options() {
       {"-json", "", "print the summary as one JSON object per frame on stdout", ""},
       tools::labelSchemeOption(),
   };
-  list = tools::join(list, tools::depthInputOptions());
+  // -rgb only matters to pcl_greenseg_depth2pcd: labelled clouds carry the label colours.
+  for (const auto& option : tools::depthInputOptions())
+    if (option.name != "-rgb") list.push_back(option);
   list = tools::join(list, tools::extrinsicsOptions());
   return tools::join(list, tools::parameterOptions());
 }
