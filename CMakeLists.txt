@@ -12,6 +12,7 @@ endif()
 
 option(PCL_GREENSEG_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(PCL_GREENSEG_BUILD_TOOLS "Build the pcl_greenseg command-line tools" ON)
+option(PCL_GREENSEG_BUILD_BENCHMARKS "Build the Google Benchmark harness (bench/)" ON)
 option(PCL_GREENSEG_WERROR "Treat compiler warnings as errors" OFF)
 option(BUILD_SHARED_LIBS "Build libpcl_greenseg as a shared library" ON)
 
@@ -89,6 +90,10 @@ target_include_directories(pcl_greenseg SYSTEM PRIVATE ${LZ4_INCLUDE_DIR})
 
 if(PCL_GREENSEG_BUILD_TOOLS)
   add_subdirectory(tools)
+endif()
+
+if(PCL_GREENSEG_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
 endif()
 
 if(PCL_GREENSEG_BUILD_TESTS)

@@ -1,0 +1,8 @@
+# Google Benchmark harness (issue 4): not part of ctest, run by hand.
+find_package(benchmark REQUIRED)
+
+add_executable(bench_pipeline bench_pipeline.cpp)
+target_link_libraries(bench_pipeline PRIVATE pcl_greenseg benchmark::benchmark)
+target_compile_options(bench_pipeline PRIVATE ${PCL_GREENSEG_WARNINGS})
+target_compile_definitions(bench_pipeline PRIVATE
+  PCL_GREENSEG_BENCH_DATA_DIR="${PROJECT_SOURCE_DIR}/data")

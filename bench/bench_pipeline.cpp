@@ -1,0 +1,229 @@
+// Google Benchmark harness for GreenSeg (issue 4): the kd-tree reference path, the Base
+// stage, PCL's integral-image normals (anchor for the normals stage) and the naive PCL
+// composition, on a real organized Kinect frame (mOSD learn0, 640x480) and on resampled
+// versions of it (nearest-neighbour pixel picking in the organized grid; 848x480 and
+// 1280x720 repeat pixels). Single-threaded. See bench/README.md.
+
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <pcl/features/integral_image_normal.h>
+#include <pcl/features/normal_3d.h>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+#include <pcl/search/kdtree.h>
+#include <pcl/segmentation/region_growing.h>
+
+#include "pcl_greenseg/extrinsics.h"
+#include "pcl_greenseg/greenseg_pipeline.h"
+#include "pcl_greenseg/greenseg_result.h"
+#include "pcl_greenseg/labels.h"
+#include "pcl_greenseg/parameters.h"
+#include "pcl_greenseg/pcd_io.h"
+
+namespace {
+
+using Cloud = pcl::PointCloud<pcl::PointXYZL>;
+
+constexpr const char* kFrame = "learn0.pcd";
+
+struct Frame {
+  Cloud::Ptr camera;  ///< organized, optical frame
+  Eigen::Isometry3f mount = Eigen::Isometry3f::Identity();
+};
+
+[[noreturn]] void die(const std::string& message) {
+  std::fprintf(stderr, "bench_pipeline: %s\n", message.c_str());
+  std::exit(1);
+}
+
+/// The real frame with its calibrated mount, loaded once.
+const Frame& realFrame() {
+  static const Frame frame = [] {
+    const std::string dir = std::string(PCL_GREENSEG_BENCH_DATA_DIR) + "/mosd/";
+    std::string error;
+    pcl_greenseg::PCDCloud pcd;
+    if (!pcl_greenseg::loadPCD(dir + kFrame, pcd, error)) die(error);
+    Frame f;
+    f.camera = pcl::make_shared<Cloud>();
+    if (!pcl_greenseg::toXYZL(pcd.blob, *f.camera, error)) die(error);
+    if (f.camera->height <= 1) die("learn0.pcd is not organized");
+    std::map<std::string, pcl_greenseg::Extrinsics> table;
+    if (!pcl_greenseg::loadExtrinsicsTable(dir + "extrinsics_calibrated.txt", table, error))
+      die(error);
+    const auto it = table.find(kFrame);
+    if (it == table.end()) die("no extrinsics for learn0.pcd");
+    f.mount = it->second.cast<float>();
+    return f;
+  }();
+  return frame;
+}
+
+/// Nearest-neighbour pixel picking in the organized grid: pixel (u, v) of the target takes
+/// source pixel (floor((u + 0.5) W_src / W), floor((v + 0.5) H_src / H)). Larger targets
+/// repeat source pixels (duplicate points); the field of view stays that of the real frame.
+Cloud::Ptr resampled(int width, int height) {
+  static std::map<std::pair<int, int>, Cloud::Ptr> cache;
+  const auto key = std::make_pair(width, height);
+  auto& slot = cache[key];
+  if (slot) return slot;
+  const Cloud& src = *realFrame().camera;
+  auto out = pcl::make_shared<Cloud>();
+  out->width = static_cast<std::uint32_t>(width);
+  out->height = static_cast<std::uint32_t>(height);
+  out->is_dense = src.is_dense;
+  out->resize(static_cast<std::size_t>(width) * static_cast<std::size_t>(height));
+  const int sw = static_cast<int>(src.width);
+  const int sh = static_cast<int>(src.height);
+  for (int v = 0; v < height; ++v) {
+    const int sv = static_cast<int>((static_cast<long long>(2 * v + 1) * sh) / (2LL * height));
+    for (int u = 0; u < width; ++u) {
+      const int su = static_cast<int>((static_cast<long long>(2 * u + 1) * sw) / (2LL * width));
+      (*out)(u, v) = src(su, sv);
+    }
+  }
+  slot = out;
+  return slot;
+}
+
+void setPoints(benchmark::State& state, const Cloud& cloud) {
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) *
+                          static_cast<std::int64_t>(cloud.size()));
+  state.counters["points"] = static_cast<double>(cloud.size());
+}
+
+void runPipeline(benchmark::State& state, pcl_greenseg::Method method) {
+  const Cloud::Ptr cloud =
+      resampled(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  pcl_greenseg::GreenSegPipeline pipeline(pcl_greenseg::GreenSegParameters(), method);
+  pipeline.setExtrinsics(realFrame().mount);
+  pcl_greenseg::GreenSegResult result;
+  std::map<std::string, double> stage_ms;
+  for (auto _ : state) {
+    pipeline.compute(*cloud, result);
+    benchmark::DoNotOptimize(result.label_counts);
+    for (const auto& t : result.timings) stage_ms[t.stage] += t.ms;
+  }
+  setPoints(state, *cloud);
+  // Per-stage cost as GreenSegPipeline measures it (steady_clock laps), ms per frame.
+  for (const auto& [stage, ms] : stage_ms)
+    state.counters[stage + "_ms"] = benchmark::Counter(ms, benchmark::Counter::kAvgIterations);
+  state.counters["valid"] = static_cast<double>(result.valid_points);
+  state.counters["base_ground"] = static_cast<double>(result.base_ground_points);
+}
+
+void BM_GreenSegReference(benchmark::State& state) {
+  runPipeline(state, pcl_greenseg::Method::kGreenSeg);
+}
+
+void BM_Base(benchmark::State& state) { runPipeline(state, pcl_greenseg::Method::kBase); }
+
+using IntegralNormals = pcl::IntegralImageNormalEstimation<pcl::PointXYZL, pcl::Normal>;
+
+void integralImageNormals(benchmark::State& state, IntegralNormals::NormalEstimationMethod method) {
+  const Cloud::Ptr cloud =
+      resampled(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  IntegralNormals ne;
+  ne.setNormalEstimationMethod(method);
+  ne.setMaxDepthChangeFactor(0.02F);  // PCL's tutorial values
+  ne.setNormalSmoothingSize(10.0F);
+  pcl::PointCloud<pcl::Normal> normals;
+  for (auto _ : state) {
+    ne.setInputCloud(cloud);  // re-initialises the integral images, as a new frame would
+    ne.compute(normals);
+    benchmark::DoNotOptimize(normals.data());
+  }
+  setPoints(state, *cloud);
+}
+
+void BM_IntegralNormalsCovariance(benchmark::State& state) {
+  integralImageNormals(state, IntegralNormals::COVARIANCE_MATRIX);
+}
+
+void BM_IntegralNormalsAverage3DGradient(benchmark::State& state) {
+  integralImageNormals(state, IntegralNormals::AVERAGE_3D_GRADIENT);
+}
+
+/// The naive PCL route on the real frame: pcl::NormalEstimation with radius r on a kd-tree
+/// over the base ground points, then pcl::RegionGrowing (k = n_neighbors, smoothness
+/// acos(rho_min), curvature kappa_max). The base ground (Eqs. 1-8, BM_Base) is extracted
+/// once outside the timed loop; kd-tree construction is timed.
+void BM_NaivePclComposition(benchmark::State& state) {
+  const pcl_greenseg::GreenSegParameters p;
+  const Cloud::Ptr frame = resampled(640, 480);
+  pcl_greenseg::GreenSegPipeline base(p, pcl_greenseg::Method::kBase);
+  base.setExtrinsics(realFrame().mount);
+  pcl_greenseg::GreenSegResult result;
+  base.compute(*frame, result);
+  auto ground = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+  for (const auto& q : *result.cloud)
+    if (q.label == pcl_greenseg::toValue(pcl_greenseg::Label::kGround))
+      ground->push_back(pcl::PointXYZ(q.x, q.y, q.z));
+  pcl::PointCloud<pcl::Normal> normals;
+  std::vector<pcl::PointIndices> clusters;
+  std::size_t largest = 0;
+  for (auto _ : state) {
+    auto tree = pcl::make_shared<pcl::search::KdTree<pcl::PointXYZ>>();
+    pcl::NormalEstimation<pcl::PointXYZ, pcl::Normal> ne;
+    ne.setInputCloud(ground);
+    ne.setSearchMethod(tree);
+    ne.setRadiusSearch(p.r_neighbors);
+    ne.compute(normals);
+    auto normals_ptr = pcl::make_shared<pcl::PointCloud<pcl::Normal>>(normals);
+    pcl::RegionGrowing<pcl::PointXYZ, pcl::Normal> rg;
+    rg.setInputCloud(ground);
+    rg.setInputNormals(normals_ptr);
+    rg.setSearchMethod(tree);
+    rg.setNumberOfNeighbours(p.n_neighbors);
+    rg.setMinClusterSize(1);
+    rg.setSmoothnessThreshold(static_cast<float>(std::acos(p.rho_min)));
+    rg.setCurvatureThreshold(static_cast<float>(p.kappa_max));
+    clusters.clear();
+    rg.extract(clusters);
+    largest = 0;
+    for (const auto& c : clusters) largest = std::max(largest, c.indices.size());
+    benchmark::DoNotOptimize(largest);
+  }
+  setPoints(state, *frame);
+  state.counters["base_ground"] = static_cast<double>(ground->size());
+  state.counters["clusters"] = static_cast<double>(clusters.size());
+  state.counters["largest_cluster"] = static_cast<double>(largest);
+}
+
+void sensorResolutions(benchmark::internal::Benchmark* b) {
+  b->ArgNames({"w", "h"});
+  b->Args({424, 240});
+  b->Args({640, 480});  // the real frame
+  b->Args({848, 480});
+  b->Args({1280, 720});
+}
+
+}  // namespace
+
+BENCHMARK(BM_Base)->Apply(sensorResolutions)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_IntegralNormalsCovariance)
+    ->Apply(sensorResolutions)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_IntegralNormalsAverage3DGradient)
+    ->Apply(sensorResolutions)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+// Seconds per frame: one iteration each.
+BENCHMARK(BM_GreenSegReference)
+    ->Apply(sensorResolutions)
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_NaivePclComposition)->Iterations(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+BENCHMARK_MAIN();
