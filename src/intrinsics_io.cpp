@@ -20,16 +20,6 @@ namespace {
 
 constexpr double kMaxDimension = 65535.0;  // as CameraIntrinsics::validate()
 
-/// Values echoed in messages come from arbitrary files: keep the line short and printable.
-std::string printable(const std::string& text) {
-  constexpr std::size_t kMaxLength = 40;
-  std::string out;
-  for (char c : text.substr(0, kMaxLength))
-    out += (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) ? '?' : c;
-  if (text.size() > kMaxLength) out += "...";
-  return out;
-}
-
 /// What an intrinsics file yields before the image size is settled.
 struct Parsed {
   CameraIntrinsics intrinsics;

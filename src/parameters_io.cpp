@@ -16,16 +16,6 @@ namespace pcl_greenseg {
 
 namespace {
 
-/// Values echoed in error messages come from arbitrary files: keep the message one short line.
-std::string printable(const std::string& text) {
-  constexpr std::size_t kMaxLength = 40;
-  std::string out;
-  for (char c : text.substr(0, kMaxLength))
-    out += (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) ? '?' : c;
-  if (text.size() > kMaxLength) out += "...";
-  return out;
-}
-
 std::string yamlError(const YAML::Exception& e) {
   if (e.mark.is_null()) return e.msg;
   return "line " + std::to_string(e.mark.line + 1) + ": " + e.msg;
@@ -180,6 +170,15 @@ struct ValueWriter {
 };
 
 }  // namespace
+
+std::string printable(const std::string& text) {
+  constexpr std::size_t kMaxLength = 40;
+  std::string out;
+  for (char c : text.substr(0, kMaxLength))
+    out += (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) ? '?' : c;
+  if (text.size() > kMaxLength) out += "...";
+  return out;
+}
 
 bool parseNumber(const std::string& text, double& out) {
   const char* first = text.data();

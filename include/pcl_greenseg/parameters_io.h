@@ -22,6 +22,10 @@ std::string toYaml(const GreenSegParameters& parameters);
 
 // ---- helpers shared by the library's text formats (parameters, extrinsics, PCD headers) --
 
+/// A value from an arbitrary file, made safe to echo in a one-line message: control
+/// characters become '?', and it is cut at 40 characters ("...").
+std::string printable(const std::string& text);
+
 /// Strict, locale-independent number parse of the whole of `text` ("0.5", "-2e-3", "+1");
 /// "1.5abc", "1,5", "", "nan" and "inf" are rejected: every text format of the library needs
 /// finite numbers, and a typo must never read as a truncated value.
