@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "pcl_greenseg/depth_image_io.h"
+#include "temp_folder.h"
 
 namespace fs = std::filesystem;
 using pcl_greenseg::ColorImage;
@@ -207,17 +208,8 @@ void putBigEndian(std::string& bytes, std::size_t at, std::uint32_t value) {
   for (int i = 0; i < 4; ++i) bytes[at + i] = static_cast<char>((value >> (24 - 8 * i)) & 0xff);
 }
 
-class DepthImages : public ::testing::Test {
+class DepthImages : public pcl_greenseg::test::TempFolderTest {
  protected:
-  void SetUp() override {
-    char pattern_name[] = "/tmp/pcl_greenseg_depth_images.XXXXXX";
-    ASSERT_NE(::mkdtemp(pattern_name), nullptr);
-    dir_ = pattern_name;
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-
   /// Loading fails with one line naming the file and containing `part`; the image is kept.
   void depthFails(const std::string& file, const std::string& part) const {
     DepthImage image;
@@ -238,8 +230,6 @@ class DepthImages : public ::testing::Test {
     EXPECT_FALSE(contains(error, "\n")) << error;
     EXPECT_TRUE(contains(error, part)) << "'" << part << "' not in: " << error;
   }
-
-  fs::path dir_;
 };
 
 }  // namespace

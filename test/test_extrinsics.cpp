@@ -8,6 +8,7 @@
 #include <string>
 
 #include "pcl_greenseg/extrinsics.h"
+#include "temp_folder.h"
 
 namespace fs = std::filesystem;
 using pcl_greenseg::Extrinsics;
@@ -34,21 +35,8 @@ bool contains(const std::string& text, const std::string& part) {
   return text.find(part) != std::string::npos;
 }
 
-class ExtrinsicsFiles : public ::testing::Test {
+class ExtrinsicsFiles : public pcl_greenseg::test::TempFolderTest {
  protected:
-  void SetUp() override {
-    char pattern[] = "/tmp/pcl_greenseg_extrinsics.XXXXXX";
-    ASSERT_NE(::mkdtemp(pattern), nullptr);
-    dir_ = pattern;
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  std::string writeFile(const std::string& name, const std::string& text) const {
-    const std::string path = (dir_ / name).string();
-    std::ofstream(path) << text;
-    return path;
-  }
-
   /// Loading `text` as an extrinsics file fails with one line naming the file.
   std::string loadFails(const std::string& text) const {
     const std::string path = writeFile("bad.yaml", text);
@@ -59,8 +47,6 @@ class ExtrinsicsFiles : public ::testing::Test {
     EXPECT_FALSE(contains(error, "\n")) << error;
     return error;
   }
-
-  fs::path dir_;
 };
 
 TEST(Extrinsics, NominalMosdMountIsZ059Pitch385) {

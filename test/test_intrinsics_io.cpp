@@ -6,6 +6,7 @@
 #include <string>
 
 #include "pcl_greenseg/intrinsics_io.h"
+#include "temp_folder.h"
 
 namespace fs = std::filesystem;
 using pcl_greenseg::CameraIntrinsics;
@@ -48,21 +49,8 @@ const char* const kJson = R"({"width": 640, "height": 480, "fx": 390.431, "fy": 
  "cx": 331.388, "cy": 242.187, "model": "inverse_brown_conrady",
  "coeffs": [0.1, 0.2, 0.3, 0.4, 0.5], "depth_scale": 0.0002})";
 
-class IntrinsicsFiles : public ::testing::Test {
+class IntrinsicsFiles : public pcl_greenseg::test::TempFolderTest {
  protected:
-  void SetUp() override {
-    char pattern[] = "/tmp/pcl_greenseg_intrinsics.XXXXXX";
-    ASSERT_NE(::mkdtemp(pattern), nullptr);
-    dir_ = pattern;
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  std::string writeFile(const std::string& name, const std::string& text) const {
-    const std::string path = (dir_ / name).string();
-    std::ofstream(path) << text;
-    return path;
-  }
-
   CameraIntrinsics loads(const std::string& text, const std::string& name = "k.yaml") const {
     CameraIntrinsics k;
     std::string error;
@@ -80,8 +68,6 @@ class IntrinsicsFiles : public ::testing::Test {
     EXPECT_FALSE(contains(error, "\n")) << error;
     EXPECT_TRUE(contains(error, part)) << "'" << part << "' not in: " << error;
   }
-
-  fs::path dir_;
 };
 
 std::string replaced(std::string text, const std::string& from, const std::string& to) {

@@ -11,6 +11,7 @@
 
 #include "pcl_greenseg/parameters_io.h"
 #include "pcl_greenseg/pcd_io.h"
+#include "temp_folder.h"
 
 namespace fs = std::filesystem;
 using pcl_greenseg::GreenSegParameters;
@@ -168,22 +169,10 @@ TEST(ParametersIo, RejectsSyntaxErrorsAndNonMappings) {
   expectParseError("rho_min: 0.5\n---\nrho_min: 0.6\n", "more than one YAML document");
 }
 
-class ParametersIoFiles : public ::testing::Test {
+class ParametersIoFiles : public pcl_greenseg::test::TempFolderTest {
  protected:
-  void SetUp() override {
-    char pattern[] = "/tmp/pcl_greenseg_parameters_io.XXXXXX";
-    ASSERT_NE(::mkdtemp(pattern), nullptr);
-    dir_ = pattern;
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  std::string writeFile(const std::string& text) const {
-    const std::string path = (dir_ / "params.yaml").string();
-    std::ofstream(path) << text;
-    return path;
-  }
-
-  fs::path dir_;
+  using pcl_greenseg::test::TempFolderTest::writeFile;
+  std::string writeFile(const std::string& text) const { return writeFile("params.yaml", text); }
 };
 
 TEST_F(ParametersIoFiles, ErrorsNameTheFile) {

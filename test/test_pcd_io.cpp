@@ -13,6 +13,7 @@
 #include <pcl/conversions.h>
 
 #include "pcl_greenseg/pcd_io.h"
+#include "temp_folder.h"
 
 namespace fs = std::filesystem;
 using pcl_greenseg::loadPCD;
@@ -26,21 +27,8 @@ namespace {
 
 const std::string kXyzHeader = "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n";
 
-class PcdIo : public ::testing::Test {
+class PcdIo : public pcl_greenseg::test::TempFolderTest {
  protected:
-  void SetUp() override {
-    char pattern[] = "/tmp/pcl_greenseg_pcd_io.XXXXXX";
-    ASSERT_NE(::mkdtemp(pattern), nullptr);
-    dir_ = pattern;
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  std::string writeFile(const std::string& name, const std::string& bytes) const {
-    const std::string path = (dir_ / name).string();
-    std::ofstream(path, std::ios::binary) << bytes;
-    return path;
-  }
-
   /// Every failure must be one line naming the file, whatever the input.
   void expectLoadFails(const std::string& path, const std::string& expected) const {
     PCDCloud cloud;
@@ -54,8 +42,6 @@ class PcdIo : public ::testing::Test {
   std::size_t filesInDir() const {
     return static_cast<std::size_t>(std::distance(fs::directory_iterator(dir_), {}));
   }
-
-  fs::path dir_;
 };
 
 /// 4 x 3 organized cloud with distinct coordinates, labels and one NaN point.
