@@ -51,6 +51,9 @@ add_library(pcl_greenseg
   src/normal_consistency_filter.cpp
   src/curvature_filter.cpp
   src/seeded_region_growing.cpp
+  src/organized_projection.cpp
+  src/organized_local_surface_estimation.cpp
+  src/organized_seeded_region_growing.cpp
   src/label_fuser.cpp
   src/greenseg_pipeline.cpp
   src/greenseg_result.cpp

@@ -31,3 +31,4 @@ plane_max_samples: 20000            # points used for the initial plane fit (fix
 seed_rule: band                     # closest | band: region-growing seed (Eq. 17)
 seed_band: 0.5                      # [m] width of the xy band for seed_rule band
 kappa_noise: 0.25                   # rejected ground above this kappa becomes noise
+search: auto                        # auto | organized | kdtree: neighbours for Eqs. 10-19: image grid (organized) or kd-tree (the exact reference)

@@ -12,6 +12,9 @@
 #include "pcl_greenseg/label_fuser.h"
 #include "pcl_greenseg/local_surface_estimation.h"
 #include "pcl_greenseg/normal_consistency_filter.h"
+#include "pcl_greenseg/organized_local_surface_estimation.h"
+#include "pcl_greenseg/organized_projection.h"
+#include "pcl_greenseg/organized_seeded_region_growing.h"
 #include "pcl_greenseg/range_filter.h"
 #include "pcl_greenseg/seeded_region_growing.h"
 
@@ -38,19 +41,48 @@ class StageClock {
   Clock::time_point start_;
 };
 
-pcl::Indices indicesWithLabel(const pcl::PointCloud<Point>& cloud, const pcl::Indices& indices,
-                              Label label) {
-  pcl::Indices selected;
-  for (const auto i : indices)
-    if (cloud[i].label == toValue(label)) selected.push_back(i);
-  return selected;
-}
-
 }  // namespace
 
+struct GreenSegPipeline::Workspace {
+  RangeFilter<Point> range_filter;
+  GroundPlaneFitter<Point> fitter;
+  pcl::IndicesPtr valid = pcl::make_shared<pcl::Indices>();
+  pcl::IndicesPtr base_ground = pcl::make_shared<pcl::Indices>();
+  pcl::IndicesPtr rho_candidates = pcl::make_shared<pcl::Indices>();
+  pcl::IndicesPtr kappa_candidates = pcl::make_shared<pcl::Indices>();
+  pcl::PointIndices inliers;
+  pcl::PointIndices region;
+  pcl::ModelCoefficients coefficients;
+  OrganizedProjection projection;
+  OrganizedLocalSurfaceEstimation<Point> organized_surface;
+  OrganizedSeededRegionGrowing<Point> organized_growing;
+  NormalConsistencyFilter<Point> rho_filter;
+  CurvatureFilter<Point> kappa_filter;
+  LabelFuser<Point> fuser;
+};
+
 GreenSegPipeline::GreenSegPipeline(const GreenSegParameters& parameters, Method method)
-    : method_(method) {
+    : method_(method), workspace_(std::make_unique<Workspace>()) {
   setParameters(parameters);
+}
+
+GreenSegPipeline::~GreenSegPipeline() = default;
+
+GreenSegPipeline::GreenSegPipeline(const GreenSegPipeline& other)
+    : parameters_(other.parameters_),
+      method_(other.method_),
+      extrinsics_(other.extrinsics_),
+      camera_pose_(other.camera_pose_),
+      workspace_(std::make_unique<Workspace>()) {}
+
+GreenSegPipeline& GreenSegPipeline::operator=(const GreenSegPipeline& other) {
+  if (this != &other) {
+    parameters_ = other.parameters_;
+    method_ = other.method_;
+    extrinsics_ = other.extrinsics_;
+    camera_pose_ = other.camera_pose_;
+  }
+  return *this;
 }
 
 void GreenSegPipeline::setParameters(const GreenSegParameters& parameters) {
@@ -59,8 +91,25 @@ void GreenSegPipeline::setParameters(const GreenSegParameters& parameters) {
   parameters_ = parameters;
 }
 
+bool GreenSegPipeline::chooseOrganized(GreenSegResult& result) const {
+  auto& ws = *workspace_;
+  result.search_note.clear();
+  if (parameters_.search == SearchMethod::kKdTree) return false;
+  // The camera's pose in the cloud's frame: the Eq. 1 extrinsics, else the stated camera
+  // pose, else the cloud is taken to be in the camera frame.
+  const Eigen::Isometry3f camera =
+      extrinsics_ ? *extrinsics_ : camera_pose_.value_or(Eigen::Isometry3f::Identity());
+  std::string why;
+  if (ws.projection.fit(*result.cloud, *ws.valid, camera, &why)) return true;
+  if (parameters_.search == SearchMethod::kOrganized)
+    throw std::runtime_error("search organized: " + why);
+  result.search_note = why;
+  return false;
+}
+
 void GreenSegPipeline::run(GreenSegResult& result) const {
   constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+  auto& ws = *workspace_;
   const auto& p = parameters_;
   auto cloud = result.cloud;
   const std::size_t n = cloud->size();
@@ -71,106 +120,164 @@ void GreenSegPipeline::run(GreenSegResult& result) const {
   result.plane = GroundPlane();
   result.seed = -1;
   result.valid_points = result.base_ground_points = result.rho_candidates = 0;
-  result.kappa_candidates = result.region_points = 0;
+  result.kappa_candidates = result.region_points = result.exact_points = 0;
   result.label_counts.fill(0);
+  result.search.clear();
+  result.search_note.clear();
   result.rho.assign(n, kNaN);
   result.neighbours.assign(n, 0);
   pcl::Normal no_surface;
   no_surface.normal_x = no_surface.normal_y = no_surface.normal_z = no_surface.curvature = kNaN;
-  result.normals->assign(n, no_surface);  // computeAligned overwrites it when there is ground
+  result.normals->resize(n);
+  std::fill(result.normals->begin(), result.normals->end(), no_surface);
   result.normals->width = cloud->width;
   result.normals->height = cloud->height;
   StageClock clock(result);
   clock.lap("transform");
 
   // Eq. 2 and the Table 2 distance limits.
-  RangeFilter<Point> range_filter;
-  range_filter.setParameters(p);
+  ws.range_filter.setParameters(p);
   const std::optional<Eigen::Isometry3f> pose = extrinsics_ ? extrinsics_ : camera_pose_;
   if (pose) {
-    range_filter.setCameraPose(*pose);
+    ws.range_filter.setCameraPose(*pose);
+    ws.range_filter.setDistanceReference(p.distance_reference);
   } else {
-    range_filter.setDistanceReference(DistanceReference::kRange);
+    ws.range_filter.setDistanceReference(DistanceReference::kRange);
   }
-  range_filter.setInputCloud(cloud);
-  auto valid = pcl::make_shared<pcl::Indices>();
-  range_filter.filter(*valid);
-  result.valid_points = valid->size();
+  ws.range_filter.setInputCloud(cloud);
+  ws.range_filter.filter(*ws.valid);
+  result.valid_points = ws.valid->size();
   clock.lap("range_filter");
 
   // Eqs. 3-8.
-  GroundPlaneFitter<Point> fitter;
-  fitter.setParameters(p);
-  fitter.setInputCloud(cloud);
-  fitter.setIndices(valid);
-  pcl::PointIndices inliers;
-  pcl::ModelCoefficients coefficients;
-  result.plane_found = fitter.segment(inliers, coefficients);
-  result.plane = fitter.getPlane();
-  fitter.applyLabels(*cloud);
-  auto base_ground =
-      pcl::make_shared<pcl::Indices>(indicesWithLabel(*cloud, *valid, Label::kGround));
-  result.base_ground_points = base_ground->size();
+  ws.fitter.setParameters(p);
+  ws.fitter.setInputCloud(cloud);
+  ws.fitter.setIndices(ws.valid);
+  result.plane_found = ws.fitter.segment(ws.inliers, ws.coefficients);
+  result.plane = ws.fitter.getPlane();
+  ws.fitter.applyLabels(*cloud);
+  ws.base_ground->clear();
+  for (const auto i : *ws.valid)
+    if ((*cloud)[i].label == toValue(Label::kGround)) ws.base_ground->push_back(i);
+  result.base_ground_points = ws.base_ground->size();
   clock.lap("ground_plane");
 
-  if (method_ == Method::kGreenSeg && !base_ground->empty()) {
-    // Eqs. 10-12, 15 over the base ground, neighbourhoods from P_valid.
-    LocalSurfaceEstimation<Point> surface;
-    surface.setInputCloud(cloud);
-    surface.setIndices(base_ground);
-    surface.setSurfaceIndices(valid);
-    surface.setRadiusSearch(p.r_neighbors);
-    surface.setMinNeighbours(p.n_neighbors);
-    surface.computeAligned(*result.normals, &result.neighbours);
-    for (const auto i : *base_ground)
-      result.rho[i] = normalConsistency((*result.normals)[i], result.plane.normal);  // Eq. 13
-    clock.lap("local_surface");
-
-    NormalConsistencyFilter<Point> rho_filter;  // Eq. 14
-    rho_filter.setInputCloud(cloud);
-    rho_filter.setIndices(base_ground);
-    rho_filter.setInputNormals(result.normals);
-    rho_filter.setGroundPlane(result.plane);
-    rho_filter.setRhoMin(static_cast<float>(p.rho_min));
-    auto rho_candidates = pcl::make_shared<pcl::Indices>();
-    rho_filter.filter(*rho_candidates);
-    result.rho_candidates = rho_candidates->size();
-
-    CurvatureFilter<Point> kappa_filter;  // Eq. 16
-    kappa_filter.setInputCloud(cloud);
-    kappa_filter.setIndices(rho_candidates);
-    kappa_filter.setInputNormals(result.normals);
-    kappa_filter.setKappaMax(static_cast<float>(p.kappa_max));
-    auto kappa_candidates = pcl::make_shared<pcl::Indices>();
-    kappa_filter.filter(*kappa_candidates);
-    result.kappa_candidates = kappa_candidates->size();
-    clock.lap("filters");
-
-    SeededRegionGrowing<Point> growing;  // Eqs. 17-19
-    growing.setParameters(p);
-    growing.setInputCloud(cloud);
-    growing.setIndices(kappa_candidates);
-    growing.setInputNormals(result.normals);
-    growing.setGroundPlane(result.plane);
-    pcl::PointIndices region;
-    growing.segment(region);
-    result.seed = growing.getSeedIndex();
-    result.region_points = region.indices.size();
-    clock.lap("region_growing");
-
-    LabelFuser<Point> fuser;  // Eqs. 20-21
-    fuser.setParameters(p);
-    fuser.setInputCloud(cloud);
-    fuser.setIndices(valid);
-    fuser.setVerifiedGround(region);
-    fuser.setInputNormals(result.normals);
-    fuser.filter(*cloud);
-    result.obstacle_indices = fuser.getObstacleIndices();
-    clock.lap("fusion");
+  if (method_ != Method::kGreenSeg || ws.base_ground->empty()) {
+    for (const auto i : *ws.valid)  // Eq. 9
+      if ((*cloud)[i].label == toValue(Label::kObstacle)) result.obstacle_indices.push_back(i);
   } else {
-    result.obstacle_indices = indicesWithLabel(*cloud, *valid, Label::kObstacle);  // Eq. 9
+    const bool organized = chooseOrganized(result);
+    result.search = organized ? "organized" : "kdtree";
+    clock.lap("projection");
+    // Each stage function times its own stages.
+    if (organized)
+      verifyOrganized(result);
+    else
+      verifyKdTree(result);
+    StageClock fusion_clock(result);
+    fuse(result);
+    fusion_clock.lap("fusion");
   }
   for (const auto& point : *cloud) ++result.label_counts[toValue(labelFromValue(point.label))];
+}
+void GreenSegPipeline::verifyKdTree(GreenSegResult& result) const {
+  auto& ws = *workspace_;
+  const auto& p = parameters_;
+  auto cloud = result.cloud;
+  StageClock clock(result);
+  // Eqs. 10-12, 15 over the base ground, neighbourhoods from P_valid: the reference.
+  LocalSurfaceEstimation<Point> surface;
+  surface.setInputCloud(cloud);
+  surface.setIndices(ws.base_ground);
+  surface.setSurfaceIndices(ws.valid);
+  surface.setRadiusSearch(p.r_neighbors);
+  surface.setMinNeighbours(p.n_neighbors);
+  surface.computeAligned(*result.normals, &result.neighbours);
+  for (const auto i : *ws.base_ground)
+    result.rho[i] = normalConsistency((*result.normals)[i], result.plane.normal);  // Eq. 13
+  clock.lap("local_surface");
+  filterCandidates(result);
+  clock.lap("filters");
+
+  SeededRegionGrowing<Point> growing;  // Eqs. 17-19
+  growing.setParameters(p);
+  growing.setInputCloud(cloud);
+  growing.setIndices(ws.kappa_candidates);
+  growing.setInputNormals(result.normals);
+  growing.setGroundPlane(result.plane);
+  growing.segment(ws.region);
+  result.seed = growing.getSeedIndex();
+  result.region_points = ws.region.indices.size();
+  clock.lap("region_growing");
+}
+
+void GreenSegPipeline::verifyOrganized(GreenSegResult& result) const {
+  auto& ws = *workspace_;
+  const auto& p = parameters_;
+  auto cloud = result.cloud;
+  StageClock clock(result);
+  auto& surface = ws.organized_surface;
+  OrganizedLocalSurfaceEstimation<Point>::Decisions decisions;
+  decisions.n_neighbors = p.n_neighbors;
+  decisions.rho_min = static_cast<float>(p.rho_min);
+  decisions.kappa_max = static_cast<float>(p.kappa_max);
+  decisions.kappa_noise = static_cast<float>(p.kappa_noise);
+  surface.setDecisions(decisions);
+  surface.setInputCloud(cloud);
+  surface.setIndices(ws.base_ground);
+  surface.setSurfaceIndices(ws.valid);
+  surface.setProjection(ws.projection);
+  surface.setGroundPlane(result.plane);
+  surface.setRadiusSearch(p.r_neighbors);
+  surface.computeAligned(*result.normals, &result.neighbours);
+  result.exact_points = surface.getExactCount();
+  for (const auto i : *ws.base_ground)
+    result.rho[i] = normalConsistency((*result.normals)[i], result.plane.normal);  // Eq. 13
+  clock.lap("local_surface");
+  filterCandidates(result);
+  clock.lap("filters");
+
+  auto& growing = ws.organized_growing;  // Eqs. 17-19
+  growing.setParameters(p);
+  growing.setInputCloud(cloud);
+  growing.setIndices(ws.kappa_candidates);
+  growing.setInputNormals(result.normals);
+  growing.setGroundPlane(result.plane);
+  growing.setProjection(ws.projection);
+  growing.segment(ws.region);
+  result.seed = growing.getSeedIndex();
+  result.region_points = ws.region.indices.size();
+  clock.lap("region_growing");
+}
+
+void GreenSegPipeline::filterCandidates(GreenSegResult& result) const {
+  auto& ws = *workspace_;
+  const auto& p = parameters_;
+  ws.rho_filter.setInputCloud(result.cloud);  // Eq. 14
+  ws.rho_filter.setIndices(ws.base_ground);
+  ws.rho_filter.setInputNormals(result.normals);
+  ws.rho_filter.setGroundPlane(result.plane);
+  ws.rho_filter.setRhoMin(static_cast<float>(p.rho_min));
+  ws.rho_filter.filter(*ws.rho_candidates);
+  result.rho_candidates = ws.rho_candidates->size();
+
+  ws.kappa_filter.setInputCloud(result.cloud);  // Eq. 16
+  ws.kappa_filter.setIndices(ws.rho_candidates);
+  ws.kappa_filter.setInputNormals(result.normals);
+  ws.kappa_filter.setKappaMax(static_cast<float>(p.kappa_max));
+  ws.kappa_filter.filter(*ws.kappa_candidates);
+  result.kappa_candidates = ws.kappa_candidates->size();
+}
+
+void GreenSegPipeline::fuse(GreenSegResult& result) const {
+  auto& ws = *workspace_;
+  ws.fuser.setParameters(parameters_);  // Eqs. 20-21, in place
+  ws.fuser.setInputCloud(result.cloud);
+  ws.fuser.setIndices(ws.valid);
+  ws.fuser.setVerifiedGround(ws.region);
+  ws.fuser.setInputNormals(result.normals);
+  ws.fuser.filter(*result.cloud);
+  result.obstacle_indices = ws.fuser.getObstacleIndices();
 }
 
 template void GreenSegPipeline::compute<pcl::PointXYZ>(const pcl::PointCloud<pcl::PointXYZ>&,

@@ -68,6 +68,7 @@ std::string GreenSegResult::summary() const {
   } else {
     line << " | no plane within max_incline: nothing is ground";
   }
+  if (!search.empty()) line << " | " << search << " search";
   line << std::setprecision(1) << " | ms:";
   for (const auto& timing : timings) line << ' ' << timing.stage << ' ' << timing.ms;
   line << " total " << total_ms;
@@ -96,6 +97,9 @@ std::string GreenSegResult::summaryJson() const {
                     {"region", region_points},
                     {"obstacles", obstacle_indices.size()}};
   json["seed"] = seed;
+  json["search"] = search;
+  if (!search_note.empty()) json["search_note"] = search_note;
+  json["exact_points"] = exact_points;
   nlohmann::ordered_json timings_json;
   for (const auto& timing : timings) timings_json[timing.stage] = timing.ms;
   timings_json["total"] = total_ms;

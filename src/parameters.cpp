@@ -64,6 +64,18 @@ std::string toString(DistanceReference reference) {
 }
 std::string toString(SeedRule rule) { return rule == SeedRule::kClosest ? "closest" : "band"; }
 
+std::string toString(SearchMethod method) {
+  switch (method) {
+    case SearchMethod::kOrganized:
+      return "organized";
+    case SearchMethod::kKdTree:
+      return "kdtree";
+    case SearchMethod::kAuto:
+      break;
+  }
+  return "auto";
+}
+
 bool fromString(const std::string& text, PlaneMethod& out) {
   if (text == "ransac")
     out = PlaneMethod::kRansac;
@@ -96,6 +108,18 @@ bool fromString(const std::string& text, SeedRule& out) {
     out = SeedRule::kClosest;
   else if (text == "band")
     out = SeedRule::kBand;
+  else
+    return false;
+  return true;
+}
+
+bool fromString(const std::string& text, SearchMethod& out) {
+  if (text == "auto")
+    out = SearchMethod::kAuto;
+  else if (text == "organized")
+    out = SearchMethod::kOrganized;
+  else if (text == "kdtree")
+    out = SearchMethod::kKdTree;
   else
     return false;
   return true;

@@ -64,8 +64,9 @@ bool yamlInteger(const YamlEntry& entry, long long min, long long max, long long
 }
 
 using P = GreenSegParameters;
-using Member = std::variant<double P::*, int P::*, std::uint32_t P::*, PlaneMethod P::*,
-                            HeightReference P::*, DistanceReference P::*, SeedRule P::*>;
+using Member =
+    std::variant<double P::*, int P::*, std::uint32_t P::*, PlaneMethod P::*, HeightReference P::*,
+                 DistanceReference P::*, SeedRule P::*, SearchMethod P::*>;
 
 /// Every parameter once: the parser, the writer and the shipped default file all follow it.
 struct Field {
@@ -109,6 +110,9 @@ const Field kFields[] = {
     {"seed_rule", &P::seed_rule, "region-growing seed (Eq. 17)", "closest | band"},
     {"seed_band", &P::seed_band, "[m] width of the xy band for seed_rule band"},
     {"kappa_noise", &P::kappa_noise, "rejected ground above this kappa becomes noise"},
+    {"search", &P::search,
+     "neighbours for Eqs. 10-19: image grid (organized) or kd-tree (the exact reference)",
+     "auto | organized | kdtree"},
 };
 
 struct ValueReader {

@@ -94,8 +94,9 @@ class StageTools : public ToolTest {
   }
 
   std::vector<std::string> pipelineArguments(const std::vector<std::string>& base) const {
+    // The stage tools are the kd-tree reference path; so is this pipeline run.
     return concat(concat(concat({kFixture, path("full.pcd"), "-transform", kLearn0Transform,
-                                 "-obstacles", path("full_obstacles.pcd")},
+                                 "-obstacles", path("full_obstacles.pcd"), "-search", "kdtree"},
                                 kSubsampledSurface),
                          kSubsampledGrowing),
                   base);

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <memory>
 #include <optional>
 
 #include <pcl/point_cloud.h>
@@ -24,10 +25,18 @@ enum class Method {
 /// brought into base_link by Eq. 1; without it the input is already in base_link, and
 /// setCameraPose() tells where the camera was (for the camera-depth filters). With neither,
 /// the Table 2 distance limits apply to the Euclidean distance from the base_link origin.
+///
+/// Neighbourhoods (parameter `search`): organized input with a pinhole pixel grid takes the
+/// organized fast path (OrganizedLocalSurfaceEstimation, OrganizedSeededRegionGrowing),
+/// anything else the kd-tree reference path. The pipeline keeps its work buffers between
+/// frames, so one pipeline object serves one thread; copies get buffers of their own.
 class GreenSegPipeline {
  public:
   explicit GreenSegPipeline(const GreenSegParameters& parameters = GreenSegParameters(),
                             Method method = Method::kGreenSeg);
+  ~GreenSegPipeline();
+  GreenSegPipeline(const GreenSegPipeline& other);
+  GreenSegPipeline& operator=(const GreenSegPipeline& other);
 
   /// Throws std::invalid_argument with validate()'s message when the parameters are invalid.
   void setParameters(const GreenSegParameters& parameters);
@@ -41,17 +50,26 @@ class GreenSegPipeline {
   void setCameraPose(const Eigen::Isometry3f& camera_to_base) { camera_pose_ = camera_to_base; }
   void clearCameraPose() { camera_pose_.reset(); }
 
-  /// Runs one frame. Any point type with x y z; its other fields are not read.
+  /// Runs one frame. Any point type with x y z; its other fields are not read. Throws
+  /// std::runtime_error when search = organized and the cloud has no pinhole pixel grid.
   template <typename PointInT>
   void compute(const pcl::PointCloud<PointInT>& input, GreenSegResult& result) const;
 
  private:
+  struct Workspace;
+
   void run(GreenSegResult& result) const;
+  bool chooseOrganized(GreenSegResult& result) const;
+  void filterCandidates(GreenSegResult& result) const;
+  void verifyKdTree(GreenSegResult& result) const;
+  void verifyOrganized(GreenSegResult& result) const;
+  void fuse(GreenSegResult& result) const;
 
   GreenSegParameters parameters_;
   Method method_;
   std::optional<Eigen::Isometry3f> extrinsics_;
   std::optional<Eigen::Isometry3f> camera_pose_;
+  std::unique_ptr<Workspace> workspace_;  ///< buffers reused frame to frame (not shared)
 };
 
 }  // namespace pcl_greenseg

@@ -39,6 +39,11 @@ struct GreenSegResult {
   std::size_t rho_candidates = 0;      ///< |P_ground^rho|  (Eq. 14)
   std::size_t kappa_candidates = 0;    ///< |P_ground^kappa| (Eq. 16)
   std::size_t region_points = 0;       ///< |P_ground^RG|   (Eq. 19)
+  /// Where the neighbourhoods came from: "organized" (image grid) or "kdtree" (reference),
+  /// and under search = auto why the kd-tree was taken ("" otherwise).
+  std::string search;
+  std::string search_note;
+  std::size_t exact_points = 0;  ///< organized path: points decided by its exact pass
   std::array<std::size_t, kNumLabels> label_counts{};
 
   std::vector<StageTiming> timings;

@@ -1,5 +1,8 @@
 #pragma once
 
+#include <cstdint>
+#include <vector>
+
 #include <pcl/PointIndices.h>
 #include <pcl/filters/filter.h>
 #include <pcl/point_types.h>
@@ -46,6 +49,7 @@ class LabelFuser : public pcl::Filter<PointT> {
 
  private:
   pcl::Indices region_;
+  std::vector<std::uint8_t> verified_;
   NormalCloud::ConstPtr normals_;
   float kappa_noise_ = 0.25F;
   bool obstacles_include_noise_ = true;

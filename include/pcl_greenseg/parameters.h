@@ -29,6 +29,13 @@ enum class SeedRule {
   kBand,     ///< the connected component with most candidates within seed_band of the closest
 };
 
+/// Where the neighbourhood work (Eqs. 10-12, 15 and 17-19) finds its neighbours.
+enum class SearchMethod {
+  kAuto,       ///< kOrganized for organized pinhole clouds, kKdTree otherwise
+  kOrganized,  ///< the image grid of an organized cloud (the fast path)
+  kKdTree,     ///< a kd-tree over P_valid: the exact sphere of Eq. 10 (the reference path)
+};
+
 /// What happens to base ground rejected by the verification stage (Eq. 21, "obstacle or
 /// noise depending on kappa"): points whose neighbourhood is too sparse for a normal
 /// (|N_i| < n_neighbors, Sec. 3.2.1) are noise; others are noise when kappa > kappa_noise
@@ -63,6 +70,7 @@ struct GreenSegParameters {
   SeedRule seed_rule = SeedRule::kBand;
   double seed_band = 0.5;     ///< [m] width of the xy band for SeedRule::kBand
   double kappa_noise = 0.25;  ///< rejected ground above this kappa becomes noise
+  SearchMethod search = SearchMethod::kAuto;
 };
 
 /// Checks ranges and consistency; returns an empty string when valid, otherwise one line
@@ -73,9 +81,11 @@ std::string toString(PlaneMethod method);
 std::string toString(HeightReference reference);
 std::string toString(DistanceReference reference);
 std::string toString(SeedRule rule);
+std::string toString(SearchMethod method);
 bool fromString(const std::string& text, PlaneMethod& out);
 bool fromString(const std::string& text, HeightReference& out);
 bool fromString(const std::string& text, DistanceReference& out);
 bool fromString(const std::string& text, SeedRule& out);
+bool fromString(const std::string& text, SearchMethod& out);
 
 }  // namespace pcl_greenseg

@@ -12,9 +12,10 @@ void LabelFuser<PointT>::applyFilter(pcl::PointCloud<PointT>& output) {
   output = *this->input_;
   obstacles_.clear();
   const bool has_normals = normals_ && normals_->size() == this->input_->size();
-  std::vector<bool> verified(this->input_->size(), false);
+  auto& verified = verified_;  // kept between calls: no allocation per frame
+  verified.assign(this->input_->size(), 0);
   for (const auto i : region_)
-    if (i >= 0 && static_cast<std::size_t>(i) < verified.size()) verified[i] = true;
+    if (i >= 0 && static_cast<std::size_t>(i) < verified.size()) verified[i] = 1;
 
   for (const auto i : *this->indices_) {
     auto& point = output[i];

@@ -1,0 +1,350 @@
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <Eigen/Eigenvalues>
+
+#include "pcl_greenseg/organized_local_surface_estimation.h"
+
+namespace pcl_greenseg {
+
+namespace organized_detail {
+
+// Exact n S_ab - S_a S_b of 64-bit sums (GCC and Clang; __extension__ keeps -Wpedantic quiet).
+__extension__ typedef __int128 Int128;
+
+/// Squared distance exactly as FLANN's L2 accumulates it for 3-D points (left to right,
+/// in float): the exact pass must draw the kd-tree's sphere boundary bit for bit.
+inline float squaredDistance(const Eigen::Vector3f& a, const Eigen::Vector3f& b) {
+  const float dx = a.x() - b.x(), dy = a.y() - b.y(), dz = a.z() - b.z();
+  float result = 0.0F;
+  result += dx * dx;
+  result += dy * dy;
+  result += dz * dz;
+  return result;
+}
+
+/// Normal and kappa from a covariance, with LocalSurfaceEstimation's acceptance rule.
+/// False when the neighbourhood has no unique normal.
+template <typename Scalar>
+bool surfaceFromCovariance(const Eigen::Matrix<Scalar, 3, 3>& covariance, pcl::Normal& out) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<Scalar, 3, 3>> solver(covariance);
+  if (solver.info() != Eigen::Success) return false;
+  const auto lambda = solver.eigenvalues();  // ascending
+  const Scalar trace = lambda.sum();
+  if (!(lambda(1) > Scalar(1e-12) * std::max(Scalar(1e-12), lambda(2)) && trace > Scalar(0)))
+    return false;
+  Eigen::Matrix<Scalar, 3, 1> m = solver.eigenvectors().col(0);  // Eq. 12
+  if (m.z() < Scalar(0)) m = -m;
+  out.normal_x = static_cast<float>(m.x());
+  out.normal_y = static_cast<float>(m.y());
+  out.normal_z = static_cast<float>(m.z());
+  out.curvature = static_cast<float>(std::max(Scalar(0), lambda(0)) / trace);  // Eq. 15
+  return true;
+}
+
+}  // namespace organized_detail
+
+template <typename PointT>
+OrganizedLocalSurfaceEstimation<PointT>::OrganizedLocalSurfaceEstimation() {
+  this->feature_name_ = "OrganizedLocalSurfaceEstimation";
+}
+
+template <typename PointT>
+bool OrganizedLocalSurfaceEstimation<PointT>::initCompute() {
+  if (!pcl::PCLBase<PointT>::initCompute()) return false;
+  const auto fail = [this](const char* reason) {
+    PCL_ERROR("[pcl_greenseg::%s] %s\n", this->getClassName().c_str(), reason);
+    this->deinitCompute();
+    return false;
+  };
+  if (this->surface_ && this->surface_ != this->input_)
+    return fail("the organized path takes its neighbours from the input cloud itself.");
+  this->surface_ = this->input_;
+  this->fake_surface_ = true;
+  const auto& cloud = *this->input_;
+  if (cloud.height <= 1 || static_cast<std::size_t>(cloud.width) * cloud.height != cloud.size())
+    return fail("the input cloud is not organized.");
+  if (!projection_.valid()) return fail("no image projection was set.");
+  if (!(this->search_radius_ > 0.0)) return fail("the search radius r must be positive.");
+
+  valid_.assign(cloud.size(), 0);
+  if (surface_indices_) {
+    for (const auto i : *surface_indices_)
+      if (i >= 0 && static_cast<std::size_t>(i) < cloud.size()) valid_[i] = 1;
+  } else {
+    for (std::size_t i = 0; i < cloud.size(); ++i)
+      valid_[i] = cloud[i].getVector3fMap().allFinite() ? 1 : 0;
+  }
+  buildMomentTables();
+  return true;
+}
+
+template <typename PointT>
+void OrganizedLocalSurfaceEstimation<PointT>::buildMomentTables() {
+  const auto& cloud = *this->input_;
+  const std::size_t width = cloud.width, height = cloud.height;
+  origin_ = projection_.cloudToCamera().inverse().translation();
+
+  // Fixed point: exact integer sums. The unit is 0.1 mm unless the extent of the points
+  // would let sum(p p^T) overflow 63 bits, then coarser.
+  float extent = 1e-3F;
+  std::size_t count = 0;
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    if (!valid_[i]) continue;
+    extent = std::max(extent, (cloud[i].getVector3fMap() - origin_).cwiseAbs().maxCoeff());
+    ++count;
+  }
+  const double limit = std::sqrt(4.0e18 / static_cast<double>(std::max<std::size_t>(count, 1)));
+  scale_ = std::min(1e4, limit / static_cast<double>(extent));
+
+  const std::size_t stride = (width + 1) * kChannels;
+  moments_.resize((height + 1) * stride);
+  std::fill(moments_.begin(), moments_.begin() + static_cast<std::ptrdiff_t>(stride), 0);
+  for (std::size_t v = 0; v < height; ++v) {
+    std::int64_t row[kChannels] = {};
+    const std::int64_t* above = moments_.data() + v * stride;
+    std::int64_t* here = moments_.data() + (v + 1) * stride;
+    for (int c = 0; c < kChannels; ++c) here[c] = 0;
+    for (std::size_t u = 0; u < width; ++u) {
+      const std::size_t i = v * width + u;
+      if (valid_[i]) {
+        const Eigen::Vector3f q = cloud[i].getVector3fMap() - origin_;
+        const std::int64_t x = std::llround(q.x() * scale_), y = std::llround(q.y() * scale_),
+                           z = std::llround(q.z() * scale_);
+        row[0] += 1, row[1] += x, row[2] += y, row[3] += z;
+        row[4] += x * x, row[5] += x * y, row[6] += x * z;
+        row[7] += y * y, row[8] += y * z, row[9] += z * z;
+      }
+      const std::size_t at = (u + 1) * kChannels;
+      for (int c = 0; c < kChannels; ++c) here[at + c] = above[at + c] + row[c];
+    }
+  }
+}
+
+template <typename PointT>
+void OrganizedLocalSurfaceEstimation<PointT>::boxSums(int u0, int v0, int u1, int v1,
+                                                      std::int64_t* sums) const {
+  const std::size_t stride = (static_cast<std::size_t>(this->input_->width) + 1) * kChannels;
+  const std::int64_t* t00 = moments_.data() + v0 * stride + u0 * kChannels;
+  const std::int64_t* t01 = moments_.data() + v0 * stride + (u1 + 1) * kChannels;
+  const std::int64_t* t10 = moments_.data() + (v1 + 1) * stride + u0 * kChannels;
+  const std::int64_t* t11 = moments_.data() + (v1 + 1) * stride + (u1 + 1) * kChannels;
+  for (int c = 0; c < kChannels; ++c) sums[c] = t11[c] - t01[c] - t10[c] + t00[c];
+}
+
+template <typename PointT>
+Eigen::Matrix3d OrganizedLocalSurfaceEstimation<PointT>::scaledCovariance(const std::int64_t* s) {
+  // n^2 C = n S_ab - S_a S_b, exactly in 128-bit integers, then rounded once to double.
+  using organized_detail::Int128;
+  const auto centred = [s](int ab, int a, int b) {
+    return static_cast<double>(Int128(s[0]) * s[ab] - Int128(s[a]) * s[b]);
+  };
+  Eigen::Matrix3d c;
+  c(0, 0) = centred(4, 1, 1), c(0, 1) = centred(5, 1, 2), c(0, 2) = centred(6, 1, 3);
+  c(1, 1) = centred(7, 2, 2), c(1, 2) = centred(8, 2, 3), c(2, 2) = centred(9, 3, 3);
+  c(1, 0) = c(0, 1), c(2, 0) = c(0, 2), c(2, 1) = c(1, 2);
+  return c;
+}
+
+template <typename PointT>
+bool OrganizedLocalSurfaceEstimation<PointT>::estimateBox(pcl::index_t i, pcl::Normal& out,
+                                                          int& count) const {
+  using organized_detail::Int128;
+  const auto& cloud = *this->input_;
+  const int width = static_cast<int>(cloud.width), height = static_cast<int>(cloud.height);
+  const int u = i % width, v = i / width;
+  const float r = static_cast<float>(this->search_radius_);
+  const Eigen::Vector3f p = cloud[i].getVector3fMap();
+  const Eigen::Vector3f pc = projection_.toCamera(p);
+  if (!(pc.z() > r)) return false;
+
+  // The disk of radius r on the surface through p parallel to the ground plane, seen in the
+  // image: the pixel Jacobian of that plane at p (ray-plane intersections half a pixel apart).
+  const Eigen::Vector3f n = projection_.cloudToCamera().linear() * plane_.normal;
+  const Eigen::Vector3f ray = pc / pc.z();
+  const float n_dot_p = n.dot(pc);
+  if (!(std::abs(n.dot(ray)) >= margins_.min_cos_incidence * ray.norm())) return false;
+  const auto onPlane = [&](float du, float dv) {
+    const Eigen::Vector3f d(ray.x() + du / projection_.fx(), ray.y() + dv / projection_.fy(), 1.0F);
+    return Eigen::Vector3f(d * (n_dot_p / n.dot(d)));
+  };
+  const Eigen::Vector3f ju = onPlane(0.5F, 0.0F) - onPlane(-0.5F, 0.0F);
+  const Eigen::Vector3f jv = onPlane(0.0F, 0.5F) - onPlane(0.0F, -0.5F);
+  const double g11 = ju.squaredNorm(), g12 = ju.dot(jv), g22 = jv.squaredNorm();
+  const double det = g11 * g22 - g12 * g12;
+  if (!(det > 0.0)) return false;
+  // Image covariance of the ellipse: (r^2 / 4) (J^T J)^-1; a box of half width A has A(A+1)/3.
+  const double quarter_r2 = 0.25 * static_cast<double>(r) * r;
+  const auto halfWidth = [](double variance) {
+    return std::max(1,
+                    static_cast<int>(std::lround((-1.0 + std::sqrt(1.0 + 12.0 * variance)) / 2)));
+  };
+  const int a = halfWidth(quarter_r2 * g22 / det), b = halfWidth(quarter_r2 * g11 / det);
+  const int u0 = std::max(0, u - a), u1 = std::min(width - 1, u + a);
+  const int v0 = std::max(0, v - b), v1 = std::min(height - 1, v + b);
+
+  std::int64_t s[kChannels];
+  boxSums(u0, v0, u1, v1, s);
+  const std::int64_t box_n = s[0];
+  if (box_n < 3) return false;
+
+  constexpr double kPi = 3.14159265358979323846;
+  const double ellipse_area = kPi * quarter_r2 * 4.0 / std::sqrt(det);
+  const double box_area = static_cast<double>(2 * a + 1) * (2 * b + 1);
+  const double count_estimate = static_cast<double>(box_n) * ellipse_area / box_area;
+  if (count_estimate < margins_.neighbours * decisions_.n_neighbors) return false;
+
+  const Eigen::Matrix3d c = scaledCovariance(s);  // n^2 C, Eq. 11
+  const double trace = c.trace();
+  if (!(trace > 0.0)) return false;
+  const Eigen::Matrix3f unit_trace = (c / trace).cast<float>();
+  if (!organized_detail::surfaceFromCovariance(unit_trace, out)) return false;
+
+  // Points of the box far outside the sphere (a depth discontinuity: a table edge over the
+  // floor) raise the in-plane spread about p above the disk's; the box moments on the plane
+  // give A(A+1)/3 |J_u|^2 + B(B+1)/3 |J_v|^2. Off-plane noise (far Kinect depth terraces)
+  // is taken out: it is kappa's business, bounded below.
+  const Eigen::Vector3f pq = (p - origin_) * static_cast<float>(scale_);
+  const std::int64_t px = std::llround(pq.x()), py = std::llround(pq.y()),
+                     pz = std::llround(pq.z());
+  const Int128 sum_sq = Int128(s[4]) + s[7] + s[9] -
+                        2 * (Int128(px) * s[1] + Int128(py) * s[2] + Int128(pz) * s[3]) +
+                        Int128(box_n) * (Int128(px) * px + Int128(py) * py + Int128(pz) * pz);
+  const double msd = static_cast<double>(sum_sq) / static_cast<double>(box_n) / (scale_ * scale_);
+  const double box_trace = trace / (static_cast<double>(box_n) * box_n) / (scale_ * scale_);
+  const double in_plane = msd - box_trace * out.curvature;
+  const double disk_msd = a * (a + 1) / 3.0 * g11 + b * (b + 1) / 3.0 * g22;
+  if (!(in_plane <= margins_.spread * disk_msd)) return false;
+
+  // Certified only if no threshold lies within its margin of the box answer. A few points
+  // of another surface inside the box (an edge in front or behind) raise kappa and tilt
+  // the normal a little, never the other way: so a box "candidate" is trusted, a box
+  // rejection only when the normal is far off the plane's (a wall, the side of an object).
+  const float rho = std::abs(out.normal_x * plane_.normal.x() + out.normal_y * plane_.normal.y() +
+                             out.normal_z * plane_.normal.z());
+  const float kappa = out.curvature;
+  const float dk = margins_.kappa;
+  const bool candidate = rho >= decisions_.rho_min && kappa <= decisions_.kappa_max;
+  if (candidate) {
+    if (rho < decisions_.rho_min + margins_.rho || kappa > decisions_.kappa_max * (1.0F - dk))
+      return false;
+    // What the box may have missed: the sphere lies inside the conservative window, so its
+    // energy off the box plane, sum (m^T (q - c))^2, is at most the window's. That bounds
+    // the sphere's lambda_min, hence kappa: another surface anywhere within r shows here.
+    int half_u = 0, half_v = 0;
+    projection_.window(p, r, half_u, half_v);
+    std::int64_t w[kChannels];
+    boxSums(std::max(0, u - half_u), std::max(0, v - half_v), std::min(width - 1, u + half_u),
+            std::min(height - 1, v + half_v), w);
+    const Eigen::Vector3d m(out.normal_x, out.normal_y, out.normal_z);
+    const Eigen::Vector3d box_mean(s[1], s[2], s[3]), window_mean(w[1], w[2], w[3]);
+    const double nw = static_cast<double>(w[0]);
+    const double m_offset = m.dot(window_mean / nw - box_mean / static_cast<double>(box_n));
+    const double off_plane =
+        (m.dot(scaledCovariance(w) * m) / nw + nw * m_offset * m_offset) / (scale_ * scale_);
+    const double sphere_trace = trace / (static_cast<double>(box_n) * box_n) / (scale_ * scale_);
+    const double kappa_bound = off_plane / count_estimate / sphere_trace;
+    if (!(kappa_bound <= decisions_.kappa_max * (1.0F - dk))) return false;
+  } else {
+    // A rejection must not come from points outside the sphere: their spread gives them away.
+    if (!(rho <= decisions_.rho_min - margins_.rho_reject) ||
+        !(in_plane <= margins_.reject_spread * disk_msd) ||
+        std::abs(kappa - decisions_.kappa_noise) < dk * decisions_.kappa_noise)
+      return false;
+  }
+  count = static_cast<int>(std::lround(count_estimate));
+  return true;
+}
+
+template <typename PointT>
+void OrganizedLocalSurfaceEstimation<PointT>::estimateExact(pcl::index_t i, pcl::Normal& out,
+                                                            int& count) {
+  const auto& cloud = *this->input_;
+  const int width = static_cast<int>(cloud.width), height = static_cast<int>(cloud.height);
+  const int u = i % width, v = i / width;
+  const float r = static_cast<float>(this->search_radius_);
+  const float r2 = r * r;
+  const Eigen::Vector3f p = cloud[i].getVector3fMap();
+  int half_u = 0, half_v = 0;
+  projection_.window(p, r, half_u, half_v);
+  const int u0 = std::max(0, u - std::min(half_u, width)), u1 = std::min(width - 1, u + half_u);
+  const int v0 = std::max(0, v - std::min(half_v, height)), v1 = std::min(height - 1, v + half_v);
+
+  // Eq. 10: the kd-tree's sphere (FLANN keeps d^2 < r^2).
+  neighbours_.clear();
+  for (int y = v0; y <= v1; ++y) {
+    const std::size_t row = static_cast<std::size_t>(y) * width;
+    for (int x = u0; x <= u1; ++x) {
+      if (!valid_[row + x]) continue;
+      const Eigen::Vector3f q = cloud[row + x].getVector3fMap();
+      if (organized_detail::squaredDistance(q, p) < r2) neighbours_.push_back(q);
+    }
+  }
+  count = static_cast<int>(neighbours_.size());
+  if (count < decisions_.n_neighbors || count < 3) return;
+
+  // Eq. 11 as the reference forms it: two passes in double.
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (const auto& q : neighbours_) centroid += q.cast<double>();
+  centroid /= static_cast<double>(count);
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+  for (const auto& q : neighbours_) {
+    const Eigen::Vector3d d = q.cast<double>() - centroid;
+    covariance.noalias() += d * d.transpose();
+  }
+  covariance /= static_cast<double>(count);
+  organized_detail::surfaceFromCovariance(covariance, out);
+}
+
+template <typename PointT>
+void OrganizedLocalSurfaceEstimation<PointT>::estimate(pcl::index_t i, pcl::Normal& out,
+                                                       int& count) {
+  constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+  out.normal_x = out.normal_y = out.normal_z = out.curvature = kNaN;
+  count = 0;
+  if (!(*this->input_)[i].getVector3fMap().allFinite()) return;
+  if (!exact_only_ && estimateBox(i, out, count)) return;
+  out.normal_x = out.normal_y = out.normal_z = out.curvature = kNaN;
+  ++exact_count_;
+  estimateExact(i, out, count);
+}
+
+template <typename PointT>
+void OrganizedLocalSurfaceEstimation<PointT>::computeFeature(PointCloudOut& output) {
+  exact_count_ = 0;
+  neighbour_counts_.resize(this->indices_->size());
+  for (std::size_t k = 0; k < this->indices_->size(); ++k)
+    estimate((*this->indices_)[k], output[k], neighbour_counts_[k]);
+}
+
+template <typename PointT>
+void OrganizedLocalSurfaceEstimation<PointT>::computeAligned(pcl::PointCloud<pcl::Normal>& normals,
+                                                             std::vector<std::uint32_t>* counts) {
+  constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+  pcl::Normal none;
+  none.normal_x = none.normal_y = none.normal_z = none.curvature = kNaN;
+  const std::size_t n = this->input_ ? this->input_->size() : 0;
+  normals.resize(n);
+  std::fill(normals.begin(), normals.end(), none);
+  if (this->input_) {
+    normals.width = this->input_->width;
+    normals.height = this->input_->height;
+    normals.header = this->input_->header;
+  }
+  if (counts) counts->assign(n, 0);
+  exact_count_ = 0;
+  neighbour_counts_.clear();
+  if (!initCompute()) return;
+  // Written in place: no per-index output cloud to allocate and scatter.
+  for (const auto i : *this->indices_) {
+    int count = 0;
+    estimate(i, normals[i], count);
+    if (counts) (*counts)[i] = static_cast<std::uint32_t>(count);
+  }
+  this->deinitCompute();
+}
+
+}  // namespace pcl_greenseg

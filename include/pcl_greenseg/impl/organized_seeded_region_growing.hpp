@@ -1,0 +1,216 @@
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+
+#include "pcl_greenseg/impl/organized_local_surface_estimation.hpp"
+#include "pcl_greenseg/normal_consistency_filter.h"
+#include "pcl_greenseg/organized_seeded_region_growing.h"
+
+namespace pcl_greenseg {
+
+template <typename PointT>
+void OrganizedSeededRegionGrowing<PointT>::setParameters(const GreenSegParameters& parameters) {
+  h_ground_ = static_cast<float>(parameters.max_surface_height);
+  rho_min_ = static_cast<float>(parameters.rho_min);
+  r_g_ = static_cast<float>(parameters.r_growing);
+  seed_rule_ = parameters.seed_rule;
+  seed_band_ = static_cast<float>(parameters.seed_band);
+}
+
+template <typename PointT>
+pcl::index_t OrganizedSeededRegionGrowing<PointT>::find(pcl::index_t i) {
+  while (parent_[i] != i) {
+    parent_[i] = parent_[parent_[i]];  // path halving
+    i = parent_[i];
+  }
+  return i;
+}
+
+template <typename PointT>
+void OrganizedSeededRegionGrowing<PointT>::join(pcl::index_t a, pcl::index_t b) {
+  a = find(a);
+  b = find(b);
+  if (a == b) return;
+  // The lower index becomes the root: roots do not depend on the order of the joins.
+  if (a < b)
+    parent_[b] = a;
+  else
+    parent_[a] = b;
+}
+
+template <typename PointT>
+float OrganizedSeededRegionGrowing<PointT>::xyDistance(pcl::index_t i) const {
+  const PointT& p = (*input_)[i];
+  return std::sqrt(p.x * p.x + p.y * p.y);
+}
+
+template <typename PointT>
+void OrganizedSeededRegionGrowing<PointT>::linkGridNeighbours() {
+  const auto& cloud = *input_;
+  const int width = static_cast<int>(cloud.width), height = static_cast<int>(cloud.height);
+  const float r2 = r_g_ * r_g_;
+  // Each pixel looks at all 8 neighbours (to know whether it is on a border) and joins the
+  // ones within r_g (Eq. 18 iii); every pair is joined from both sides, harmlessly.
+  for (const auto i : members_) {
+    const int u = i % width, v = i / width;
+    const Eigen::Vector3f p = cloud[i].getVector3fMap();
+    bool border = false;
+    for (int dv = -1; dv <= 1; ++dv) {
+      const int y = v + dv;
+      if (y < 0 || y >= height) continue;
+      for (int du = -1; du <= 1; ++du) {
+        const int x = u + du;
+        if ((du == 0 && dv == 0) || x < 0 || x >= width) continue;
+        const pcl::index_t j = y * width + x;
+        if (eligible_[j] && organized_detail::squaredDistance(cloud[j].getVector3fMap(), p) < r2) {
+          join(i, j);
+        } else {
+          border = true;
+        }
+      }
+    }
+    border_[i] = border ? 1 : 0;
+  }
+}
+
+template <typename PointT>
+void OrganizedSeededRegionGrowing<PointT>::linkAcrossGaps() {
+  const auto& cloud = *input_;
+  const int width = static_cast<int>(cloud.width), height = static_cast<int>(cloud.height);
+  const float r2 = r_g_ * r_g_;
+  border_count_ = 0;
+  for (const auto i : members_) {
+    if (!border_[i]) continue;
+    ++border_count_;
+    const int u = i % width, v = i / width;
+    const Eigen::Vector3f p = cloud[i].getVector3fMap();
+    int half_u = 0, half_v = 0;
+    projection_.window(p, r_g_, half_u, half_v);
+    const int u0 = std::max(0, u - std::min(half_u, width)), u1 = std::min(width - 1, u + half_u);
+    const int v0 = std::max(0, v - std::min(half_v, height)), v1 = std::min(height - 1, v + half_v);
+    for (int y = v0; y <= v1; ++y) {
+      const pcl::index_t row = y * width;
+      for (int x = u0; x <= u1; ++x) {
+        const pcl::index_t j = row + x;
+        if (!eligible_[j] ||
+            !(organized_detail::squaredDistance(cloud[j].getVector3fMap(), p) < r2))
+          continue;
+        join(i, j);
+      }
+    }
+  }
+}
+
+template <typename PointT>
+pcl::index_t OrganizedSeededRegionGrowing<PointT>::chooseRoot(pcl::index_t closest,
+                                                              float closest_distance) {
+  if (seed_rule_ == SeedRule::kClosest) return find(closest);
+  // SeededRegionGrowing visits components in the order of their first candidate (in index
+  // order) and keeps the first with most candidates in the band, unless a later one with as
+  // many holds the closest candidate.
+  const float band_limit = closest_distance + seed_band_;
+  for (const auto i : members_) in_band_[find(i)] = 0;
+  for (const auto i : members_)
+    if (xyDistance(i) <= band_limit) ++in_band_[find(i)];
+  const pcl::index_t closest_root = find(closest);
+  pcl::index_t best = -1;
+  std::uint32_t best_count = 0;
+  for (const auto i : members_) {
+    const pcl::index_t root = find(i);
+    if (border_[root] == 2) continue;  // visited
+    border_[root] = 2;
+    const std::uint32_t count = in_band_[root];
+    if (count > best_count || (count == best_count && root == closest_root && count > 0)) {
+      best = root;
+      best_count = count;
+    }
+  }
+  return best;
+}
+
+template <typename PointT>
+void OrganizedSeededRegionGrowing<PointT>::segment(pcl::PointIndices& region) {
+  region.indices.clear();
+  seed_ = -1;
+  border_count_ = 0;
+  if (!this->initCompute()) return;
+  region.header = input_->header;
+  const auto& cloud = *input_;
+  const std::size_t n = cloud.size();
+  if (cloud.height <= 1 || static_cast<std::size_t>(cloud.width) * cloud.height != n ||
+      !projection_.valid()) {
+    PCL_ERROR(
+        "[pcl_greenseg::OrganizedSeededRegionGrowing] needs an organized cloud and its "
+        "projection.\n");
+    this->deinitCompute();
+    return;
+  }
+  if (normals_ && normals_->size() != n) {
+    PCL_ERROR("[pcl_greenseg::OrganizedSeededRegionGrowing] needs one normal per input point.\n");
+    this->deinitCompute();
+    return;
+  }
+
+  // Conditions (i) and (ii) of Eq. 18, as SeededRegionGrowing tests them.
+  eligible_.assign(n, 0);
+  border_.resize(n);
+  parent_.resize(n);
+  in_band_.resize(n);
+  members_.clear();
+  for (const auto i : *indices_) {
+    const Eigen::Vector3f p = cloud[i].getVector3fMap();
+    if (!p.allFinite() || std::abs(plane_.signedDistance(p)) > h_ground_) continue;
+    if (normals_ && !(normalConsistency((*normals_)[i], plane_.normal) >= rho_min_)) continue;
+    if (eligible_[i]) continue;  // a repeated index
+    eligible_[i] = 1;
+    parent_[i] = i;
+    members_.push_back(i);
+  }
+  if (members_.empty()) {
+    this->deinitCompute();
+    return;
+  }
+
+  // Eq. 17; the strict comparison keeps the first of equally close candidates.
+  pcl::index_t closest = members_.front();
+  float closest_distance = xyDistance(closest);
+  for (const auto i : members_) {
+    const float d = xyDistance(i);
+    if (d < closest_distance) {
+      closest = i;
+      closest_distance = d;
+    }
+  }
+
+  linkGridNeighbours();
+  linkAcrossGaps();
+  const pcl::index_t root = chooseRoot(closest, closest_distance);
+  if (root >= 0) {
+    for (std::size_t i = 0; i < n; ++i)
+      if (eligible_[i] && find(static_cast<pcl::index_t>(i)) == root)
+        region.indices.push_back(static_cast<pcl::index_t>(i));
+  }
+  if (!region.indices.empty()) {
+    seed_ = region.indices.front();
+    float seed_distance = xyDistance(seed_);
+    for (const auto i : region.indices) {
+      const float d = xyDistance(i);
+      if (d < seed_distance) {
+        seed_ = i;
+        seed_distance = d;
+      }
+    }
+  }
+  this->deinitCompute();
+}
+
+template <typename PointT>
+void OrganizedSeededRegionGrowing<PointT>::extract(std::vector<pcl::PointIndices>& clusters) {
+  clusters.clear();
+  pcl::PointIndices region;
+  segment(region);
+  if (!region.indices.empty()) clusters.push_back(std::move(region));
+}
+
+}  // namespace pcl_greenseg

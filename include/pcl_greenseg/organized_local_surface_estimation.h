@@ -1,0 +1,123 @@
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <pcl/features/feature.h>
+#include <pcl/point_types.h>
+
+#include "pcl_greenseg/ground_plane.h"
+#include "pcl_greenseg/organized_projection.h"
+
+namespace pcl_greenseg {
+
+/// The organized fast path of LocalSurfaceEstimation (Eqs. 10-12, 15): the same outputs —
+/// normal m_i (up), kappa_i as `curvature`, |N_i| — found in the image grid instead of a
+/// kd-tree.
+///
+/// How, and why it stays exact where it matters:
+/// 1. Box estimate, O(1) per point. Summed-area tables of the moments (count, sum p,
+///    sum p p^T) over P_valid, in 64-bit fixed point (exact sums; the covariance is formed
+///    in 128-bit integers, so no cancellation). The sphere of Eq. 10 meets a locally planar
+///    surface in a disk of radius r; its image is an ellipse whose shape follows from the
+///    depth and the viewing angle (the surface taken parallel to the ground plane). The box
+///    has the ellipse's second moments (a uniform box of half width A has variance
+///    A(A+1)/3), so on a plane the box covariance is the disk's: same normal, same kappa.
+///    |N_i| is the box count scaled by ellipse area / box area.
+/// 2. Certification. The box answer is kept only when it cannot change a label: the box
+///    holds no points far outside the sphere (its mean squared distance to p is that of the
+///    disk, which catches depth discontinuities: a table edge over the floor), the view is
+///    not grazing, and |N_i|, rho_i and kappa_i are clear of n_neighbors, rho_min,
+///    kappa_max and kappa_noise by the margins.
+/// 3. Exact pass for the rest: every valid pixel of the conservative window of
+///    OrganizedProjection::window is tested against the sphere, so the neighbourhood is
+///    exactly the kd-tree's, and the moments are formed as the reference forms them.
+///
+/// Work buffers persist between calls: processing frames of one size allocates nothing.
+template <typename PointT>
+class OrganizedLocalSurfaceEstimation : public pcl::Feature<PointT, pcl::Normal> {
+ public:
+  using Ptr = pcl::shared_ptr<OrganizedLocalSurfaceEstimation<PointT>>;
+  using ConstPtr = pcl::shared_ptr<const OrganizedLocalSurfaceEstimation<PointT>>;
+  using PointCloudOut = typename pcl::Feature<PointT, pcl::Normal>::PointCloudOut;
+
+  /// The thresholds whose decisions the box estimate must not change.
+  struct Decisions {
+    int n_neighbors = 30;
+    float rho_min = 0.9F;
+    float kappa_max = 0.05F;
+    float kappa_noise = 0.25F;
+  };
+
+  /// Margins around the thresholds inside which the exact pass decides.
+  struct Margins {
+    float rho = 0.03F;               ///< absolute, on rho, for a box candidate
+    float rho_reject = 0.2F;         ///< a box rejection needs rho <= rho_min - this
+    float kappa = 0.35F;             ///< relative, on kappa_max and kappa_noise
+    float kappa_bound = 0.8F;        ///< the window's kappa bound below kappa_max times this
+    float neighbours = 1.5F;         ///< box |N_i| below n_neighbors times this -> exact
+    float spread = 1.25F;            ///< box in-plane spread above the disk's times this
+    float reject_spread = 1.05F;     ///< the same, for a box rejection
+    float min_cos_incidence = 0.2F;  ///< |cos| of the view ray to the surface below this
+  };
+
+  OrganizedLocalSurfaceEstimation();
+
+  void setMinNeighbours(int min_neighbours) { decisions_.n_neighbors = min_neighbours; }
+  int getMinNeighbours() const { return decisions_.n_neighbors; }
+  void setDecisions(const Decisions& decisions) { decisions_ = decisions; }
+  void setMargins(const Margins& margins) { margins_ = margins; }
+  const Margins& getMargins() const { return margins_; }
+  /// Every point through the exact pass (the box estimate off): slow, for checking.
+  void setExactOnly(bool exact_only) { exact_only_ = exact_only; }
+
+  /// P_valid (Eq. 10's domain); without it every finite point counts.
+  void setSurfaceIndices(const pcl::IndicesConstPtr& indices) { surface_indices_ = indices; }
+  /// The image model of the input cloud (fitted or set from intrinsics).
+  void setProjection(const OrganizedProjection& projection) { projection_ = projection; }
+  /// The global ground plane: it shapes the box, and rho_i = |m_i^T n| is certified on it.
+  void setGroundPlane(const GroundPlane& plane) { plane_ = plane; }
+
+  const std::vector<int>& getNeighbourCounts() const { return neighbour_counts_; }
+  /// Points the last compute decided in the exact pass.
+  std::size_t getExactCount() const { return exact_count_; }
+
+  /// As LocalSurfaceEstimation::computeAligned: one normal (and count) per input point.
+  void computeAligned(pcl::PointCloud<pcl::Normal>& normals,
+                      std::vector<std::uint32_t>* counts = nullptr);
+
+ protected:
+  bool initCompute() override;
+  void computeFeature(PointCloudOut& output) override;
+
+ private:
+  static constexpr int kChannels = 10;  // n, x, y, z, xx, xy, xz, yy, yz, zz
+
+  void buildMomentTables();
+  /// Channel sums over the pixel box [u0, u1] x [v0, v1] (inclusive).
+  void boxSums(int u0, int v0, int u1, int v1, std::int64_t* sums) const;
+  /// n^2 times the covariance of the points behind `sums`, in fixed-point units squared.
+  static Eigen::Matrix3d scaledCovariance(const std::int64_t* sums);
+  /// Box estimate of point i; false when it is not certified.
+  bool estimateBox(pcl::index_t i, pcl::Normal& out, int& count) const;
+  void estimateExact(pcl::index_t i, pcl::Normal& out, int& count);
+  void estimate(pcl::index_t i, pcl::Normal& out, int& count);
+
+  Decisions decisions_;
+  Margins margins_;
+  bool exact_only_ = false;
+  pcl::IndicesConstPtr surface_indices_;
+  OrganizedProjection projection_;
+  GroundPlane plane_;
+
+  // Per-frame state, reused across frames.
+  std::vector<std::uint8_t> valid_;          ///< P_valid mask, one byte per pixel
+  std::vector<std::int64_t> moments_;        ///< (W+1) x (H+1) x kChannels summed-area table
+  std::vector<Eigen::Vector3f> neighbours_;  ///< exact pass scratch
+  Eigen::Vector3f origin_ = Eigen::Vector3f::Zero();
+  double scale_ = 1e4;  ///< fixed-point units per metre
+  std::vector<int> neighbour_counts_;
+  std::size_t exact_count_ = 0;
+};
+
+}  // namespace pcl_greenseg

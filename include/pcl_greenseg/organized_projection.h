@@ -1,0 +1,58 @@
+#pragma once
+
+#include <string>
+
+#include <pcl/point_cloud.h>
+#include <pcl/types.h>
+#include <Eigen/Geometry>
+
+namespace pcl_greenseg {
+
+/// The pinhole projection of an organized cloud, measured from the cloud itself:
+/// u = f_x x / z + c_x and v = f_y y / z + c_y for the camera-frame coordinates of every
+/// valid pixel (u, v). The organized fast path uses it to bound, for a point p and a radius
+/// r, the image window that holds every point within r of p — conservatively, so that an
+/// exact distance test inside the window finds exactly the sphere of Eq. 10.
+///
+/// Why measure instead of taking intrinsics: PCD files carry no intrinsics, decimated and
+/// cropped clouds change them, and the bound must hold for the cloud actually given. The
+/// largest reprojection residual found widens every window.
+class OrganizedProjection {
+ public:
+  /// Fits the model to the valid pixels of an organized cloud. `camera_to_cloud` maps the
+  /// camera's optical frame to the cloud's frame (identity for a camera-frame cloud).
+  /// False (with the reason in `why`) for unorganized clouds, too few points, or residuals
+  /// above max_residual_px (not a pinhole image).
+  template <typename PointT>
+  bool fit(const pcl::PointCloud<PointT>& cloud, const pcl::Indices& valid,
+           const Eigen::Isometry3f& camera_to_cloud, std::string* why = nullptr);
+
+  /// Half widths (pixels) of the window around p's pixel that contains the projection of
+  /// every point q with |q - p| <= radius. p in the cloud's frame. Returns false when the
+  /// sphere reaches behind the camera (then the whole image is the window).
+  bool window(const Eigen::Vector3f& p, float radius, int& half_u, int& half_v) const;
+
+  Eigen::Vector3f toCamera(const Eigen::Vector3f& p) const { return cloud_to_camera_ * p; }
+  const Eigen::Isometry3f& cloudToCamera() const { return cloud_to_camera_; }
+
+  float fx() const { return fx_; }
+  float fy() const { return fy_; }
+  float cx() const { return cx_; }
+  float cy() const { return cy_; }
+  /// Largest |reprojection - pixel| over the valid points, in pixels.
+  float residual() const { return residual_; }
+  bool valid() const { return valid_; }
+
+  /// A model from known intrinsics (no fit); `residual` still widens the windows.
+  void set(float fx, float fy, float cx, float cy, const Eigen::Isometry3f& camera_to_cloud,
+           float residual = 0.5F);
+
+  static constexpr float kMaxResidualPx = 1.5F;
+
+ private:
+  float fx_ = 0.0F, fy_ = 0.0F, cx_ = 0.0F, cy_ = 0.0F, residual_ = 0.0F;
+  Eigen::Isometry3f cloud_to_camera_ = Eigen::Isometry3f::Identity();
+  bool valid_ = false;
+};
+
+}  // namespace pcl_greenseg
