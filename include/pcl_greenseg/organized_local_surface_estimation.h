@@ -111,9 +111,9 @@ class OrganizedLocalSurfaceEstimation : public pcl::Feature<PointT, pcl::Normal>
   GroundPlane plane_;
 
   // Per-frame state, reused across frames.
-  std::vector<std::uint8_t> valid_;          ///< P_valid mask, one byte per pixel
-  std::vector<std::int64_t> moments_;        ///< (W+1) x (H+1) x kChannels summed-area table
-  std::vector<Eigen::Vector3f> neighbours_;  ///< exact pass scratch
+  std::vector<std::uint8_t> valid_;    ///< P_valid mask, one byte per pixel
+  std::vector<std::int64_t> moments_;  ///< (W+1) x (H+1) x kChannels summed-area table
+  std::vector<float> xs_, ys_, zs_;    ///< P_valid coordinates, planar, for the exact pass
   Eigen::Vector3f origin_ = Eigen::Vector3f::Zero();
   double scale_ = 1e4;  ///< fixed-point units per metre
   std::vector<int> neighbour_counts_;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 #include <Eigen/Eigenvalues>
@@ -24,6 +25,53 @@ inline float squaredDistance(const Eigen::Vector3f& a, const Eigen::Vector3f& b)
   result += dy * dy;
   result += dz * dz;
   return result;
+}
+
+// Four lanes of GCC/Clang vector extensions: SSE2 on x86-64, NEON on ARM, no intrinsics.
+typedef float Float4 __attribute__((vector_size(16)));
+typedef int Int4 __attribute__((vector_size(16)));
+
+/// Moments about p of the pixels of one window row inside the sphere: the sphere test as
+/// FLANN draws it (d^2 < r^2, summed left to right in float), weight 0 or 1 without a
+/// branch, four independent lanes (no float sum is reassociated). Adds into `sums`.
+inline void accumulateRow(const float* xs, const float* ys, const float* zs, int count,
+                          const Eigen::Vector3f& p, float r2, double* sums) {
+  const Float4 px = {p.x(), p.x(), p.x(), p.x()}, py = {p.y(), p.y(), p.y(), p.y()},
+               pz = {p.z(), p.z(), p.z(), p.z()}, radius2 = {r2, r2, r2, r2};
+  const Int4 one_bits = {0x3f800000, 0x3f800000, 0x3f800000, 0x3f800000};  // 1.0F
+  Float4 acc[10] = {};
+  int x = 0;
+  for (; x + 4 <= count; x += 4) {
+    Float4 qx, qy, qz;
+    std::memcpy(&qx, xs + x, sizeof(qx));
+    std::memcpy(&qy, ys + x, sizeof(qy));
+    std::memcpy(&qz, zs + x, sizeof(qz));
+    const Float4 dx = qx - px, dy = qy - py, dz = qz - pz;
+    Float4 d2 = dx * dx;
+    d2 = d2 + dy * dy;
+    d2 = d2 + dz * dz;
+    const Int4 inside = d2 < radius2;
+    const Int4 w_bits = inside & one_bits;
+    Float4 w;
+    std::memcpy(&w, &w_bits, sizeof(w));
+    const Float4 wx = w * dx, wy = w * dy, wz = w * dz;
+    acc[0] += w, acc[1] += wx, acc[2] += wy, acc[3] += wz;
+    acc[4] += wx * dx, acc[5] += wx * dy, acc[6] += wx * dz;
+    acc[7] += wy * dy, acc[8] += wy * dz, acc[9] += wz * dz;
+  }
+  float tail[10] = {};
+  for (; x < count; ++x) {
+    const float dx = xs[x] - p.x(), dy = ys[x] - p.y(), dz = zs[x] - p.z();
+    float d2 = dx * dx;
+    d2 += dy * dy;
+    d2 += dz * dz;
+    if (!(d2 < r2)) continue;
+    tail[0] += 1.0F, tail[1] += dx, tail[2] += dy, tail[3] += dz;
+    tail[4] += dx * dx, tail[5] += dx * dy, tail[6] += dx * dz;
+    tail[7] += dy * dy, tail[8] += dy * dz, tail[9] += dz * dz;
+  }
+  for (int c = 0; c < 10; ++c)
+    sums[c] += static_cast<double>(acc[c][0]) + acc[c][1] + acc[c][2] + acc[c][3] + tail[c];
 }
 
 /// Normal and kappa from a covariance, with LocalSurfaceEstimation's acceptance rule.
@@ -71,12 +119,22 @@ bool OrganizedLocalSurfaceEstimation<PointT>::initCompute() {
   if (!(this->search_radius_ > 0.0)) return fail("the search radius r must be positive.");
 
   valid_.assign(cloud.size(), 0);
+  // Planar coordinates for the exact pass; pixels outside P_valid sit far away, so the
+  // sphere test drops them without a branch (finite: 0 * far stays 0).
+  constexpr float kFar = 1e15F;
+  xs_.assign(cloud.size(), kFar);
+  ys_.assign(cloud.size(), kFar);
+  zs_.assign(cloud.size(), kFar);
   if (surface_indices_) {
     for (const auto i : *surface_indices_)
       if (i >= 0 && static_cast<std::size_t>(i) < cloud.size()) valid_[i] = 1;
   } else {
     for (std::size_t i = 0; i < cloud.size(); ++i)
       valid_[i] = cloud[i].getVector3fMap().allFinite() ? 1 : 0;
+  }
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    if (!valid_[i]) continue;
+    xs_[i] = cloud[i].x, ys_[i] = cloud[i].y, zs_[i] = cloud[i].z;
   }
   buildMomentTables();
   return true;
@@ -273,29 +331,24 @@ void OrganizedLocalSurfaceEstimation<PointT>::estimateExact(pcl::index_t i, pcl:
   const int u0 = std::max(0, u - std::min(half_u, width)), u1 = std::min(width - 1, u + half_u);
   const int v0 = std::max(0, v - std::min(half_v, height)), v1 = std::min(height - 1, v + half_v);
 
-  // Eq. 10: the kd-tree's sphere (FLANN keeps d^2 < r^2).
-  neighbours_.clear();
+  // Eq. 10: the kd-tree's sphere, tested on every pixel of the conservative window.
+  // Branch-free over planar x/y/z arrays (invalid pixels sit far away); moments about p,
+  // per row in float (|q - p| < r keeps them small), rows summed in double.
+  double sums[10] = {};
   for (int y = v0; y <= v1; ++y) {
-    const std::size_t row = static_cast<std::size_t>(y) * width;
-    for (int x = u0; x <= u1; ++x) {
-      if (!valid_[row + x]) continue;
-      const Eigen::Vector3f q = cloud[row + x].getVector3fMap();
-      if (organized_detail::squaredDistance(q, p) < r2) neighbours_.push_back(q);
-    }
+    const std::size_t at = static_cast<std::size_t>(y) * width + u0;
+    organized_detail::accumulateRow(xs_.data() + at, ys_.data() + at, zs_.data() + at, u1 - u0 + 1,
+                                    p, r2, sums);
   }
-  count = static_cast<int>(neighbours_.size());
+  count = static_cast<int>(std::lround(sums[0]));
   if (count < decisions_.n_neighbors || count < 3) return;
 
-  // Eq. 11 as the reference forms it: two passes in double.
-  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-  for (const auto& q : neighbours_) centroid += q.cast<double>();
-  centroid /= static_cast<double>(count);
-  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
-  for (const auto& q : neighbours_) {
-    const Eigen::Vector3d d = q.cast<double>() - centroid;
-    covariance.noalias() += d * d.transpose();
-  }
-  covariance /= static_cast<double>(count);
+  // Eq. 11: C = E[d d^T] - E[d] E[d]^T about p.
+  const double inv_n = 1.0 / sums[0];
+  const Eigen::Vector3d mean(sums[1] * inv_n, sums[2] * inv_n, sums[3] * inv_n);
+  Eigen::Matrix3d covariance;
+  covariance << sums[4], sums[5], sums[6], sums[5], sums[7], sums[8], sums[6], sums[8], sums[9];
+  covariance = covariance * inv_n - mean * mean.transpose();
   organized_detail::surfaceFromCovariance(covariance, out);
 }
 
