@@ -72,3 +72,5 @@ foreach(tool pcl_greenseg pcl_greenseg_depth2pcd)
     add_dependencies(test_depth_tools tool_${tool})
   endif()
 endforeach()
+# The organized fast path against the kd-tree reference on ray-cast depth images (issue 4).
+greenseg_add_test(test_organized_path test_organized_path.cpp)

@@ -1,0 +1,251 @@
+// The organized fast path against the kd-tree reference on ray-cast depth images: a floor
+// seen from 1 m at 45 degrees, a box on it, a 2 cm and a 10 cm strip without returns.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <stdexcept>
+
+#include <pcl/common/transforms.h>
+#include <pcl/point_types.h>
+
+#include "pcl_greenseg/extrinsics.h"
+#include "pcl_greenseg/greenseg_pipeline.h"
+#include "pcl_greenseg/local_surface_estimation.h"
+#include "pcl_greenseg/organized_local_surface_estimation.h"
+#include "pcl_greenseg/organized_projection.h"
+#include "pcl_greenseg/organized_seeded_region_growing.h"
+#include "pcl_greenseg/seeded_region_growing.h"
+
+namespace pcl_greenseg::test {
+namespace {
+
+using Cloud = pcl::PointCloud<pcl::PointXYZL>;
+
+constexpr int kWidth = 320, kHeight = 240;
+constexpr float kF = 280.0F, kCx = 159.5F, kCy = 119.5F;
+
+struct DepthScene {
+  Cloud camera;  ///< organized, optical frame
+  Eigen::Isometry3f mount = fromXyzRpy(0.0, 0.0, 1.0, 0.0, 45.0, 0.0).cast<float>();
+};
+
+/// Nearest hit of a base_link ray with the floor z = 0 (minus the no-return strips) and the
+/// box [1.0, 1.2] x [-0.1, 0.1] x [0, 0.3]; infinity when nothing is hit.
+float castRay(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction) {
+  float best = std::numeric_limits<float>::infinity();
+  if (direction.z() < 0.0F) {
+    const float t = -origin.z() / direction.z();
+    const float x = origin.x() + t * direction.x();
+    const bool no_return = (x > 1.60F && x < 1.62F) || (x > 1.90F && x < 2.00F);
+    if (!no_return) best = t;
+  }
+  const Eigen::Vector3f lo(1.0F, -0.1F, 0.0F), hi(1.2F, 0.1F, 0.3F);
+  float t_near = 0.0F, t_far = best;
+  for (int k = 0; k < 3; ++k) {
+    const float a = (lo[k] - origin[k]) / direction[k], b = (hi[k] - origin[k]) / direction[k];
+    t_near = std::max(t_near, std::min(a, b));
+    t_far = std::min(t_far, std::max(a, b));
+  }
+  return t_near <= t_far ? t_near : best;
+}
+
+DepthScene renderScene(float noise_m) {
+  DepthScene scene;
+  scene.camera.width = kWidth;
+  scene.camera.height = kHeight;
+  scene.camera.is_dense = false;
+  scene.camera.resize(static_cast<std::size_t>(kWidth) * kHeight);
+  std::mt19937 rng(7U);
+  std::uniform_real_distribution<float> jitter(-noise_m, noise_m);
+  const Eigen::Matrix3f rotation = scene.mount.linear();
+  for (int v = 0; v < kHeight; ++v) {
+    for (int u = 0; u < kWidth; ++u) {
+      const Eigen::Vector3f ray((u - kCx) / kF, (v - kCy) / kF, 1.0F);  // optical, z = 1
+      const float t = castRay(scene.mount.translation(), rotation * ray);
+      pcl::PointXYZL& point = scene.camera[v * kWidth + u];
+      point.label = 0;
+      if (!std::isfinite(t) || t > 4.0F) {
+        point.x = point.y = point.z = std::numeric_limits<float>::quiet_NaN();
+        continue;
+      }
+      const float depth = t * (1.0F + (noise_m > 0.0F ? jitter(rng) : 0.0F));
+      point.getVector3fMap() = ray * depth;
+    }
+  }
+  return scene;
+}
+
+GreenSegResult runPipeline(const DepthScene& scene, SearchMethod search) {
+  GreenSegParameters parameters;
+  parameters.search = search;
+  GreenSegPipeline pipeline(parameters);
+  pipeline.setExtrinsics(scene.mount);
+  GreenSegResult result;
+  pipeline.compute(scene.camera, result);
+  return result;
+}
+
+TEST(OrganizedProjection, FitRecoversThePinholeOfADepthImage) {
+  const DepthScene scene = renderScene(0.0F);
+  pcl::Indices valid;
+  for (std::size_t i = 0; i < scene.camera.size(); ++i)
+    if (std::isfinite(scene.camera[i].z)) valid.push_back(static_cast<pcl::index_t>(i));
+  OrganizedProjection projection;
+  std::string why;
+  ASSERT_TRUE(projection.fit(scene.camera, valid, Eigen::Isometry3f::Identity(), &why)) << why;
+  EXPECT_NEAR(projection.fx(), kF, 1e-3);
+  EXPECT_NEAR(projection.fy(), kF, 1e-3);
+  EXPECT_NEAR(projection.cx(), kCx, 1e-3);
+  EXPECT_NEAR(projection.cy(), kCy, 1e-3);
+  EXPECT_LT(projection.residual(), 1e-3);
+
+  // The same cloud in base_link with its mount: the same model.
+  Cloud base;
+  pcl::transformPointCloud(scene.camera, base, scene.mount.matrix());
+  ASSERT_TRUE(projection.fit(base, valid, scene.mount, &why)) << why;
+  EXPECT_NEAR(projection.fx(), kF, 1e-2);
+
+  // Not organized, or not a pinhole image: refused with a reason.
+  Cloud flat = scene.camera;
+  flat.width = static_cast<std::uint32_t>(flat.size());
+  flat.height = 1;
+  EXPECT_FALSE(projection.fit(flat, valid, Eigen::Isometry3f::Identity(), &why));
+  EXPECT_EQ(why, "the cloud is not organized");
+  Cloud shuffled = scene.camera;
+  std::swap(shuffled[valid[10]], shuffled[valid[valid.size() / 2]]);
+  EXPECT_FALSE(projection.fit(shuffled, valid, Eigen::Isometry3f::Identity(), &why));
+  EXPECT_EQ(why, "the points do not follow one pinhole projection");
+}
+
+TEST(OrganizedProjection, WindowHoldsEveryPointOfTheSphere) {
+  const DepthScene scene = renderScene(0.002F);
+  pcl::Indices valid;
+  for (std::size_t i = 0; i < scene.camera.size(); ++i)
+    if (std::isfinite(scene.camera[i].z)) valid.push_back(static_cast<pcl::index_t>(i));
+  OrganizedProjection projection;
+  ASSERT_TRUE(projection.fit(scene.camera, valid, Eigen::Isometry3f::Identity()));
+  const float r = 0.05F;
+  std::size_t checked = 0;
+  for (std::size_t k = 0; k < valid.size(); k += 97) {
+    const pcl::index_t i = valid[k];
+    const Eigen::Vector3f p = scene.camera[i].getVector3fMap();
+    int half_u = 0, half_v = 0;
+    ASSERT_TRUE(projection.window(p, r, half_u, half_v));
+    for (const auto j : valid) {
+      if ((scene.camera[j].getVector3fMap() - p).norm() > r) continue;
+      EXPECT_LE(std::abs(j % kWidth - i % kWidth), half_u);
+      EXPECT_LE(std::abs(j / kWidth - i / kWidth), half_v);
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 10000U);
+}
+
+TEST(OrganizedLocalSurfaceEstimation, ExactPassFindsTheKdTreeSphere) {
+  const DepthScene scene = renderScene(0.002F);
+  const GreenSegResult reference = runPipeline(scene, SearchMethod::kKdTree);
+  auto base_ground = pcl::make_shared<pcl::Indices>();
+  auto valid = pcl::make_shared<pcl::Indices>();
+  for (std::size_t i = 0; i < reference.cloud->size(); ++i) {
+    if (reference.neighbours[i] > 0) base_ground->push_back(static_cast<pcl::index_t>(i));
+    if ((*reference.cloud)[i].label != 0) valid->push_back(static_cast<pcl::index_t>(i));
+  }
+  ASSERT_GT(base_ground->size(), 5000U);
+  OrganizedProjection projection;
+  ASSERT_TRUE(projection.fit(*reference.cloud, *valid, scene.mount));
+
+  OrganizedLocalSurfaceEstimation<pcl::PointXYZL> organized;
+  organized.setInputCloud(reference.cloud);
+  organized.setIndices(base_ground);
+  organized.setSurfaceIndices(valid);
+  organized.setProjection(projection);
+  organized.setGroundPlane(reference.plane);
+  organized.setRadiusSearch(0.05);
+  organized.setExactOnly(true);
+  pcl::PointCloud<pcl::Normal> normals;
+  std::vector<std::uint32_t> counts;
+  organized.computeAligned(normals, &counts);
+  EXPECT_EQ(organized.getExactCount(), base_ground->size());
+  EXPECT_EQ(normals.width, static_cast<std::uint32_t>(kWidth));
+  EXPECT_EQ(normals.height, static_cast<std::uint32_t>(kHeight));
+  for (const auto i : *base_ground) {
+    ASSERT_EQ(counts[i], reference.neighbours[i]) << "pixel " << i;
+    const pcl::Normal& a = normals[i];
+    const pcl::Normal& b = (*reference.normals)[i];
+    ASSERT_EQ(std::isfinite(a.normal_x), std::isfinite(b.normal_x)) << "pixel " << i;
+    if (!std::isfinite(a.normal_x)) continue;
+    EXPECT_NEAR(a.normal_x, b.normal_x, 1e-4);
+    EXPECT_NEAR(a.normal_z, b.normal_z, 1e-4);
+    EXPECT_NEAR(a.curvature, b.curvature, 1e-5 + 1e-3 * b.curvature);
+  }
+}
+
+class OrganizedPipeline : public ::testing::TestWithParam<float> {};
+
+TEST_P(OrganizedPipeline, LabelsAreTheReferenceLabels) {
+  const DepthScene scene = renderScene(GetParam());
+  const GreenSegResult reference = runPipeline(scene, SearchMethod::kKdTree);
+  const GreenSegResult organized = runPipeline(scene, SearchMethod::kAuto);
+  EXPECT_EQ(reference.search, "kdtree");
+  ASSERT_EQ(organized.search, "organized") << organized.search_note;
+  EXPECT_EQ(organized.cloud->width, static_cast<std::uint32_t>(kWidth));
+  EXPECT_EQ(organized.cloud->height, static_cast<std::uint32_t>(kHeight));
+  ASSERT_EQ(organized.cloud->size(), reference.cloud->size());
+  std::size_t differ = 0;
+  for (std::size_t i = 0; i < reference.cloud->size(); ++i)
+    differ += (*reference.cloud)[i].label != (*organized.cloud)[i].label ? 1 : 0;
+  EXPECT_EQ(differ, 0U);
+  EXPECT_EQ(organized.region_points, reference.region_points);
+  EXPECT_EQ(organized.seed, reference.seed);
+  // The scene has what the exact pass is for: the box's foot, the strips' edges.
+  EXPECT_GT(organized.exact_points, 0U);
+  EXPECT_LT(organized.exact_points, organized.base_ground_points);
+}
+
+INSTANTIATE_TEST_SUITE_P(Noise, OrganizedPipeline, ::testing::Values(0.0F, 0.003F));
+
+TEST(OrganizedSeededRegionGrowing, BridgesGapsNarrowerThanRgOnly) {
+  const DepthScene scene = renderScene(0.0F);
+  const GreenSegResult result = runPipeline(scene, SearchMethod::kOrganized);
+  const Cloud& out = *result.cloud;
+  std::size_t beyond_narrow = 0, beyond_wide = 0;
+  for (const auto& point : out) {
+    if (point.label != toValue(Label::kGround)) continue;
+    if (point.x > 1.62F && point.x < 1.90F) ++beyond_narrow;
+    if (point.x > 2.00F) ++beyond_wide;
+  }
+  EXPECT_GT(beyond_narrow, 300U);  // 2 cm < r_g: the region crosses
+  EXPECT_EQ(beyond_wide, 0U);      // 10 cm > r_g: it stops
+  std::size_t far_floor = 0;
+  for (const auto& point : out)
+    if (point.x > 2.05F && point.label == toValue(Label::kObstacle)) ++far_floor;
+  EXPECT_GT(far_floor, 300U);  // rejected ground beyond the cut (Eq. 21)
+}
+
+TEST(OrganizedPipeline, OrganizedSearchNeedsAPixelGrid) {
+  DepthScene scene = renderScene(0.0F);
+  scene.camera.width = static_cast<std::uint32_t>(scene.camera.size());
+  scene.camera.height = 1;
+  EXPECT_THROW(runPipeline(scene, SearchMethod::kOrganized), std::runtime_error);
+  const GreenSegResult fallback = runPipeline(scene, SearchMethod::kAuto);
+  EXPECT_EQ(fallback.search, "kdtree");
+  EXPECT_EQ(fallback.search_note, "the cloud is not organized");
+}
+
+TEST(OrganizedPipeline, OnePipelineGivesTheSameLabelsFrameAfterFrame) {
+  const DepthScene scene = renderScene(0.003F);
+  GreenSegPipeline pipeline;
+  pipeline.setExtrinsics(scene.mount);
+  GreenSegResult first, again;
+  pipeline.compute(scene.camera, first);
+  pipeline.compute(renderScene(0.0F).camera, again);  // another frame in between
+  pipeline.compute(scene.camera, again);
+  ASSERT_EQ(first.cloud->size(), again.cloud->size());
+  for (std::size_t i = 0; i < first.cloud->size(); ++i)
+    ASSERT_EQ((*first.cloud)[i].label, (*again.cloud)[i].label) << i;
+  EXPECT_EQ(first.exact_points, again.exact_points);
+}
+
+}  // namespace
+}  // namespace pcl_greenseg::test
