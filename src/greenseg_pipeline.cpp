@@ -276,7 +276,7 @@ void GreenSegPipeline::fuse(GreenSegResult& result) const {
   ws.fuser.setIndices(ws.valid);
   ws.fuser.setVerifiedGround(ws.region);
   ws.fuser.setInputNormals(result.normals);
-  ws.fuser.filter(*result.cloud);
+  ws.fuser.fuseInPlace(*result.cloud);
   result.obstacle_indices = ws.fuser.getObstacleIndices();
 }
 

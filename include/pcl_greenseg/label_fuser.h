@@ -44,10 +44,17 @@ class LabelFuser : public pcl::Filter<PointT> {
   /// P_obs^RG after filter().
   const pcl::Indices& getObstacleIndices() const { return obstacles_; }
 
+  /// filter() into the input cloud itself: pcl::Filter copies the whole cloud when output
+  /// and input are one object; a per-frame pipeline has no use for that copy. `cloud` must
+  /// be the input cloud.
+  void fuseInPlace(pcl::PointCloud<PointT>& cloud);
+
  protected:
   void applyFilter(pcl::PointCloud<PointT>& output) override;
 
  private:
+  void relabel(pcl::PointCloud<PointT>& output);
+
   pcl::Indices region_;
   std::vector<std::uint8_t> verified_;
   NormalCloud::ConstPtr normals_;

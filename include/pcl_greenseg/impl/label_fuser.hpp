@@ -10,6 +10,22 @@ namespace pcl_greenseg {
 template <typename PointT>
 void LabelFuser<PointT>::applyFilter(pcl::PointCloud<PointT>& output) {
   output = *this->input_;
+  relabel(output);
+}
+
+template <typename PointT>
+void LabelFuser<PointT>::fuseInPlace(pcl::PointCloud<PointT>& cloud) {
+  if (!this->initCompute()) return;
+  if (&cloud != this->input_.get()) {
+    PCL_ERROR("[pcl_greenseg::LabelFuser::fuseInPlace] the cloud must be the input.\n");
+  } else {
+    relabel(cloud);
+  }
+  this->deinitCompute();
+}
+
+template <typename PointT>
+void LabelFuser<PointT>::relabel(pcl::PointCloud<PointT>& output) {
   obstacles_.clear();
   const bool has_normals = normals_ && normals_->size() == this->input_->size();
   auto& verified = verified_;  // kept between calls: no allocation per frame
