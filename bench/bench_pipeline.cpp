@@ -1,8 +1,9 @@
-// Google Benchmark harness for GreenSeg (issue 4): the kd-tree reference path, the Base
-// stage, PCL's integral-image normals (anchor for the normals stage) and the naive PCL
-// composition, on a real organized Kinect frame (mOSD learn0, 640x480) and on resampled
-// versions of it (nearest-neighbour pixel picking in the organized grid; 848x480 and
-// 1280x720 repeat pixels). Single-threaded. See bench/README.md.
+// Google Benchmark harness for GreenSeg (issue 4): the organized fast path, the kd-tree
+// reference path, the Base stage, PCL's integral-image normals (anchor for the normals
+// stage) and the naive PCL composition, on a real organized Kinect frame (mOSD learn0,
+// 640x480) and on that frame resampled as a pinhole depth image to other sensor sizes
+// (tools/frame_resampler.h: no point is repeated). Single-threaded. See bench/README.md.
+// tools/pcl_greenseg_bench prints the same comparison as one table, with heap per frame.
 
 #include <benchmark/benchmark.h>
 
@@ -30,6 +31,8 @@
 #include "pcl_greenseg/parameters.h"
 #include "pcl_greenseg/pcd_io.h"
 
+#include "frame_resampler.h"
+
 namespace {
 
 using Cloud = pcl::PointCloud<pcl::PointXYZL>;
@@ -37,7 +40,8 @@ using Cloud = pcl::PointCloud<pcl::PointXYZL>;
 constexpr const char* kFrame = "learn0.pcd";
 
 struct Frame {
-  Cloud::Ptr camera;  ///< organized, optical frame
+  Cloud::Ptr camera;                        ///< organized, optical frame
+  pcl_greenseg::tools::PinholeDepth depth;  ///< its depth image and fitted intrinsics
   Eigen::Isometry3f mount = Eigen::Isometry3f::Identity();
 };
 
@@ -56,7 +60,7 @@ const Frame& realFrame() {
     Frame f;
     f.camera = pcl::make_shared<Cloud>();
     if (!pcl_greenseg::toXYZL(pcd.blob, *f.camera, error)) die(error);
-    if (f.camera->height <= 1) die("learn0.pcd is not organized");
+    if (!pcl_greenseg::tools::toPinholeDepth(*f.camera, f.depth, error)) die(error);
     std::map<std::string, pcl_greenseg::Extrinsics> table;
     if (!pcl_greenseg::loadExtrinsicsTable(dir + "extrinsics_calibrated.txt", table, error))
       die(error);
@@ -68,30 +72,22 @@ const Frame& realFrame() {
   return frame;
 }
 
-/// Nearest-neighbour pixel picking in the organized grid: pixel (u, v) of the target takes
-/// source pixel (floor((u + 0.5) W_src / W), floor((v + 0.5) H_src / H)). Larger targets
-/// repeat source pixels (duplicate points); the field of view stays that of the real frame.
+/// The real frame at width x height: its depth image resized nearest-neighbour over the same
+/// field of view and back-projected with the scaled intrinsics (frame_resampler.h), so every
+/// size is a consistent pinhole image without repeated points. The real size is the real
+/// cloud itself.
 Cloud::Ptr resampled(int width, int height) {
   static std::map<std::pair<int, int>, Cloud::Ptr> cache;
-  const auto key = std::make_pair(width, height);
-  auto& slot = cache[key];
+  auto& slot = cache[std::make_pair(width, height)];
   if (slot) return slot;
-  const Cloud& src = *realFrame().camera;
-  auto out = pcl::make_shared<Cloud>();
-  out->width = static_cast<std::uint32_t>(width);
-  out->height = static_cast<std::uint32_t>(height);
-  out->is_dense = src.is_dense;
-  out->resize(static_cast<std::size_t>(width) * static_cast<std::size_t>(height));
-  const int sw = static_cast<int>(src.width);
-  const int sh = static_cast<int>(src.height);
-  for (int v = 0; v < height; ++v) {
-    const int sv = static_cast<int>((static_cast<long long>(2 * v + 1) * sh) / (2LL * height));
-    for (int u = 0; u < width; ++u) {
-      const int su = static_cast<int>((static_cast<long long>(2 * u + 1) * sw) / (2LL * width));
-      (*out)(u, v) = src(su, sv);
-    }
+  const Frame& real = realFrame();
+  if (width == real.depth.width && height == real.depth.height) {
+    slot = real.camera;
+  } else {
+    slot = pcl::make_shared<Cloud>();
+    pcl_greenseg::tools::backProject(pcl_greenseg::tools::resizeNearest(real.depth, width, height),
+                                     *slot);
   }
-  slot = out;
   return slot;
 }
 
@@ -101,12 +97,18 @@ void setPoints(benchmark::State& state, const Cloud& cloud) {
   state.counters["points"] = static_cast<double>(cloud.size());
 }
 
-void runPipeline(benchmark::State& state, pcl_greenseg::Method method) {
+void runPipeline(benchmark::State& state, pcl_greenseg::Method method,
+                 pcl_greenseg::SearchMethod search) {
   const Cloud::Ptr cloud =
       resampled(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
-  pcl_greenseg::GreenSegPipeline pipeline(pcl_greenseg::GreenSegParameters(), method);
+  pcl_greenseg::GreenSegParameters parameters;
+  parameters.search = search;
+  pcl_greenseg::GreenSegPipeline pipeline(parameters, method);
   pipeline.setExtrinsics(realFrame().mount);
   pcl_greenseg::GreenSegResult result;
+  // One untimed frame first: the pipeline and the result keep their buffers between frames,
+  // so the iterations measure the steady state of a frame sequence.
+  if (search == pcl_greenseg::SearchMethod::kOrganized) pipeline.compute(*cloud, result);
   std::map<std::string, double> stage_ms;
   for (auto _ : state) {
     pipeline.compute(*cloud, result);
@@ -119,13 +121,24 @@ void runPipeline(benchmark::State& state, pcl_greenseg::Method method) {
     state.counters[stage + "_ms"] = benchmark::Counter(ms, benchmark::Counter::kAvgIterations);
   state.counters["valid"] = static_cast<double>(result.valid_points);
   state.counters["base_ground"] = static_cast<double>(result.base_ground_points);
+  if (method == pcl_greenseg::Method::kGreenSeg && !result.search.empty() &&
+      result.search != pcl_greenseg::toString(search))
+    state.SkipWithError(("the pipeline took the " + result.search + " path").c_str());
+  if (search == pcl_greenseg::SearchMethod::kOrganized)
+    state.counters["exact_points"] = static_cast<double>(result.exact_points);
+}
+
+void BM_GreenSegOrganized(benchmark::State& state) {
+  runPipeline(state, pcl_greenseg::Method::kGreenSeg, pcl_greenseg::SearchMethod::kOrganized);
 }
 
 void BM_GreenSegReference(benchmark::State& state) {
-  runPipeline(state, pcl_greenseg::Method::kGreenSeg);
+  runPipeline(state, pcl_greenseg::Method::kGreenSeg, pcl_greenseg::SearchMethod::kKdTree);
 }
 
-void BM_Base(benchmark::State& state) { runPipeline(state, pcl_greenseg::Method::kBase); }
+void BM_Base(benchmark::State& state) {
+  runPipeline(state, pcl_greenseg::Method::kBase, pcl_greenseg::SearchMethod::kAuto);
+}
 
 using IntegralNormals = pcl::IntegralImageNormalEstimation<pcl::PointXYZL, pcl::Normal>;
 
@@ -209,6 +222,10 @@ void sensorResolutions(benchmark::internal::Benchmark* b) {
 
 }  // namespace
 
+BENCHMARK(BM_GreenSegOrganized)
+    ->Apply(sensorResolutions)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 BENCHMARK(BM_Base)->Apply(sensorResolutions)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_IntegralNormalsCovariance)
     ->Apply(sensorResolutions)
