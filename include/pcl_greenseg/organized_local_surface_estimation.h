@@ -25,13 +25,19 @@ namespace pcl_greenseg {
 ///    A(A+1)/3), so on a plane the box covariance is the disk's: same normal, same kappa.
 ///    |N_i| is the box count scaled by ellipse area / box area.
 /// 2. Certification. The box answer is kept only when it cannot change a label: the box
-///    holds no points far outside the sphere (its mean squared distance to p is that of the
-///    disk, which catches depth discontinuities: a table edge over the floor), the view is
-///    not grazing, and |N_i|, rho_i and kappa_i are clear of n_neighbors, rho_min,
-///    kappa_max and kappa_noise by the margins.
-/// 3. Exact pass for the rest: every valid pixel of the conservative window of
-///    OrganizedProjection::window is tested against the sphere, so the neighbourhood is
-///    exactly the kd-tree's, and the moments are formed as the reference forms them.
+///    holds no points far outside the sphere (its in-plane spread about p is the disk's,
+///    which catches depth discontinuities: a table edge over the floor), the view is not
+///    grazing, and |N_i|, rho_i and kappa_i are clear of n_neighbors, rho_min, kappa_max
+///    and kappa_noise by the margins. A candidate must also pass a bound: the sphere lies
+///    in the conservative window of OrganizedProjection::window, so its energy off the box
+///    plane is at most the window's, which bounds kappa_i (another surface anywhere within
+///    r shows). When the whole window fails, the tiles of it not wholly outside the sphere
+///    (a tighter superset) get a second chance.
+/// 3. Exact pass for the rest: the sphere exactly, over the conservative window: 4 x 4
+///    pixel tiles wholly inside it add their moments (kept in double, as the reference
+///    forms them), tiles wholly outside are skipped, and the pixels of tiles on the
+///    sphere's surface are tested one by one with FLANN's arithmetic. The neighbourhood is
+///    the kd-tree's.
 ///
 /// Work buffers persist between calls: processing frames of one size allocates nothing.
 template <typename PointT>
@@ -94,6 +100,13 @@ class OrganizedLocalSurfaceEstimation : public pcl::Feature<PointT, pcl::Normal>
   static constexpr int kChannels = 10;  // n, x, y, z, xx, xy, xz, yy, yz, zz
 
   void buildMomentTables();
+  void buildTiles();
+  /// Moments (n, sum d, sum d d^T with d = q - p, metres) of the valid points of the
+  /// tiles that overlap the pixel box and are not wholly outside the sphere (p, r2): a
+  /// superset of the sphere. With `exact`, tiles that straddle the sphere's surface are
+  /// tested point by point, so the moments are the sphere's exactly.
+  void sphereMoments(const Eigen::Vector3f& p, float r2, int u0, int v0, int u1, int v1, bool exact,
+                     double* sums) const;
   /// Channel sums over the pixel box [u0, u1] x [v0, v1] (inclusive).
   void boxSums(int u0, int v0, int u1, int v1, std::int64_t* sums) const;
   /// n^2 times the covariance of the points behind `sums`, in fixed-point units squared.
@@ -113,7 +126,19 @@ class OrganizedLocalSurfaceEstimation : public pcl::Feature<PointT, pcl::Normal>
   // Per-frame state, reused across frames.
   std::vector<std::uint8_t> valid_;    ///< P_valid mask, one byte per pixel
   std::vector<std::int64_t> moments_;  ///< (W+1) x (H+1) x kChannels summed-area table
-  std::vector<float> xs_, ys_, zs_;    ///< P_valid coordinates, planar, for the exact pass
+  /// Bounding box and moments (two passes in double, as the reference forms them) of the
+  /// valid points of every kTile x kTile pixel tile: a tile wholly inside or outside a
+  /// sphere costs O(1).
+  struct Tile {
+    Eigen::Vector3f lo, hi;
+    int count = 0;
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();     ///< of the valid points, in double
+    Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();  ///< sum (q - mean)(q - mean)^T
+  };
+  static constexpr int kTile = 4;
+  std::vector<Tile> tiles_;
+  int tiles_across_ = 0;
+  std::vector<float> xs_, ys_, zs_;  ///< P_valid coordinates, planar, for the exact pass
   Eigen::Vector3f origin_ = Eigen::Vector3f::Zero();
   double scale_ = 1e4;  ///< fixed-point units per metre
   std::vector<int> neighbour_counts_;

@@ -77,8 +77,13 @@ inline void accumulateRow(const float* xs, const float* ys, const float* zs, int
 /// Normal and kappa from a covariance, with LocalSurfaceEstimation's acceptance rule.
 /// False when the neighbourhood has no unique normal.
 template <typename Scalar>
-bool surfaceFromCovariance(const Eigen::Matrix<Scalar, 3, 3>& covariance, pcl::Normal& out) {
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<Scalar, 3, 3>> solver(covariance);
+bool surfaceFromCovariance(const Eigen::Matrix<Scalar, 3, 3>& covariance, pcl::Normal& out,
+                           bool closed_form = false) {
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix<Scalar, 3, 3>> solver;
+  if (closed_form)
+    solver.computeDirect(covariance);
+  else
+    solver.compute(covariance);
   if (solver.info() != Eigen::Success) return false;
   const auto lambda = solver.eigenvalues();  // ascending
   const Scalar trace = lambda.sum();
@@ -137,6 +142,7 @@ bool OrganizedLocalSurfaceEstimation<PointT>::initCompute() {
     xs_[i] = cloud[i].x, ys_[i] = cloud[i].y, zs_[i] = cloud[i].z;
   }
   buildMomentTables();
+  buildTiles();
   return true;
 }
 
@@ -180,6 +186,86 @@ void OrganizedLocalSurfaceEstimation<PointT>::buildMomentTables() {
       for (int c = 0; c < kChannels; ++c) here[at + c] = above[at + c] + row[c];
     }
   }
+}
+
+template <typename PointT>
+void OrganizedLocalSurfaceEstimation<PointT>::buildTiles() {
+  const auto& cloud = *this->input_;
+  const int width = static_cast<int>(cloud.width), height = static_cast<int>(cloud.height);
+  tiles_across_ = (width + kTile - 1) / kTile;
+  const int tiles_down = (height + kTile - 1) / kTile;
+  Tile empty;
+  empty.lo.setConstant(std::numeric_limits<float>::infinity());
+  empty.hi.setConstant(-std::numeric_limits<float>::infinity());
+  tiles_.assign(static_cast<std::size_t>(tiles_across_) * tiles_down, empty);
+  for (int v = 0; v < height; ++v) {
+    Tile* row = tiles_.data() + static_cast<std::size_t>(v / kTile) * tiles_across_;
+    for (int u = 0; u < width; ++u) {
+      const std::size_t i = static_cast<std::size_t>(v) * width + u;
+      if (!valid_[i]) continue;
+      Tile& tile = row[u / kTile];
+      const Eigen::Vector3f q = cloud[i].getVector3fMap();
+      tile.lo = tile.lo.cwiseMin(q);
+      tile.hi = tile.hi.cwiseMax(q);
+      tile.mean += q.cast<double>();
+      ++tile.count;
+    }
+  }
+  for (auto& tile : tiles_)
+    if (tile.count > 0) tile.mean /= static_cast<double>(tile.count);
+  for (int v = 0; v < height; ++v) {
+    Tile* row = tiles_.data() + static_cast<std::size_t>(v / kTile) * tiles_across_;
+    for (int u = 0; u < width; ++u) {
+      const std::size_t i = static_cast<std::size_t>(v) * width + u;
+      if (!valid_[i]) continue;
+      Tile& tile = row[u / kTile];
+      const Eigen::Vector3d d = cloud[i].getVector3fMap().template cast<double>() - tile.mean;
+      tile.scatter.noalias() += d * d.transpose();
+    }
+  }
+}
+
+template <typename PointT>
+void OrganizedLocalSurfaceEstimation<PointT>::sphereMoments(const Eigen::Vector3f& p, float r2,
+                                                            int u0, int v0, int u1, int v1,
+                                                            bool exact, double* sums) const {
+  const int width = static_cast<int>(this->input_->width);
+  const int height = static_cast<int>(this->input_->height);
+  // Whole-tile decisions keep a relative margin of 1e-5 on r^2: far more than float
+  // rounding of FLANN's d^2, so a tile called inside has every point inside by FLANN's test.
+  const double inside2 = static_cast<double>(r2) * (1.0 - 1e-5);
+  const double outside2 = static_cast<double>(r2) * (1.0 + 1e-5);
+  const Eigen::Vector3d pd = p.cast<double>();
+  double whole[10] = {};  // whole tiles, about p
+  for (int ty = v0 / kTile; ty <= v1 / kTile; ++ty) {
+    for (int tx = u0 / kTile; tx <= u1 / kTile; ++tx) {
+      const Tile& tile = tiles_[static_cast<std::size_t>(ty) * tiles_across_ + tx];
+      if (tile.count == 0) continue;
+      const Eigen::Vector3d lo = tile.lo.template cast<double>();
+      const Eigen::Vector3d hi = tile.hi.template cast<double>();
+      const Eigen::Vector3d nearest = (lo - pd).cwiseMax(pd - hi).cwiseMax(0.0);
+      if (nearest.squaredNorm() > outside2) continue;
+      const Eigen::Vector3d farthest = (pd - lo).cwiseAbs().cwiseMax((hi - pd).cwiseAbs());
+      const int x0 = tx * kTile, x1 = std::min(width, x0 + kTile) - 1;
+      const int y0 = ty * kTile, y1 = std::min(height, y0 + kTile) - 1;
+      if (exact && !(farthest.squaredNorm() < inside2)) {
+        for (int y = y0; y <= y1; ++y) {
+          const std::size_t at = static_cast<std::size_t>(y) * width + x0;
+          organized_detail::accumulateRow(xs_.data() + at, ys_.data() + at, zs_.data() + at,
+                                          x1 - x0 + 1, p, r2, sums);
+        }
+        continue;
+      }
+      // Parallel axes: sum (q - p) = n (mean - p), sum (q - p)(q - p)^T = S + n e e^T.
+      const double n = tile.count;
+      const Eigen::Vector3d e = tile.mean - pd;
+      const Eigen::Matrix3d d2 = tile.scatter + n * e * e.transpose();
+      whole[0] += n, whole[1] += n * e.x(), whole[2] += n * e.y(), whole[3] += n * e.z();
+      whole[4] += d2(0, 0), whole[5] += d2(0, 1), whole[6] += d2(0, 2);
+      whole[7] += d2(1, 1), whole[8] += d2(1, 2), whole[9] += d2(2, 2);
+    }
+  }
+  for (int c = 0; c < 10; ++c) sums[c] += whole[c];
 }
 
 template <typename PointT>
@@ -259,7 +345,8 @@ bool OrganizedLocalSurfaceEstimation<PointT>::estimateBox(pcl::index_t i, pcl::N
   const double trace = c.trace();
   if (!(trace > 0.0)) return false;
   const Eigen::Matrix3f unit_trace = (c / trace).cast<float>();
-  if (!organized_detail::surfaceFromCovariance(unit_trace, out)) return false;
+  // Closed-form eigen decomposition: the box answer is an estimate with margins anyway.
+  if (!organized_detail::surfaceFromCovariance(unit_trace, out, true)) return false;
 
   // Points of the box far outside the sphere (a depth discontinuity: a table edge over the
   // floor) raise the in-plane spread about p above the disk's; the box moments on the plane
@@ -303,9 +390,25 @@ bool OrganizedLocalSurfaceEstimation<PointT>::estimateBox(pcl::index_t i, pcl::N
     const double m_offset = m.dot(window_mean / nw - box_mean / static_cast<double>(box_n));
     const double off_plane =
         (m.dot(scaledCovariance(w) * m) / nw + nw * m_offset * m_offset) / (scale_ * scale_);
-    const double sphere_trace = trace / (static_cast<double>(box_n) * box_n) / (scale_ * scale_);
-    const double kappa_bound = off_plane / count_estimate / sphere_trace;
-    if (!(kappa_bound <= decisions_.kappa_max * (1.0F - dk))) return false;
+    const double kappa_limit = decisions_.kappa_max * margins_.kappa_bound;
+    if (!(off_plane / count_estimate / box_trace <= kappa_limit)) {
+      // Second chance on a tighter superset: the window's tiles minus those wholly outside
+      // the sphere (the far side of an edge, an object behind).
+      double t[10] = {};
+      sphereMoments(p, r * r, std::max(0, u - half_u), std::max(0, v - half_v),
+                    std::min(width - 1, u + half_u), std::min(height - 1, v + half_v), false, t);
+      if (!(t[0] > 0.0)) return false;
+      // sum (m^T (q - c))^2 about the box centroid c = p + e: sum (m^T d)^2 - 2 (m^T e) sum m^T d
+      // + n (m^T e)^2, with d = q - p.
+      const Eigen::Vector3d e =
+          box_mean / (static_cast<double>(box_n) * scale_) - (p - origin_).cast<double>();
+      const double me = m.dot(e);
+      Eigen::Matrix3d dd;
+      dd << t[4], t[5], t[6], t[5], t[7], t[8], t[6], t[8], t[9];
+      const double md = m.dot(Eigen::Vector3d(t[1], t[2], t[3]));
+      const double tile_off_plane = m.dot(dd * m) - 2.0 * me * md + t[0] * me * me;
+      if (!(tile_off_plane / count_estimate / box_trace <= kappa_limit)) return false;
+    }
   } else {
     // A rejection must not come from points outside the sphere: their spread gives them away.
     if (!(rho <= decisions_.rho_min - margins_.rho_reject) ||
@@ -331,15 +434,9 @@ void OrganizedLocalSurfaceEstimation<PointT>::estimateExact(pcl::index_t i, pcl:
   const int u0 = std::max(0, u - std::min(half_u, width)), u1 = std::min(width - 1, u + half_u);
   const int v0 = std::max(0, v - std::min(half_v, height)), v1 = std::min(height - 1, v + half_v);
 
-  // Eq. 10: the kd-tree's sphere, tested on every pixel of the conservative window.
-  // Branch-free over planar x/y/z arrays (invalid pixels sit far away); moments about p,
-  // per row in float (|q - p| < r keeps them small), rows summed in double.
+  // Eq. 10: the kd-tree's sphere, exactly, inside the conservative window.
   double sums[10] = {};
-  for (int y = v0; y <= v1; ++y) {
-    const std::size_t at = static_cast<std::size_t>(y) * width + u0;
-    organized_detail::accumulateRow(xs_.data() + at, ys_.data() + at, zs_.data() + at, u1 - u0 + 1,
-                                    p, r2, sums);
-  }
+  sphereMoments(p, r2, u0, v0, u1, v1, true, sums);
   count = static_cast<int>(std::lround(sums[0]));
   if (count < decisions_.n_neighbors || count < 3) return;
 
