@@ -1,5 +1,7 @@
 #pragma once
 
+#include <vector>
+
 #include <cstdint>
 
 #include <pcl/ModelCoefficients.h>
@@ -64,7 +66,7 @@ class GroundPlaneFitter : public pcl::PCLBase<PointT> {
   using pcl::PCLBase<PointT>::indices_;
 
   /// Initial hypothesis before Eq. 7, on a fixed-stride subsample of the indices.
-  bool fitRansac(const pcl::Indices& sample, GroundPlane& plane) const;
+  bool fitRansac(const pcl::Indices& sample, GroundPlane& plane);
   bool fitGpf(const pcl::Indices& sample, GroundPlane& plane) const;
   bool withinIncline(const GroundPlane& plane) const;
 
@@ -72,6 +74,7 @@ class GroundPlaneFitter : public pcl::PCLBase<PointT> {
   GreenSegParameters parameters_;
   GroundPlane plane_;
   bool plane_found_ = false;
+  std::vector<float> sample_x_, sample_y_, sample_z_;  ///< RANSAC scratch, kept between frames
 };
 
 }  // namespace pcl_greenseg

@@ -20,8 +20,9 @@ namespace pcl_greenseg {
 /// first each with its 8 grid neighbours that lie within r_g (most of the connectivity, in
 /// O(1) per pixel); then every candidate on a component's border (some grid neighbour not
 /// joined to it: a hole, a rejected point, a depth step) searches the conservative window
-/// of OrganizedProjection::window for candidates of other components within r_g — the
-/// links across gaps that the kd-tree's sphere sees. Seed rules and tie-breaking are
+/// of OrganizedProjection::window for border candidates within r_g — the links across gaps
+/// that the kd-tree's sphere sees (on a locally flat surface the far component's border
+/// lies between p and any of its points within r_g). Seed rules and tie-breaking are
 /// SeededRegionGrowing's, so both give the same region when they find the same components.
 ///
 /// Work buffers persist between calls: frames of one size allocate nothing.
@@ -79,8 +80,10 @@ class OrganizedSeededRegionGrowing : public pcl::PCLBase<PointT> {
   std::vector<std::uint8_t> eligible_;
   std::vector<std::uint8_t> border_;
   std::vector<pcl::index_t> parent_;
-  std::vector<pcl::index_t> members_;   ///< eligible indices, in index order
-  std::vector<std::uint32_t> in_band_;  ///< per root
+  std::vector<pcl::index_t> members_;    ///< eligible indices, in index order
+  std::vector<std::uint32_t> in_band_;   ///< per root
+  std::vector<int> border_columns_;      ///< border pixels' columns, row after row
+  std::vector<pcl::index_t> row_start_;  ///< where each row's run starts in border_columns_
 };
 
 }  // namespace pcl_greenseg

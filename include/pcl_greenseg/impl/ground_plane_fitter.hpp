@@ -14,13 +14,23 @@ bool GroundPlaneFitter<PointT>::withinIncline(const GroundPlane& plane) const {
 }
 
 template <typename PointT>
-bool GroundPlaneFitter<PointT>::fitRansac(const pcl::Indices& sample, GroundPlane& plane) const {
+bool GroundPlaneFitter<PointT>::fitRansac(const pcl::Indices& sample, GroundPlane& plane) {
   const std::size_t n = sample.size();
   if (n < 3) return false;
   // mt19937's output sequence is fixed by the standard (unlike the distributions), so the
   // same seed gives the same planes on every platform.
   std::mt19937 rng(parameters_.ransac_seed);
   const auto h_ground = static_cast<float>(parameters_.max_surface_height);
+  // The sample as planar arrays: the inlier count below is one branch-free pass the
+  // compiler vectorises, with the arithmetic of GroundPlane::signedDistance.
+  auto& xs = sample_x_;
+  auto& ys = sample_y_;
+  auto& zs = sample_z_;
+  xs.resize(n), ys.resize(n), zs.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const PointT& q = (*input_)[sample[k]];
+    xs[k] = q.x, ys[k] = q.y, zs[k] = q.z;
+  }
   std::size_t best_count = 0;
   bool found = false;
   for (int iteration = 0; iteration < parameters_.ransac_iterations; ++iteration) {
@@ -35,9 +45,11 @@ bool GroundPlaneFitter<PointT>::fitRansac(const pcl::Indices& sample, GroundPlan
     hypothesis.normal = (cross.z() < 0.0F ? -cross : cross) / norm;
     hypothesis.d = -hypothesis.normal.dot(pa);
     if (!withinIncline(hypothesis)) continue;  // the horizontal prior, Eq. 4
+    const float nx = hypothesis.normal.x(), ny = hypothesis.normal.y(), nz = hypothesis.normal.z();
+    const float d = hypothesis.d;
     std::size_t count = 0;
-    for (const auto i : sample)
-      if (std::abs(hypothesis.signedDistance((*input_)[i].getVector3fMap())) <= h_ground) ++count;
+    for (std::size_t k = 0; k < n; ++k)
+      count += std::abs(nx * xs[k] + ny * ys[k] + nz * zs[k] + d) <= h_ground ? 1 : 0;
     if (count > best_count) {
       best_count = count;
       plane = hypothesis;

@@ -79,10 +79,21 @@ void OrganizedSeededRegionGrowing<PointT>::linkAcrossGaps() {
   const auto& cloud = *input_;
   const int width = static_cast<int>(cloud.width), height = static_cast<int>(cloud.height);
   const float r2 = r_g_ * r_g_;
-  border_count_ = 0;
+  // A link across a gap joins two borders: on a locally flat surface the border of the far
+  // component lies between p and any of its points within r_g, so it is nearer still. Border
+  // pixels listed per image row (sorted by column) make each window a few binary searches.
+  row_start_.assign(static_cast<std::size_t>(height) + 1, 0);
+  border_columns_.clear();
+  for (int v = 0; v < height; ++v) {
+    const std::uint8_t* row = border_.data() + static_cast<std::size_t>(v) * width;
+    for (int u = 0; u < width; ++u)
+      if (row[u] && eligible_[static_cast<std::size_t>(v) * width + u])
+        border_columns_.push_back(u);
+    row_start_[v + 1] = static_cast<pcl::index_t>(border_columns_.size());
+  }
+  border_count_ = border_columns_.size();
   for (const auto i : members_) {
     if (!border_[i]) continue;
-    ++border_count_;
     const int u = i % width, v = i / width;
     const Eigen::Vector3f p = cloud[i].getVector3fMap();
     int half_u = 0, half_v = 0;
@@ -90,13 +101,11 @@ void OrganizedSeededRegionGrowing<PointT>::linkAcrossGaps() {
     const int u0 = std::max(0, u - std::min(half_u, width)), u1 = std::min(width - 1, u + half_u);
     const int v0 = std::max(0, v - std::min(half_v, height)), v1 = std::min(height - 1, v + half_v);
     for (int y = v0; y <= v1; ++y) {
-      const pcl::index_t row = y * width;
-      for (int x = u0; x <= u1; ++x) {
-        const pcl::index_t j = row + x;
-        if (!eligible_[j] ||
-            !(organized_detail::squaredDistance(cloud[j].getVector3fMap(), p) < r2))
-          continue;
-        join(i, j);
+      const auto first = border_columns_.begin() + row_start_[y];
+      const auto last = border_columns_.begin() + row_start_[y + 1];
+      for (auto it = std::lower_bound(first, last, u0); it != last && *it <= u1; ++it) {
+        const pcl::index_t j = y * width + *it;
+        if (organized_detail::squaredDistance(cloud[j].getVector3fMap(), p) < r2) join(i, j);
       }
     }
   }
