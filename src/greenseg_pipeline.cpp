@@ -41,6 +41,31 @@ class StageClock {
   Clock::time_point start_;
 };
 
+/// The set-up both local-surface estimators share.
+template <typename Surface, typename Workspace>
+void estimateSurface(Surface& surface, Workspace& ws, const GreenSegParameters& p,
+                     GreenSegResult& result) {
+  surface.setInputCloud(result.cloud);
+  surface.setIndices(ws.base_ground);
+  surface.setSurfaceIndices(ws.valid);
+  surface.setRadiusSearch(p.r_neighbors);
+  surface.computeAligned(*result.normals, &result.neighbours);
+}
+
+/// The set-up both region growers share.
+template <typename Growing, typename Workspace>
+void growRegion(Growing& growing, Workspace& ws, const GreenSegParameters& p,
+                GreenSegResult& result) {
+  growing.setParameters(p);
+  growing.setInputCloud(result.cloud);
+  growing.setIndices(ws.kappa_candidates);
+  growing.setInputNormals(result.normals);
+  growing.setGroundPlane(result.plane);
+  growing.segment(ws.region);
+  result.seed = growing.getSeedIndex();
+  result.region_points = ws.region.indices.size();
+}
+
 }  // namespace
 
 struct GreenSegPipeline::Workspace {
@@ -169,84 +194,48 @@ void GreenSegPipeline::run(GreenSegResult& result) const {
     const bool organized = chooseOrganized(result);
     result.search = organized ? "organized" : "kdtree";
     clock.lap("projection");
-    // Each stage function times its own stages.
-    if (organized)
-      verifyOrganized(result);
-    else
-      verifyKdTree(result);
+    verify(result, organized);  // times its own stages
     StageClock fusion_clock(result);
     fuse(result);
     fusion_clock.lap("fusion");
   }
   for (const auto& point : *cloud) ++result.label_counts[toValue(labelFromValue(point.label))];
 }
-void GreenSegPipeline::verifyKdTree(GreenSegResult& result) const {
+void GreenSegPipeline::verify(GreenSegResult& result, bool organized) const {
   auto& ws = *workspace_;
   const auto& p = parameters_;
-  auto cloud = result.cloud;
   StageClock clock(result);
-  // Eqs. 10-12, 15 over the base ground, neighbourhoods from P_valid: the reference.
-  LocalSurfaceEstimation<Point> surface;
-  surface.setInputCloud(cloud);
-  surface.setIndices(ws.base_ground);
-  surface.setSurfaceIndices(ws.valid);
-  surface.setRadiusSearch(p.r_neighbors);
-  surface.setMinNeighbours(p.n_neighbors);
-  surface.computeAligned(*result.normals, &result.neighbours);
+  // Eqs. 10-12, 15 over the base ground, neighbourhoods from P_valid.
+  if (organized) {
+    auto& surface = ws.organized_surface;
+    OrganizedLocalSurfaceEstimation<Point>::Decisions decisions;
+    decisions.n_neighbors = p.n_neighbors;
+    decisions.rho_min = static_cast<float>(p.rho_min);
+    decisions.kappa_max = static_cast<float>(p.kappa_max);
+    decisions.kappa_noise = static_cast<float>(p.kappa_noise);
+    surface.setDecisions(decisions);
+    surface.setProjection(ws.projection);
+    surface.setGroundPlane(result.plane);
+    estimateSurface(surface, ws, p, result);
+    result.exact_points = surface.getExactCount();
+  } else {
+    LocalSurfaceEstimation<Point> surface;  // the reference: a kd-tree per frame
+    surface.setMinNeighbours(p.n_neighbors);
+    estimateSurface(surface, ws, p, result);
+  }
   for (const auto i : *ws.base_ground)
     result.rho[i] = normalConsistency((*result.normals)[i], result.plane.normal);  // Eq. 13
   clock.lap("local_surface");
   filterCandidates(result);
   clock.lap("filters");
 
-  SeededRegionGrowing<Point> growing;  // Eqs. 17-19
-  growing.setParameters(p);
-  growing.setInputCloud(cloud);
-  growing.setIndices(ws.kappa_candidates);
-  growing.setInputNormals(result.normals);
-  growing.setGroundPlane(result.plane);
-  growing.segment(ws.region);
-  result.seed = growing.getSeedIndex();
-  result.region_points = ws.region.indices.size();
-  clock.lap("region_growing");
-}
-
-void GreenSegPipeline::verifyOrganized(GreenSegResult& result) const {
-  auto& ws = *workspace_;
-  const auto& p = parameters_;
-  auto cloud = result.cloud;
-  StageClock clock(result);
-  auto& surface = ws.organized_surface;
-  OrganizedLocalSurfaceEstimation<Point>::Decisions decisions;
-  decisions.n_neighbors = p.n_neighbors;
-  decisions.rho_min = static_cast<float>(p.rho_min);
-  decisions.kappa_max = static_cast<float>(p.kappa_max);
-  decisions.kappa_noise = static_cast<float>(p.kappa_noise);
-  surface.setDecisions(decisions);
-  surface.setInputCloud(cloud);
-  surface.setIndices(ws.base_ground);
-  surface.setSurfaceIndices(ws.valid);
-  surface.setProjection(ws.projection);
-  surface.setGroundPlane(result.plane);
-  surface.setRadiusSearch(p.r_neighbors);
-  surface.computeAligned(*result.normals, &result.neighbours);
-  result.exact_points = surface.getExactCount();
-  for (const auto i : *ws.base_ground)
-    result.rho[i] = normalConsistency((*result.normals)[i], result.plane.normal);  // Eq. 13
-  clock.lap("local_surface");
-  filterCandidates(result);
-  clock.lap("filters");
-
-  auto& growing = ws.organized_growing;  // Eqs. 17-19
-  growing.setParameters(p);
-  growing.setInputCloud(cloud);
-  growing.setIndices(ws.kappa_candidates);
-  growing.setInputNormals(result.normals);
-  growing.setGroundPlane(result.plane);
-  growing.setProjection(ws.projection);
-  growing.segment(ws.region);
-  result.seed = growing.getSeedIndex();
-  result.region_points = ws.region.indices.size();
+  if (organized) {  // Eqs. 17-19
+    ws.organized_growing.setProjection(ws.projection);
+    growRegion(ws.organized_growing, ws, p, result);
+  } else {
+    SeededRegionGrowing<Point> growing;
+    growRegion(growing, ws, p, result);
+  }
   clock.lap("region_growing");
 }
 

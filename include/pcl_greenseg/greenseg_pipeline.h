@@ -61,8 +61,8 @@ class GreenSegPipeline {
   void run(GreenSegResult& result) const;
   bool chooseOrganized(GreenSegResult& result) const;
   void filterCandidates(GreenSegResult& result) const;
-  void verifyKdTree(GreenSegResult& result) const;
-  void verifyOrganized(GreenSegResult& result) const;
+  /// Eqs. 10-19 on the organized path or the kd-tree reference.
+  void verify(GreenSegResult& result, bool organized) const;
   void fuse(GreenSegResult& result) const;
 
   GreenSegParameters parameters_;

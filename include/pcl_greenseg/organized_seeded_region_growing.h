@@ -60,7 +60,6 @@ class OrganizedSeededRegionGrowing : public pcl::PCLBase<PointT> {
  private:
   pcl::index_t find(pcl::index_t i);
   void join(pcl::index_t a, pcl::index_t b);
-  float xyDistance(pcl::index_t i) const;
   void linkGridNeighbours();
   void linkAcrossGaps();
   pcl::index_t chooseRoot(pcl::index_t closest, float closest_distance);

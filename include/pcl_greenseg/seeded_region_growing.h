@@ -1,5 +1,7 @@
 #pragma once
 
+#include <cmath>
+
 #include <pcl/PointIndices.h>
 #include <pcl/pcl_base.h>
 #include <pcl/point_types.h>
@@ -8,6 +10,30 @@
 #include "pcl_greenseg/parameters.h"
 
 namespace pcl_greenseg {
+
+/// sqrt(x^2 + y^2) in base_link: the distance to the robot of Eq. 17.
+template <typename PointT>
+float distanceToRobot(const PointT& p) {
+  return std::sqrt(p.x * p.x + p.y * p.y);
+}
+
+/// Eq. 17 over `indices`: the point closest to the robot, the first of equally close ones
+/// (-1 for no indices); its distance goes to `distance`.
+template <typename PointT>
+pcl::index_t closestToRobot(const pcl::PointCloud<PointT>& cloud, const pcl::Indices& indices,
+                            float* distance = nullptr) {
+  pcl::index_t best = -1;
+  float best_distance = 0.0F;
+  for (const auto i : indices) {
+    const float d = distanceToRobot(cloud[i]);
+    if (best < 0 || d < best_distance) {
+      best = i;
+      best_distance = d;
+    }
+  }
+  if (distance) *distance = best_distance;
+  return best;
+}
 
 /// Seeded region growing of Eqs. 17-19 over the candidate ground (the indices: P_ground^kappa).
 /// A candidate joins the region when |delta_j| <= h_ground, rho_j >= rho_min and some region

@@ -6,6 +6,7 @@
 #include "pcl_greenseg/impl/organized_local_surface_estimation.hpp"
 #include "pcl_greenseg/normal_consistency_filter.h"
 #include "pcl_greenseg/organized_seeded_region_growing.h"
+#include "pcl_greenseg/seeded_region_growing.h"
 
 namespace pcl_greenseg {
 
@@ -37,12 +38,6 @@ void OrganizedSeededRegionGrowing<PointT>::join(pcl::index_t a, pcl::index_t b) 
     parent_[b] = a;
   else
     parent_[a] = b;
-}
-
-template <typename PointT>
-float OrganizedSeededRegionGrowing<PointT>::xyDistance(pcl::index_t i) const {
-  const PointT& p = (*input_)[i];
-  return std::sqrt(p.x * p.x + p.y * p.y);
 }
 
 template <typename PointT>
@@ -121,7 +116,7 @@ pcl::index_t OrganizedSeededRegionGrowing<PointT>::chooseRoot(pcl::index_t close
   const float band_limit = closest_distance + seed_band_;
   for (const auto i : members_) in_band_[find(i)] = 0;
   for (const auto i : members_)
-    if (xyDistance(i) <= band_limit) ++in_band_[find(i)];
+    if (distanceToRobot((*input_)[i]) <= band_limit) ++in_band_[find(i)];
   const pcl::index_t closest_root = find(closest);
   pcl::index_t best = -1;
   std::uint32_t best_count = 0;
@@ -182,15 +177,8 @@ void OrganizedSeededRegionGrowing<PointT>::segment(pcl::PointIndices& region) {
   }
 
   // Eq. 17; the strict comparison keeps the first of equally close candidates.
-  pcl::index_t closest = members_.front();
-  float closest_distance = xyDistance(closest);
-  for (const auto i : members_) {
-    const float d = xyDistance(i);
-    if (d < closest_distance) {
-      closest = i;
-      closest_distance = d;
-    }
-  }
+  float closest_distance = 0.0F;
+  const pcl::index_t closest = closestToRobot(cloud, members_, &closest_distance);
 
   linkGridNeighbours();
   linkAcrossGaps();
@@ -200,17 +188,7 @@ void OrganizedSeededRegionGrowing<PointT>::segment(pcl::PointIndices& region) {
       if (eligible_[i] && find(static_cast<pcl::index_t>(i)) == root)
         region.indices.push_back(static_cast<pcl::index_t>(i));
   }
-  if (!region.indices.empty()) {
-    seed_ = region.indices.front();
-    float seed_distance = xyDistance(seed_);
-    for (const auto i : region.indices) {
-      const float d = xyDistance(i);
-      if (d < seed_distance) {
-        seed_ = i;
-        seed_distance = d;
-      }
-    }
-  }
+  seed_ = closestToRobot(cloud, region.indices);
   this->deinitCompute();
 }
 

@@ -47,20 +47,10 @@ void SeededRegionGrowing<PointT>::segment(pcl::PointIndices& region) {
     return;
   }
 
-  const auto xy_distance = [this](pcl::index_t i) {
-    const PointT& p = (*input_)[i];
-    return std::sqrt(p.x * p.x + p.y * p.y);
-  };
+  const auto xy_distance = [this](pcl::index_t i) { return distanceToRobot((*input_)[i]); };
   // Eq. 17; the strict comparison keeps the lowest index among equally close candidates.
-  pcl::index_t closest = (*eligible)[0];
-  float closest_distance = xy_distance(closest);
-  for (const auto i : *eligible) {
-    const float d = xy_distance(i);
-    if (d < closest_distance) {
-      closest = i;
-      closest_distance = d;
-    }
-  }
+  float closest_distance = 0.0F;
+  const pcl::index_t closest = closestToRobot(*input_, *eligible, &closest_distance);
 
   pcl::search::KdTree<PointT> tree(false);
   tree.setInputCloud(input_, eligible);
@@ -112,15 +102,7 @@ void SeededRegionGrowing<PointT>::segment(pcl::PointIndices& region) {
   std::sort(region.indices.begin(), region.indices.end());
 
   // The seed is the region's point closest to the robot (the closest candidate under kClosest).
-  seed_ = region.indices.front();
-  float seed_distance = xy_distance(seed_);
-  for (const auto i : region.indices) {
-    const float d = xy_distance(i);
-    if (d < seed_distance) {
-      seed_ = i;
-      seed_distance = d;
-    }
-  }
+  seed_ = closestToRobot(*input_, region.indices);
   this->deinitCompute();
 }
 
