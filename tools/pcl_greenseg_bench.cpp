@@ -172,8 +172,9 @@ struct FrameFacts {
 };
 
 /// Long runs say what they are doing, on stderr (stdout holds the tables or the JSON).
-void progress(const Size& size, const std::string& what) {
-  std::cerr << kTool << ": " << size.text() << ' ' << what << std::endl;
+void progress(const Size& size, const std::string& what, int frames) {
+  std::cerr << kTool << ": " << size.text() << ' ' << what << " (" << frames
+            << (frames == 1 ? " frame)" : " frames)") << std::endl;
 }
 
 gs::GreenSegPipeline makePipeline(const Settings& settings, gs::SearchMethod search,
@@ -662,7 +663,7 @@ int run(int argc, char** argv) {
     FrameFacts fact;
     fact.frame = &frame;
     gs::GreenSegResult organized;
-    progress(size, "organized (" + std::to_string(settings.repeat) + " frames)");
+    progress(size, "organized", settings.repeat);
     Row row = pipelineRow(settings, frame, gs::SearchMethod::kOrganized, gs::Method::kGreenSeg,
                           settings.repeat, organized);
     fact.valid = organized.valid_points;
@@ -671,7 +672,7 @@ int run(int argc, char** argv) {
     std::vector<Row> size_rows;
     size_rows.push_back(floorRow(settings, frame, settings.repeat, fact.valid));
     size_rows.push_back(row);
-    progress(size, "IntegralImageNormalEstimation");
+    progress(size, "IntegralImageNormalEstimation", settings.repeat);
     size_rows.push_back(integralRow(frame, IntegralNormals::COVARIANCE_MATRIX,
                                     "IntegralImage COVARIANCE_MATRIX", settings.repeat,
                                     fact.valid));
@@ -679,7 +680,7 @@ int run(int argc, char** argv) {
                                     "IntegralImage AVERAGE_3D_GRADIENT", settings.repeat,
                                     fact.valid));
     if (!settings.skip_slow) {
-      progress(size, "kdtree reference (" + std::to_string(settings.reference_repeat) + " frames)");
+      progress(size, "kdtree reference", settings.reference_repeat);
       gs::GreenSegResult reference;
       size_rows.push_back(pipelineRow(settings, frame, gs::SearchMethod::kKdTree, gs::Method::kBase,
                                       settings.reference_repeat, reference));
@@ -687,7 +688,7 @@ int run(int argc, char** argv) {
       for (std::size_t i = 0; i < reference.cloud->size(); ++i)
         differing += (*reference.cloud)[i].label != (*organized.cloud)[i].label ? 1 : 0;
       fact.labels_differing = differing;
-      progress(size, "naive PCL composition (1 frame)");
+      progress(size, "naive PCL composition", 1);
       size_rows.push_back(naiveRow(settings, frame, fact.valid));
     }
     for (Row& r : size_rows) {
