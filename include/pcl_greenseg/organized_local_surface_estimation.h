@@ -136,8 +136,11 @@ class OrganizedLocalSurfaceEstimation : public pcl::Feature<PointT, pcl::Normal>
     Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();  ///< sum (q - mean)(q - mean)^T
   };
   static constexpr int kTile = 4;
+  static constexpr int kSuper = 4;  ///< tiles per super-tile side
   std::vector<Tile> tiles_;
+  std::vector<Tile> supers_;
   int tiles_across_ = 0;
+  int supers_across_ = 0;
   std::vector<float> xs_, ys_, zs_;  ///< P_valid coordinates, planar, for the exact pass
   Eigen::Vector3f origin_ = Eigen::Vector3f::Zero();
   double scale_ = 1e4;  ///< fixed-point units per metre

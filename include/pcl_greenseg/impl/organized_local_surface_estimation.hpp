@@ -31,15 +31,21 @@ inline float squaredDistance(const Eigen::Vector3f& a, const Eigen::Vector3f& b)
 typedef float Float4 __attribute__((vector_size(16)));
 typedef int Int4 __attribute__((vector_size(16)));
 
-/// Moments about p of the pixels of one window row inside the sphere: the sphere test as
+/// Moments about p of the pixels of one image row inside the sphere: the sphere test as
 /// FLANN draws it (d^2 < r^2, summed left to right in float), weight 0 or 1 without a
-/// branch, four independent lanes (no float sum is reassociated). Adds into `sums`.
+/// branch, four independent lanes (no float sum is reassociated). Adds into `acc` (lanes)
+/// and `tail` (the row's last count % 4 pixels); reduceMoments() empties them into doubles.
+struct RowMoments {
+  Float4 acc[10] = {};
+  float tail[10] = {};
+};
+
 inline void accumulateRow(const float* xs, const float* ys, const float* zs, int count,
-                          const Eigen::Vector3f& p, float r2, double* sums) {
+                          const Eigen::Vector3f& p, float r2, RowMoments& m) {
   const Float4 px = {p.x(), p.x(), p.x(), p.x()}, py = {p.y(), p.y(), p.y(), p.y()},
                pz = {p.z(), p.z(), p.z(), p.z()}, radius2 = {r2, r2, r2, r2};
   const Int4 one_bits = {0x3f800000, 0x3f800000, 0x3f800000, 0x3f800000};  // 1.0F
-  Float4 acc[10] = {};
+  Float4* acc = m.acc;
   int x = 0;
   for (; x + 4 <= count; x += 4) {
     Float4 qx, qy, qz;
@@ -59,7 +65,7 @@ inline void accumulateRow(const float* xs, const float* ys, const float* zs, int
     acc[4] += wx * dx, acc[5] += wx * dy, acc[6] += wx * dz;
     acc[7] += wy * dy, acc[8] += wy * dz, acc[9] += wz * dz;
   }
-  float tail[10] = {};
+  float* tail = m.tail;
   for (; x < count; ++x) {
     const float dx = xs[x] - p.x(), dy = ys[x] - p.y(), dz = zs[x] - p.z();
     float d2 = dx * dx;
@@ -70,8 +76,15 @@ inline void accumulateRow(const float* xs, const float* ys, const float* zs, int
     tail[4] += dx * dx, tail[5] += dx * dy, tail[6] += dx * dz;
     tail[7] += dy * dy, tail[8] += dy * dz, tail[9] += dz * dz;
   }
+}
+
+/// Adds the lanes to `sums` in double and clears them (a tile's worth at a time: float
+/// sums stay short).
+inline void reduceMoments(RowMoments& m, double* sums) {
   for (int c = 0; c < 10; ++c)
-    sums[c] += static_cast<double>(acc[c][0]) + acc[c][1] + acc[c][2] + acc[c][3] + tail[c];
+    sums[c] +=
+        static_cast<double>(m.acc[c][0]) + m.acc[c][1] + m.acc[c][2] + m.acc[c][3] + m.tail[c];
+  m = RowMoments();
 }
 
 /// Normal and kappa from a covariance, with LocalSurfaceEstimation's acceptance rule.
@@ -223,6 +236,34 @@ void OrganizedLocalSurfaceEstimation<PointT>::buildTiles() {
       tile.scatter.noalias() += d * d.transpose();
     }
   }
+
+  // Super-tiles of kSuper x kSuper tiles, merged exactly (parallel axes), so that most of a
+  // large sphere is decided kSuper^2 tiles at a time.
+  supers_across_ = (tiles_across_ + kSuper - 1) / kSuper;
+  const int supers_down = (tiles_down + kSuper - 1) / kSuper;
+  supers_.assign(static_cast<std::size_t>(supers_across_) * supers_down, empty);
+  for (int ty = 0; ty < tiles_down; ++ty) {
+    for (int tx = 0; tx < tiles_across_; ++tx) {
+      const Tile& tile = tiles_[static_cast<std::size_t>(ty) * tiles_across_ + tx];
+      if (tile.count == 0) continue;
+      Tile& super = supers_[static_cast<std::size_t>(ty / kSuper) * supers_across_ + tx / kSuper];
+      super.lo = super.lo.cwiseMin(tile.lo);
+      super.hi = super.hi.cwiseMax(tile.hi);
+      super.mean += tile.count * tile.mean;
+      super.count += tile.count;
+    }
+  }
+  for (auto& super : supers_)
+    if (super.count > 0) super.mean /= static_cast<double>(super.count);
+  for (int ty = 0; ty < tiles_down; ++ty) {
+    for (int tx = 0; tx < tiles_across_; ++tx) {
+      const Tile& tile = tiles_[static_cast<std::size_t>(ty) * tiles_across_ + tx];
+      if (tile.count == 0) continue;
+      Tile& super = supers_[static_cast<std::size_t>(ty / kSuper) * supers_across_ + tx / kSuper];
+      const Eigen::Vector3d e = tile.mean - super.mean;
+      super.scatter += tile.scatter + tile.count * e * e.transpose();
+    }
+  }
 }
 
 template <typename PointT>
@@ -237,32 +278,59 @@ void OrganizedLocalSurfaceEstimation<PointT>::sphereMoments(const Eigen::Vector3
   const double outside2 = static_cast<double>(r2) * (1.0 + 1e-5);
   const Eigen::Vector3d pd = p.cast<double>();
   double whole[10] = {};  // whole tiles, about p
-  for (int ty = v0 / kTile; ty <= v1 / kTile; ++ty) {
-    for (int tx = u0 / kTile; tx <= u1 / kTile; ++tx) {
-      const Tile& tile = tiles_[static_cast<std::size_t>(ty) * tiles_across_ + tx];
-      if (tile.count == 0) continue;
-      const Eigen::Vector3d lo = tile.lo.template cast<double>();
-      const Eigen::Vector3d hi = tile.hi.template cast<double>();
-      const Eigen::Vector3d nearest = (lo - pd).cwiseMax(pd - hi).cwiseMax(0.0);
-      if (nearest.squaredNorm() > outside2) continue;
-      const Eigen::Vector3d farthest = (pd - lo).cwiseAbs().cwiseMax((hi - pd).cwiseAbs());
-      const int x0 = tx * kTile, x1 = std::min(width, x0 + kTile) - 1;
-      const int y0 = ty * kTile, y1 = std::min(height, y0 + kTile) - 1;
-      if (exact && !(farthest.squaredNorm() < inside2)) {
-        for (int y = y0; y <= y1; ++y) {
-          const std::size_t at = static_cast<std::size_t>(y) * width + x0;
-          organized_detail::accumulateRow(xs_.data() + at, ys_.data() + at, zs_.data() + at,
-                                          x1 - x0 + 1, p, r2, sums);
-        }
+  enum class Side { kOutside, kInside, kStraddles };
+  const auto side = [&](const Tile& tile) {
+    if (tile.count == 0) return Side::kOutside;
+    const Eigen::Vector3d lo = tile.lo.template cast<double>();
+    const Eigen::Vector3d hi = tile.hi.template cast<double>();
+    if ((lo - pd).cwiseMax(pd - hi).cwiseMax(0.0).squaredNorm() > outside2) return Side::kOutside;
+    const Eigen::Vector3d farthest = (pd - lo).cwiseAbs().cwiseMax((hi - pd).cwiseAbs());
+    return farthest.squaredNorm() < inside2 ? Side::kInside : Side::kStraddles;
+  };
+  const auto addWhole = [&](const Tile& tile) {
+    // Parallel axes: sum (q - p) = n (mean - p), sum (q - p)(q - p)^T = S + n e e^T.
+    const double n = tile.count;
+    const Eigen::Vector3d e = tile.mean - pd;
+    const Eigen::Matrix3d d2 = tile.scatter + n * e * e.transpose();
+    whole[0] += n, whole[1] += n * e.x(), whole[2] += n * e.y(), whole[3] += n * e.z();
+    whole[4] += d2(0, 0), whole[5] += d2(0, 1), whole[6] += d2(0, 2);
+    whole[7] += d2(1, 1), whole[8] += d2(1, 2), whole[9] += d2(2, 2);
+  };
+  // Tiles beyond the window but inside a visited super-tile change nothing: the sphere
+  // lies in the window, and in the bound they only widen the superset.
+  const int tiles_down = static_cast<int>(tiles_.size()) / tiles_across_;
+  constexpr int kSpan = kTile * kSuper;
+  for (int sy = v0 / kSpan; sy <= v1 / kSpan; ++sy) {
+    for (int sx = u0 / kSpan; sx <= u1 / kSpan; ++sx) {
+      const Tile& super = supers_[static_cast<std::size_t>(sy) * supers_across_ + sx];
+      const Side super_side = side(super);
+      if (super_side == Side::kOutside) continue;
+      if (super_side == Side::kInside) {
+        addWhole(super);
         continue;
       }
-      // Parallel axes: sum (q - p) = n (mean - p), sum (q - p)(q - p)^T = S + n e e^T.
-      const double n = tile.count;
-      const Eigen::Vector3d e = tile.mean - pd;
-      const Eigen::Matrix3d d2 = tile.scatter + n * e * e.transpose();
-      whole[0] += n, whole[1] += n * e.x(), whole[2] += n * e.y(), whole[3] += n * e.z();
-      whole[4] += d2(0, 0), whole[5] += d2(0, 1), whole[6] += d2(0, 2);
-      whole[7] += d2(1, 1), whole[8] += d2(1, 2), whole[9] += d2(2, 2);
+      const int ty1 = std::min(tiles_down, (sy + 1) * kSuper) - 1;
+      const int tx1 = std::min(tiles_across_, (sx + 1) * kSuper) - 1;
+      for (int ty = sy * kSuper; ty <= ty1; ++ty) {
+        for (int tx = sx * kSuper; tx <= tx1; ++tx) {
+          const Tile& tile = tiles_[static_cast<std::size_t>(ty) * tiles_across_ + tx];
+          const Side tile_side = side(tile);
+          if (tile_side == Side::kOutside) continue;
+          if (tile_side == Side::kInside || !exact) {
+            addWhole(tile);
+            continue;
+          }
+          const int x0 = tx * kTile, x1 = std::min(width, x0 + kTile) - 1;
+          const int y1 = std::min(height, (ty + 1) * kTile) - 1;
+          organized_detail::RowMoments moments;
+          for (int y = ty * kTile; y <= y1; ++y) {
+            const std::size_t at = static_cast<std::size_t>(y) * width + x0;
+            organized_detail::accumulateRow(xs_.data() + at, ys_.data() + at, zs_.data() + at,
+                                            x1 - x0 + 1, p, r2, moments);
+          }
+          organized_detail::reduceMoments(moments, sums);
+        }
+      }
     }
   }
   for (int c = 0; c < 10; ++c) sums[c] += whole[c];
