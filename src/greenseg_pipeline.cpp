@@ -132,7 +132,7 @@ bool GreenSegPipeline::chooseOrganized(GreenSegResult& result) const {
   return false;
 }
 
-void GreenSegPipeline::run(GreenSegResult& result) const {
+void GreenSegPipeline::run(GreenSegResult& result, double transform_ms) const {
   constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
   auto& ws = *workspace_;
   const auto& p = parameters_;
@@ -157,8 +157,9 @@ void GreenSegPipeline::run(GreenSegResult& result) const {
   std::fill(result.normals->begin(), result.normals->end(), no_surface);
   result.normals->width = cloud->width;
   result.normals->height = cloud->height;
+  result.timings.push_back({"transform", transform_ms});
+  result.total_ms = transform_ms;
   StageClock clock(result);
-  clock.lap("transform");
 
   // Eq. 2 and the Table 2 distance limits.
   ws.range_filter.setParameters(p);

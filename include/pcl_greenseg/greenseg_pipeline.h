@@ -58,7 +58,8 @@ class GreenSegPipeline {
  private:
   struct Workspace;
 
-  void run(GreenSegResult& result) const;
+  /// Everything after Eq. 1; `transform_ms` is what Eq. 1 took.
+  void run(GreenSegResult& result, double transform_ms) const;
   bool chooseOrganized(GreenSegResult& result) const;
   void filterCandidates(GreenSegResult& result) const;
   /// Eqs. 10-19 on the organized path or the kd-tree reference.

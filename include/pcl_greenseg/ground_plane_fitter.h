@@ -75,6 +75,7 @@ class GroundPlaneFitter : public pcl::PCLBase<PointT> {
   GroundPlane plane_;
   bool plane_found_ = false;
   std::vector<float> sample_x_, sample_y_, sample_z_;  ///< RANSAC scratch, kept between frames
+  pcl::Indices finite_, sample_, previous_;            ///< segment() scratch, likewise
 };
 
 }  // namespace pcl_greenseg

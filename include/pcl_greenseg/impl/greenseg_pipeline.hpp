@@ -1,5 +1,7 @@
 #pragma once
 
+#include <chrono>
+
 #include "pcl_greenseg/greenseg_pipeline.h"
 
 namespace pcl_greenseg {
@@ -7,6 +9,7 @@ namespace pcl_greenseg {
 template <typename PointInT>
 void GreenSegPipeline::compute(const pcl::PointCloud<PointInT>& input,
                                GreenSegResult& result) const {
+  const auto start = std::chrono::steady_clock::now();
   auto& cloud = *result.cloud;
   cloud.header = input.header;
   cloud.width = input.width;
@@ -31,7 +34,8 @@ void GreenSegPipeline::compute(const pcl::PointCloud<PointInT>& input,
     cloud.sensor_origin_.w() = 1.0F;
     cloud.sensor_orientation_ = Eigen::Quaternionf(extrinsics_->linear());
   }
-  run(result);
+  run(result,
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
 }
 
 }  // namespace pcl_greenseg

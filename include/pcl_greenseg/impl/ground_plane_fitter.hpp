@@ -98,8 +98,9 @@ bool GroundPlaneFitter<PointT>::segment(pcl::PointIndices& inliers,
   if (!this->initCompute()) return false;
   inliers.header = coefficients.header = input_->header;
 
-  pcl::Indices finite;
-  finite.reserve(indices_->size());
+  // Work vectors are members: a stream of frames reuses their capacity.
+  auto& finite = finite_;
+  finite.clear();
   for (const auto i : *indices_)
     if ((*input_)[i].getVector3fMap().allFinite()) finite.push_back(i);
 
@@ -107,8 +108,8 @@ bool GroundPlaneFitter<PointT>::segment(pcl::PointIndices& inliers,
   const std::size_t stride = std::max<std::size_t>(
       1, (finite.size() + static_cast<std::size_t>(parameters_.plane_max_samples) - 1) /
              static_cast<std::size_t>(parameters_.plane_max_samples));
-  pcl::Indices sample;
-  sample.reserve(finite.size() / stride + 1);
+  auto& sample = sample_;
+  sample.clear();
   for (std::size_t k = 0; k < finite.size(); k += stride) sample.push_back(finite[k]);
 
   GroundPlane plane;
@@ -121,7 +122,7 @@ bool GroundPlaneFitter<PointT>::segment(pcl::PointIndices& inliers,
     // from the labels (the stage tools do, and warn when it did not converge).
     const auto h_ground = static_cast<float>(parameters_.max_surface_height);
     planeInliers(*input_, finite, plane, h_ground, inliers.indices);
-    pcl::Indices previous;
+    auto& previous = previous_;
     bool refined = true;
     for (int iteration = 0; iteration < parameters_.plane_refinement_iterations; ++iteration) {
       refined = fitPlaneLeastSquares(*input_, inliers.indices, plane);
@@ -134,7 +135,7 @@ bool GroundPlaneFitter<PointT>::segment(pcl::PointIndices& inliers,
   }
   if (plane_found_) {
     plane_ = plane;
-    coefficients = plane.toCoefficients();
+    coefficients.values.assign({plane.normal.x(), plane.normal.y(), plane.normal.z(), plane.d});
   } else {
     inliers.indices.clear();
   }
