@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <sstream>
 
 // Header-only and only used here, so it stays out of the public interface and the
@@ -27,6 +28,13 @@ std::string fixed(double value) {
   if (std::isnan(value)) return "n/a";
   char buffer[32];
   std::snprintf(buffer, sizeof(buffer), "%.4f", value);
+  return buffer;
+}
+
+std::string fixedPrecise(double value) {
+  if (std::isnan(value)) return "n/a";
+  char buffer[32];
+  std::snprintf(buffer, sizeof(buffer), "%.6f", value);
   return buffer;
 }
 
@@ -78,18 +86,31 @@ std::string csvScore(double value) {
 }
 
 void csvRow(std::ostringstream& out, const std::string& frame, const std::string& name,
-            const ClassMetrics& m) {
+            const ClassMetrics& m, double agreement) {
   out << csvField(frame) << ',' << name << ',' << m.tp << ',' << m.fp << ',' << m.fn << ','
       << csvScore(m.precision) << ',' << csvScore(m.recall) << ',' << csvScore(m.f1) << ','
-      << csvScore(m.iou) << '\n';
+      << csvScore(m.iou) << ',' << csvScore(agreement) << '\n';
 }
 
 void csvBlock(std::ostringstream& out, const std::string& frame, const ConfusionMatrix& matrix) {
-  for (Label k : kEvaluatedClasses) csvRow(out, frame, toString(k), matrix.metrics(k));
-  csvRow(out, frame, "mean", matrix.mean());
+  const double agreement = labelAgreement(matrix);
+  for (Label k : kEvaluatedClasses) csvRow(out, frame, toString(k), matrix.metrics(k), agreement);
+  csvRow(out, frame, "mean", matrix.mean(), agreement);
 }
 
 }  // namespace
+
+std::uint64_t agreeingPoints(const ConfusionMatrix& matrix) {
+  std::uint64_t agreeing = 0;
+  for (Label k : kEvaluatedClasses) agreeing += matrix.count(k, k);
+  return agreeing;
+}
+
+double labelAgreement(const ConfusionMatrix& matrix) {
+  const std::uint64_t total = matrix.total();
+  if (total == 0) return std::numeric_limits<double>::quiet_NaN();
+  return static_cast<double>(agreeingPoints(matrix)) / static_cast<double>(total);
+}
 
 std::string formatTable(const ConfusionMatrix& matrix, std::size_t frames) {
   std::ostringstream out;
@@ -116,6 +137,10 @@ std::string formatTable(const ConfusionMatrix& matrix, std::size_t frames) {
       << matrix.metrics(Label::kObstacle).support << " obstacle points predicted ground)\n"
       << "points: " << matrix.total() << " evaluated, " << matrix.ignored() << " ignored, "
       << frames << (frames == 1 ? " frame" : " frames") << '\n';
+  // Six decimals: two labellings of one frame (organized vs kd-tree path) can differ in a
+  // handful of 300,000 points, which four decimals would round to 1.0000.
+  out << "agreement: " << fixedPrecise(labelAgreement(matrix)) << " (" << agreeingPoints(matrix)
+      << " of " << matrix.total() << " evaluated points in the same class)\n";
   return out.str();
 }
 
@@ -143,13 +168,15 @@ std::string formatJson(const ConfusionMatrix& matrix, std::size_t frames, int in
       {"missed_obstacle_rate", score(matrix.missedObstacleRate())},
       {"points", matrix.total()},
       {"ignored", matrix.ignored()},
-      {"frames", frames}};
+      {"frames", frames},
+      {"agreement", score(labelAgreement(matrix))},
+      {"agreeing_points", agreeingPoints(matrix)}};
   return report.dump(indent);
 }
 
 std::string formatCsv(const std::vector<FrameEvaluation>& frames, const ConfusionMatrix& total) {
   std::ostringstream out;
-  out << "frame,class,tp,fp,fn,precision,recall,f1,iou\n";
+  out << "frame,class,tp,fp,fn,precision,recall,f1,iou,agreement\n";
   for (const FrameEvaluation& frame : frames) csvBlock(out, frame.name, frame.matrix);
   csvBlock(out, "all", total);
   return out.str();

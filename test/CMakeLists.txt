@@ -72,5 +72,7 @@ foreach(tool pcl_greenseg pcl_greenseg_depth2pcd)
     add_dependencies(test_depth_tools tool_${tool})
   endif()
 endforeach()
+# The organized fast path against the kd-tree reference on bundled real frames (issue 4).
+greenseg_add_test(test_organized_exactness test_organized_exactness.cpp)
 # The organized fast path against the kd-tree reference on ray-cast depth images (issue 4).
 greenseg_add_test(test_organized_path test_organized_path.cpp)

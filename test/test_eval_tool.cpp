@@ -20,7 +20,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr std::uint32_t U = 0, G = 1, O = 2, A = 3;  // greenseg numbering
+constexpr std::uint32_t U = 0, G = 1, O = 2, A = 3, N = 4;  // greenseg numbering
 
 // The same ten points as test_evaluation's hand-computed case.
 const std::vector<std::uint32_t> kTruth = {G, G, G, O, O, O, O, A, A, U};
@@ -162,6 +162,62 @@ TEST_F(EvalTool, FoldersMicroAverageAndWriteCsv) {
   EXPECT_NE(text.find("\na.pcd,ground,1,1,0,0.5,1,"), std::string::npos) << text;
   EXPECT_LT(text.find("\na.pcd,"), text.find("\nb.pcd,"));
   EXPECT_NE(text.find("\nall,ground,2,1,0,"), std::string::npos) << text;
+}
+
+TEST_F(EvalTool, AgreementInTableJsonAndCsv) {
+  // 7 of the 9 points with truth are on the diagonal (the tenth has no truth).
+  const std::string pred = writeCloud("pred.pcd", kPred).string();
+  const std::string truth = writeCloud("truth.pcd", kTruth).string();
+  const Result table = run({pred, truth});
+  ASSERT_EQ(table.status, 0) << table.err;
+  EXPECT_NE(table.out.find("agreement: 0.777778 (7 of 9 evaluated points in the same class)"),
+            std::string::npos)
+      << table.out;
+  const Result json = run({pred, truth, "-json"});
+  ASSERT_EQ(json.status, 0) << json.err;
+  const nlohmann::json j = nlohmann::json::parse(json.out);
+  EXPECT_DOUBLE_EQ(j["agreement"].get<double>(), 7.0 / 9.0);
+  EXPECT_EQ(j["agreeing_points"].get<int>(), 7);
+
+  // Per frame and micro-averaged, in the last CSV column of every row of the block.
+  writeCloud("pred/a.pcd", {G, G, O});
+  writeCloud("truth/a.pcd", {G, O, O});
+  writeCloud("pred/b.pcd", {O, G});
+  writeCloud("truth/b.pcd", {O, G});
+  const fs::path csv = dir_ / "scores.csv";
+  const Result folders = run({"-pred_dir", (dir_ / "pred").string(), "-truth_dir",
+                              (dir_ / "truth").string(), "-csv", csv.string(), "-json"});
+  ASSERT_EQ(folders.status, 0) << folders.err;
+  EXPECT_DOUBLE_EQ(nlohmann::json::parse(folders.out)["agreement"].get<double>(), 0.8);
+  const std::string text = readFile(csv);
+  EXPECT_EQ(text.rfind("frame,class,tp,fp,fn,precision,recall,f1,iou,agreement\n", 0), 0U) << text;
+  EXPECT_NE(text.find("\na.pcd,mean,"), std::string::npos) << text;
+  EXPECT_NE(text.find("\na.pcd,ground,1,1,0,0.5,1,0.6666666667,0.5,0.6666666667\n"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("\nb.pcd,ground,1,0,0,1,1,1,1,1\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("\nall,ground,2,1,0,0.6666666667,1,0.8,0.6666666667,0.8\n"),
+            std::string::npos)
+      << text;
+}
+
+TEST_F(EvalTool, TwoLabellingsOfOneFrame) {
+  // What scripts/exactness.sh does: one path's output as prediction, the other's as truth
+  // (truth map greenseg). Label 0 of the "truth" (never processed) is left out; a point
+  // the prediction leaves 0 where the truth has a class is a disagreement.
+  const std::string a = writeCloud("organized.pcd", {G, G, G, O, U, U, N, A}).string();
+  const std::string b = writeCloud("kdtree.pcd", {G, G, G, O, U, G, N, A}).string();
+  const Result same = run({b, b, "-json"});
+  ASSERT_EQ(same.status, 0) << same.err;
+  const nlohmann::json s = nlohmann::json::parse(same.out);
+  EXPECT_DOUBLE_EQ(s["agreement"].get<double>(), 1.0);
+  EXPECT_DOUBLE_EQ(s["classes"]["ground"]["iou"].get<double>(), 1.0);
+  EXPECT_EQ(s["points"].get<int>(), 7);
+  const Result r = run({a, b, "-json"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_DOUBLE_EQ(j["agreement"].get<double>(), 6.0 / 7.0);
+  EXPECT_DOUBLE_EQ(j["classes"]["ground"]["iou"].get<double>(), 3.0 / 4.0);
 }
 
 TEST_F(EvalTool, FrameWithoutTruthIsAnErrorLine) {

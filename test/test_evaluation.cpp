@@ -394,12 +394,31 @@ TEST(EvaluationReport, Csv) {
   std::vector<std::string> lines;
   for (std::string line; std::getline(in, line);) lines.push_back(line);
   ASSERT_EQ(lines.size(), 1U + 3U * 5U);
-  EXPECT_EQ(lines[0], "frame,class,tp,fp,fn,precision,recall,f1,iou");
-  EXPECT_EQ(lines[1], "\"f,1.pcd\",ground,3,1,0,0.75,1,0.8571428571,0.75");
-  EXPECT_EQ(lines[4], "\"f,1.pcd\",noise,0,0,0,nan,nan,nan,nan");
-  EXPECT_EQ(lines[6], "f2.pcd,ground,0,0,1,nan,0,0,0");
-  EXPECT_EQ(lines[11], "all,ground,3,1,1,0.75,0.75,0.75,0.6");
+  EXPECT_EQ(lines[0], "frame,class,tp,fp,fn,precision,recall,f1,iou,agreement");
+  EXPECT_EQ(lines[1], "\"f,1.pcd\",ground,3,1,0,0.75,1,0.8571428571,0.75,0.7777777778");
+  EXPECT_EQ(lines[4], "\"f,1.pcd\",noise,0,0,0,nan,nan,nan,nan,0.7777777778");
+  EXPECT_EQ(lines[6], "f2.pcd,ground,0,0,1,nan,0,0,0,0");
+  EXPECT_EQ(lines[11], "all,ground,3,1,1,0.75,0.75,0.75,0.6,0.7");  // 7 of 10 agree
   EXPECT_EQ(lines[15].rfind("all,mean,", 0), 0U);
+}
+
+TEST(EvaluationReport, AgreementIsTheDiagonalOverTheEvaluatedPoints) {
+  // kTruth/kPred: 3 ground + 3 obstacle + 1 above on the diagonal, 9 points in D_GT.
+  const ConfusionMatrix m = evaluate(kTruth, kPred);
+  EXPECT_EQ(pcl_greenseg::agreeingPoints(m), 7U);
+  EXPECT_DOUBLE_EQ(pcl_greenseg::labelAgreement(m), 7.0 / 9.0);
+  // A truth point left unknown by the prediction disagrees; ignored truth never counts.
+  const ConfusionMatrix unknown = evaluate({G, G, U}, {G, U, G});
+  EXPECT_DOUBLE_EQ(pcl_greenseg::labelAgreement(unknown), 0.5);
+  EXPECT_TRUE(std::isnan(pcl_greenseg::labelAgreement(ConfusionMatrix())));
+  const nlohmann::json j = nlohmann::json::parse(pcl_greenseg::formatJson(m, 1));
+  EXPECT_DOUBLE_EQ(j["agreement"].get<double>(), 7.0 / 9.0);
+  EXPECT_EQ(j["agreeing_points"].get<int>(), 7);
+  EXPECT_TRUE(
+      nlohmann::json::parse(pcl_greenseg::formatJson(ConfusionMatrix(), 0))["agreement"].is_null());
+  EXPECT_NE(pcl_greenseg::formatTable(m, 1).find(
+                "agreement: 0.777778 (7 of 9 evaluated points in the same class)"),
+            std::string::npos);
 }
 
 TEST(EvaluationReport, Table) {

@@ -42,7 +42,10 @@ const std::vector<OptionSpec> kOptions = {
 constexpr const char* kDescription =
     "Per-class precision, recall, F1 and IoU over {ground, obstacle, above, noise}, their\n"
     "mean over the classes present in the truth, the confusion matrix and the share of\n"
-    "obstacle points predicted ground. Truth points the truth map leaves out are ignored.\n"
+    "obstacle points predicted ground, and the overall label agreement (evaluated points\n"
+    "predicted in their truth class). Truth points the truth map leaves out are ignored.\n"
+    "Two labellings of one frame compare the same way: pcl_greenseg_eval a.pcd b.pcd gives\n"
+    "their agreement on b's labelled points and the IoU of their ground.\n"
     "With -pred_dir/-truth_dir the frames' confusion matrices are summed (micro-average);\n"
     "a frame that fails is reported on stderr and left out, and the exit status is 1.";
 

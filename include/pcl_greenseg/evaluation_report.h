@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -13,22 +14,37 @@ struct FrameEvaluation {
   ConfusionMatrix matrix;
 };
 
+/// Points of D_GT (truth not kUnknown) whose predicted class is their truth class: the sum
+/// of the confusion matrix's diagonal over the four classes of K. A truth point predicted
+/// kUnknown disagrees.
+std::uint64_t agreeingPoints(const ConfusionMatrix& matrix);
+
+/// Overall label agreement (accuracy): agreeingPoints() / total(). NaN when nothing was
+/// evaluated. With a second labelling as "truth" (truth map greenseg) it is the share of
+/// that labelling's processed points on which the two agree.
+double labelAgreement(const ConfusionMatrix& matrix);
+
 /// Human-readable report: per-class P/R/F1/IoU and support, the mean row (naming the
 /// classes it averages), the confusion matrix (rows truth, columns predicted; the
-/// "unknown" truth row holds the ignored points) and the missed-obstacle rate.
+/// "unknown" truth row holds the ignored points), the missed-obstacle rate and the
+/// overall label agreement.
 std::string formatTable(const ConfusionMatrix& matrix, std::size_t frames);
 
 /// One JSON object:
 /// {"classes": {"ground": {"tp","fp","fn","support","precision","recall","f1","iou"}, ...},
 ///  "mean": {same keys, plus "classes": [names averaged]},
 ///  "confusion_matrix": {"labels": [5 names], "rows": 5 x 5 counts, truth x predicted},
-///  "missed_obstacle_rate", "points" (in D_GT), "ignored", "frames"}.
+///  "missed_obstacle_rate", "points" (in D_GT), "ignored", "frames",
+///  "agreement" (labelAgreement), "agreeing_points"}.
 /// Undefined (NaN) scores are written as null, since JSON has no NaN.
 std::string formatJson(const ConfusionMatrix& matrix, std::size_t frames, int indent = 2);
 
-/// CSV with header `frame,class,tp,fp,fn,precision,recall,f1,iou`: for each frame one row
-/// per class of K and a "mean" row, then the same block for the micro-averaged `total`
-/// under frame name "all". Undefined scores are written as "nan" (what pandas and R read).
+/// CSV with header `frame,class,tp,fp,fn,precision,recall,f1,iou,agreement`: for each frame
+/// one row per class of K and a "mean" row, then the same block for the micro-averaged
+/// `total` under frame name "all". `agreement` is the frame's labelAgreement(), the same on
+/// every row of its block (a per-frame figure in a per-class table; last column, so readers
+/// that pick columns by name are unaffected). Undefined scores are written as "nan" (what
+/// pandas and R read).
 std::string formatCsv(const std::vector<FrameEvaluation>& frames, const ConfusionMatrix& total);
 
 }  // namespace pcl_greenseg
