@@ -9,6 +9,8 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 build=${BUILD_DIR:-$root/build}
 "$root/scripts/build.sh"
 out=$root/out/demo
+# Start clean: the scored folders must hold only this run's mOSD frames.
+rm -rf "$out"
 tools=$build/tools
 for method in base greenseg; do
   mkdir -p "$out/$method" "$out/$method-obstacles"
