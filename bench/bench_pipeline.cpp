@@ -32,6 +32,7 @@
 #include "pcl_greenseg/pcd_io.h"
 
 #include "frame_resampler.h"
+#include "naive_pcl_baseline.h"
 
 namespace {
 
@@ -186,22 +187,9 @@ void BM_NaivePclComposition(benchmark::State& state) {
   std::size_t largest = 0;
   for (auto _ : state) {
     auto tree = pcl::make_shared<pcl::search::KdTree<pcl::PointXYZ>>();
-    pcl::NormalEstimation<pcl::PointXYZ, pcl::Normal> ne;
-    ne.setInputCloud(ground);
-    ne.setSearchMethod(tree);
-    ne.setRadiusSearch(p.r_neighbors);
-    ne.compute(normals);
+    pcl_greenseg::tools::naiveNormals(ground, tree, p, normals);
     auto normals_ptr = pcl::make_shared<pcl::PointCloud<pcl::Normal>>(normals);
-    pcl::RegionGrowing<pcl::PointXYZ, pcl::Normal> rg;
-    rg.setInputCloud(ground);
-    rg.setInputNormals(normals_ptr);
-    rg.setSearchMethod(tree);
-    rg.setNumberOfNeighbours(p.n_neighbors);
-    rg.setMinClusterSize(1);
-    rg.setSmoothnessThreshold(static_cast<float>(std::acos(p.rho_min)));
-    rg.setCurvatureThreshold(static_cast<float>(p.kappa_max));
-    clusters.clear();
-    rg.extract(clusters);
+    pcl_greenseg::tools::naiveRegionGrowing(ground, normals_ptr, tree, p, clusters);
     largest = 0;
     for (const auto& c : clusters) largest = std::max(largest, c.indices.size());
     benchmark::DoNotOptimize(largest);

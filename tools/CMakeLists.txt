@@ -27,7 +27,8 @@ greenseg_add_tool(pcl_greenseg_depth2pcd pcl_greenseg_depth2pcd.cpp)
 
 # Benchmark table (issue 4): no Google Benchmark needed. bench_memory.cpp replaces malloc
 # for this executable only (heap per frame), so it is compiled into it, not into a library.
-greenseg_add_tool(pcl_greenseg_bench pcl_greenseg_bench.cpp bench_memory.cpp frame_resampler.cpp)
+greenseg_add_tool(pcl_greenseg_bench pcl_greenseg_bench.cpp bench_memory.cpp frame_resampler.cpp
+  naive_pcl_baseline.cpp)
 target_link_libraries(tool_pcl_greenseg_bench PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(tool_pcl_greenseg_bench PRIVATE
   PCL_GREENSEG_DATA_DIR="${PROJECT_SOURCE_DIR}/data")

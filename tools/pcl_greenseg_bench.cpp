@@ -29,6 +29,7 @@
 
 #include "bench_memory.h"
 #include "frame_resampler.h"
+#include "naive_pcl_baseline.h"
 #include "pcl_greenseg/parameters_io.h"
 #include "tool_common.h"
 
@@ -233,23 +234,10 @@ Row naiveRow(const Settings& settings, const SizedFrame& frame, std::size_t vali
       if (q.label == gs::toValue(gs::Label::kGround))
         ground->push_back(pcl::PointXYZ(q.x, q.y, q.z));
     auto tree = pcl::make_shared<pcl::search::KdTree<pcl::PointXYZ>>();
-    pcl::NormalEstimation<pcl::PointXYZ, pcl::Normal> ne;
-    ne.setInputCloud(ground);
-    ne.setSearchMethod(tree);
-    ne.setRadiusSearch(p.r_neighbors);
-    ne.compute(*normals);
+    gs::tools::naiveNormals(ground, tree, p, *normals);
     lap(laps, "local_surface") = msSince(start);
     start = Clock::now();
-    pcl::RegionGrowing<pcl::PointXYZ, pcl::Normal> rg;
-    rg.setInputCloud(ground);
-    rg.setInputNormals(normals);
-    rg.setSearchMethod(tree);
-    rg.setNumberOfNeighbours(p.n_neighbors);
-    rg.setMinClusterSize(1);
-    rg.setSmoothnessThreshold(static_cast<float>(std::acos(p.rho_min)));
-    rg.setCurvatureThreshold(static_cast<float>(p.kappa_max));
-    clusters.clear();
-    rg.extract(clusters);
+    gs::tools::naiveRegionGrowing(ground, normals, tree, p, clusters);
     lap(laps, "region_growing") = msSince(start);
   });
   row.held_bytes = held;
