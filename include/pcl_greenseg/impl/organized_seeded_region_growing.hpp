@@ -122,9 +122,10 @@ pcl::index_t OrganizedSeededRegionGrowing<PointT>::chooseRoot(pcl::index_t close
   std::uint32_t best_count = 0;
   for (const auto i : members_) {
     const pcl::index_t root = find(i);
-    if (border_[root] == 2) continue;  // visited
-    border_[root] = 2;
+    // Read once, at the component's first candidate; a component with nothing left to
+    // count cannot win, so later candidates of it change nothing.
     const std::uint32_t count = in_band_[root];
+    in_band_[root] = 0;
     if (count > best_count || (count == best_count && root == closest_root && count > 0)) {
       best = root;
       best_count = count;
