@@ -16,6 +16,9 @@ double ratio(std::uint64_t numerator, std::uint64_t denominator) {
                           : static_cast<double>(numerator) / static_cast<double>(denominator);
 }
 
+constexpr std::array<Label, kNumLabels> kAllLabelsInOrder = {
+    Label::kUnknown, Label::kGround, Label::kObstacle, Label::kAbove, Label::kNoise};
+
 bool isEvaluatedClass(Label label) { return label != Label::kUnknown; }
 
 std::size_t index(Label label) {
@@ -180,6 +183,50 @@ ClassMetrics ConfusionMatrix::mean() const {
   mean.f1 /= n;
   mean.iou /= n;
   return mean;
+}
+
+GroundBinaryMetrics ConfusionMatrix::groundBinary() const {
+  auto isNonGround = [](Label label) {
+    return label != Label::kUnknown && label != Label::kGround;
+  };
+  std::uint64_t tp_ground = 0, tp_non = 0, support_ground = 0, support_non = 0;
+  std::uint64_t predicted_ground = 0, predicted_non = 0;  // over truth points in D_GT only
+  for (Label t : kEvaluatedClasses) {
+    for (Label p : kAllLabelsInOrder) {
+      const std::uint64_t n = count(t, p);
+      const bool truth_ground = t == Label::kGround;
+      (truth_ground ? support_ground : support_non) += n;
+      if (p == Label::kGround) predicted_ground += n;
+      if (isNonGround(p)) predicted_non += n;
+      if (truth_ground && p == Label::kGround) tp_ground += n;
+      if (!truth_ground && isNonGround(p)) tp_non += n;
+    }
+  }
+  auto scores = [](std::uint64_t tp, std::uint64_t support, std::uint64_t predicted) {
+    ClassMetrics m;
+    m.tp = tp;
+    m.support = support;
+    m.fn = support - tp;
+    m.fp = predicted - tp;
+    m.precision = ratio(m.tp, m.tp + m.fp);
+    m.recall = ratio(m.tp, m.tp + m.fn);
+    m.f1 = ratio(2 * m.tp, 2 * m.tp + m.fp + m.fn);
+    m.iou = ratio(m.tp, m.tp + m.fp + m.fn);
+    return m;
+  };
+  GroundBinaryMetrics binary;
+  binary.ground = scores(tp_ground, support_ground, predicted_ground);
+  binary.non_ground = scores(tp_non, support_non, predicted_non);
+  double iou_sum = 0.0;
+  int classes = 0;
+  for (const ClassMetrics* m : {&binary.ground, &binary.non_ground}) {
+    if (m->support == 0) continue;
+    iou_sum += m->iou;
+    ++classes;
+  }
+  binary.mean_iou = classes == 0 ? kNaN : iou_sum / classes;
+  binary.accuracy = ratio(tp_ground + tp_non, support_ground + support_non);
+  return binary;
 }
 
 double ConfusionMatrix::missedObstacleRate() const {

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <limits>
 #include <sstream>
+#include <utility>
 
 // Header-only and only used here, so it stays out of the public interface and the
 // exported package does not need to find it.
@@ -98,7 +99,126 @@ void csvBlock(std::ostringstream& out, const std::string& frame, const Confusion
   csvRow(out, frame, "mean", matrix.mean(), agreement);
 }
 
+// ---- comparison tables ----------------------------------------------------------------
+
+std::string three(double value) {
+  if (std::isnan(value)) return "-";
+  char buffer[32];
+  std::snprintf(buffer, sizeof(buffer), "%.3f", value);
+  return buffer;
+}
+
+std::string percent(double value, int decimals) {
+  if (std::isnan(value)) return "-";
+  char buffer[32];
+  std::snprintf(buffer, sizeof(buffer), "%+.*f %%", decimals, 100.0 * value);
+  return buffer;
+}
+
+std::string plainPercent(double value) {
+  if (std::isnan(value)) return "-";
+  char buffer[32];
+  std::snprintf(buffer, sizeof(buffer), "%.1f %%", 100.0 * value);
+  return buffer;
+}
+
+std::string milliseconds(double value) {
+  if (std::isnan(value)) return "-";
+  char buffer[32];
+  std::snprintf(buffer, sizeof(buffer),
+                value < 10.0    ? "%.2f"
+                : value < 100.0 ? "%.1f"
+                                : "%.0f",
+                value);
+  return buffer;
+}
+
+/// "base | ours" cells with the higher score (at three decimals) in bold, as the paper does.
+std::string pairCells(double base, double ours) {
+  std::string b = three(base), o = three(ours);
+  if (!std::isnan(base) && !std::isnan(ours) && b != o) {
+    std::string& better = base > ours ? b : o;
+    better = "**" + better + "**";
+  }
+  return " " + b + " | " + o + " |";
+}
+
+void paperRow(std::ostringstream& out, const std::string& name, const ClassMetrics& base,
+              const ClassMetrics& ours) {
+  out << "| " << name << " |" << pairCells(base.precision, ours.precision)
+      << pairCells(base.recall, ours.recall) << pairCells(base.f1, ours.f1)
+      << pairCells(base.iou, ours.iou) << '\n';
+}
+
 }  // namespace
+
+double relativeImprovement(double base, double ours) {
+  if (std::isnan(base) || std::isnan(ours) || base == 0.0)
+    return std::numeric_limits<double>::quiet_NaN();
+  return (ours - base) / base;
+}
+
+std::string formatPaperTable(const MethodEvaluation& base, const MethodEvaluation& ours) {
+  std::ostringstream out;
+  out << "| class k | P " << base.name << " | P " << ours.name << " | R " << base.name << " | R "
+      << ours.name << " | F1 " << base.name << " | F1 " << ours.name << " | IoU " << base.name
+      << " | IoU " << ours.name << " |\n";
+  out << "|---|---|---|---|---|---|---|---|---|\n";
+  std::vector<Label> unsupported;
+  for (Label k : kEvaluatedClasses) {
+    if (base.total.metrics(k).support == 0 && ours.total.metrics(k).support == 0) {
+      unsupported.push_back(k);
+      continue;
+    }
+    paperRow(out, "*" + toString(k) + "*", base.total.metrics(k), ours.total.metrics(k));
+  }
+  const ClassMetrics mb = base.total.mean(), mo = ours.total.mean();
+  paperRow(out, "**Mean**", mb, mo);
+  // Markdown has no column spans: the paper's merged cell goes under "ours".
+  out << "| **Improvement** |";
+  for (const auto& [b, o] : {std::pair{mb.precision, mo.precision}, std::pair{mb.recall, mo.recall},
+                             std::pair{mb.f1, mo.f1}, std::pair{mb.iou, mo.iou}})
+    out << " | " << percent(relativeImprovement(b, o), 2) << " |";
+  out << '\n';
+  if (!unsupported.empty())
+    out << "\n(no truth points of " << joinClassNames(unsupported)
+        << ": those classes have no recall and stay out of the mean)\n";
+  return out.str();
+}
+
+std::string formatMethodTable(const std::vector<MethodEvaluation>& methods) {
+  std::ostringstream out;
+  out << "| method | ground P | ground R | ground IoU | obstacle P | obstacle R | obstacle IoU "
+         "| mean F1 | mean IoU | binary non-ground IoU | binary mean IoU | binary accuracy "
+         "| missed obstacles | median ms |\n"
+      << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const MethodEvaluation& method : methods) {
+    const ClassMetrics g = method.total.metrics(Label::kGround);
+    const ClassMetrics o = method.total.metrics(Label::kObstacle);
+    const ClassMetrics mean = method.total.mean();
+    const GroundBinaryMetrics binary = method.total.groundBinary();
+    out << "| " << method.name << " | " << three(g.precision) << " | " << three(g.recall) << " | "
+        << three(g.iou) << " | " << three(o.precision) << " | " << three(o.recall) << " | "
+        << three(o.iou) << " | " << three(mean.f1) << " | " << three(mean.iou) << " | "
+        << three(binary.non_ground.iou) << " | " << three(binary.mean_iou) << " | "
+        << three(binary.accuracy) << " | " << plainPercent(method.total.missedObstacleRate())
+        << " | " << milliseconds(method.median_ms) << " |\n";
+  }
+  return out.str();
+}
+
+std::string formatComparisonCsv(const std::vector<MethodEvaluation>& methods) {
+  std::ostringstream out;
+  out << "method,frame,class,tp,fp,fn,precision,recall,f1,iou,agreement\n";
+  for (const MethodEvaluation& method : methods) {
+    const std::string block = formatCsv(method.frames, method.total);
+    std::istringstream lines(block);
+    std::string line;
+    std::getline(lines, line);  // formatCsv's own header
+    while (std::getline(lines, line)) out << csvField(method.name) << ',' << line << '\n';
+  }
+  return out.str();
+}
 
 std::uint64_t agreeingPoints(const ConfusionMatrix& matrix) {
   std::uint64_t agreeing = 0;

@@ -3,6 +3,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -162,6 +163,58 @@ TEST_F(EvalTool, FoldersMicroAverageAndWriteCsv) {
   EXPECT_NE(text.find("\na.pcd,ground,1,1,0,0.5,1,"), std::string::npos) << text;
   EXPECT_LT(text.find("\na.pcd,"), text.find("\nb.pcd,"));
   EXPECT_NE(text.find("\nall,ground,2,1,0,"), std::string::npos) << text;
+}
+
+TEST_F(EvalTool, CompareMethodsPrintsThePaperTableAndMedianTimes) {
+  writeCloud("truth/a.pcd", {G, G, O, O});
+  writeCloud("truth/b.pcd", {G, O});
+  writeCloud("base/a.pcd", {G, G, G, O});
+  writeCloud("base/b.pcd", {G, G});
+  writeCloud("ours/a.pcd", {G, G, O, O});
+  writeCloud("ours/b.pcd", {G, O});
+  const fs::path times = dir_ / "ours.jsonl";
+  {
+    std::ofstream out(times);
+    out << R"({"points": 4, "timings_ms": {"range_filter": 1.0, "total": 30.0}})" << '\n'
+        << R"({"points": 2, "timings_ms": {"total": 10.0}})" << '\n'
+        << R"({"points": 2, "timings_ms": {"total": 20.0}})" << '\n';
+  }
+  const fs::path csv = dir_ / "compare.csv";
+  const Result r = run({"-compare",
+                        "Base=" + (dir_ / "base").string() + ",Ours=" + (dir_ / "ours").string() +
+                            ":" + times.string(),
+                        "-truth_dir", (dir_ / "truth").string(), "-csv", csv.string()});
+  ASSERT_EQ(r.status, 0) << r.err;
+  // Base over both frames: ground tp 3 fp 2 -> P 0.6, IoU 0.6; obstacle R 1/3.
+  EXPECT_NE(r.out.find("| Base | 0.600 | 1.000 | 0.600 | 1.000 | 0.333 | 0.333 |"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("| 0.0 % | 20.0 |"), std::string::npos) << r.out;  // median of 10, 20, 30
+  EXPECT_NE(r.out.find("| **Improvement** |"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("| class k | P Base | P Ours |"), std::string::npos) << r.out;
+  EXPECT_EQ(lineCount(readFile(csv)), 1U + 2U * 3U * 5U);
+}
+
+TEST_F(EvalTool, CompareRejectsBadSpecs) {
+  writeCloud("truth/a.pcd", {G});
+  writeCloud("p/a.pcd", {G});
+  const std::string truth = (dir_ / "truth").string(), p = (dir_ / "p").string();
+  const std::vector<std::vector<std::string>> bad = {
+      {"-compare", "only=" + p, "-truth_dir", truth},                         // one method
+      {"-compare", "a=" + p + ",=" + p, "-truth_dir", truth},                 // no name
+      {"-compare", "a=" + p + ",b=" + p},                                     // no truth
+      {"-compare", "a=" + p + ",b=" + p, "-truth_dir", truth, "-ours", "c"},  // unknown name
+      {"-compare", "a=" + p + ",b=" + p + ":" + (dir_ / "none.jsonl").string(), "-truth_dir",
+       truth},  // missing times
+      {"-compare", "a=" + p + ",b=" + (dir_ / "nope").string(), "-truth_dir", truth},
+      {"-pred_dir", p, "-truth_dir", truth, "-base", "a"},  // -base without -compare
+  };
+  for (const auto& args : bad) {
+    const Result r = run(args);
+    EXPECT_NE(r.status, 0) << args[1];
+    EXPECT_NE(r.err.find("error"), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  }
 }
 
 TEST_F(EvalTool, AgreementInTableJsonAndCsv) {

@@ -429,3 +429,88 @@ TEST(EvaluationReport, Table) {
   EXPECT_NE(table.find("missed obstacle rate: 0.2500 (1 of 4"), std::string::npos) << table;
   EXPECT_NE(table.find("9 evaluated, 1 ignored, 1 frame"), std::string::npos) << table;
 }
+
+TEST(ConfusionMatrix, GroundBinaryMergesObstacleAboveAndNoise) {
+  // kTruth/kPred plus a noise point called obstacle and an obstacle left unknown:
+  // binary ground: tp 3, fp 1 (the obstacle called ground), fn 0;
+  // non-ground (obstacle, above, noise truth = 7 points): called non-ground 5 (O->O x3,
+  // A->A, A->O, N->O = 6, minus none) ... counted below by hand.
+  const ConfusionMatrix m =
+      evaluate({G, G, G, O, O, O, O, A, A, U, N, O}, {G, G, G, G, O, O, O, A, O, A, O, U});
+  const pcl_greenseg::GroundBinaryMetrics b = m.groundBinary();
+  EXPECT_EQ(b.ground.tp, 3U);
+  EXPECT_EQ(b.ground.fp, 1U);
+  EXPECT_EQ(b.ground.fn, 0U);
+  EXPECT_EQ(b.ground.support, 3U);
+  // Non-ground truth: 5 obstacles, 2 above, 1 noise = 8; in a non-ground class: O x3, A->A,
+  // A->O, N->O = 6; the obstacle called ground and the one left unknown are misses.
+  EXPECT_EQ(b.non_ground.support, 8U);
+  EXPECT_EQ(b.non_ground.tp, 6U);
+  EXPECT_EQ(b.non_ground.fn, 2U);
+  EXPECT_EQ(b.non_ground.fp, 0U);  // no ground truth point was called non-ground
+  EXPECT_DOUBLE_EQ(b.ground.iou, 0.75);
+  EXPECT_DOUBLE_EQ(b.non_ground.iou, 0.75);
+  EXPECT_DOUBLE_EQ(b.non_ground.precision, 1.0);
+  EXPECT_DOUBLE_EQ(b.mean_iou, 0.75);
+  EXPECT_DOUBLE_EQ(b.accuracy, 9.0 / 11.0);
+  // The 4-class obstacle scores do not forgive noise called obstacle; the binary ones do.
+  EXPECT_LT(m.metrics(Label::kObstacle).precision, b.non_ground.precision);
+  EXPECT_TRUE(std::isnan(ConfusionMatrix().groundBinary().mean_iou));
+}
+
+TEST(EvaluationReport, RelativeImprovementIsTheRatioOfTheChange) {
+  EXPECT_NEAR(pcl_greenseg::relativeImprovement(0.910, 0.925), 0.0165, 5e-5);  // paper Table 3
+  EXPECT_NEAR(pcl_greenseg::relativeImprovement(0.847, 0.858), 0.0130, 5e-5);
+  EXPECT_DOUBLE_EQ(pcl_greenseg::relativeImprovement(0.5, 0.25), -0.5);
+  EXPECT_TRUE(std::isnan(pcl_greenseg::relativeImprovement(0.0, 0.5)));
+  EXPECT_TRUE(
+      std::isnan(pcl_greenseg::relativeImprovement(std::numeric_limits<double>::quiet_NaN(), 0.5)));
+}
+
+TEST(EvaluationReport, PaperTableLayout) {
+  pcl_greenseg::MethodEvaluation base{"Base", evaluate({G, G, O, O}, {G, G, G, O}), {}, 1.0};
+  pcl_greenseg::MethodEvaluation ours{"Ours", evaluate({G, G, O, O}, {G, G, O, O}), {}, 2.0};
+  const std::string table = pcl_greenseg::formatPaperTable(base, ours);
+  // Base: ground P 2/3, R 1, F1 0.8, IoU 2/3; obstacle P 1, R 0.5, F1 2/3, IoU 0.5.
+  EXPECT_NE(table.find("| *ground* | 0.667 | **1.000** | 1.000 | 1.000 | 0.800 | **1.000** | "
+                       "0.667 | **1.000** |"),
+            std::string::npos)
+      << table;
+  EXPECT_NE(table.find("| *obstacle* | 1.000 | 1.000 | 0.500 | **1.000** |"), std::string::npos)
+      << table;
+  // Mean: P (2/3 + 1) / 2 = 0.833, R 0.75, F1 (0.8 + 2/3) / 2 = 0.733, IoU 0.583;
+  // Improvement relative: P +20.00 %, R +33.33 %, F1 +36.36 %, IoU +71.43 %.
+  EXPECT_NE(table.find("| **Mean** | 0.833 | **1.000** | 0.750 | **1.000** | 0.733 | **1.000** | "
+                       "0.583 | **1.000** |"),
+            std::string::npos)
+      << table;
+  EXPECT_NE(table.find("| **Improvement** | | +20.00 % | | +33.33 % | | +36.36 % | | +71.43 % |"),
+            std::string::npos)
+      << table;
+  EXPECT_EQ(table.find("*above*"), std::string::npos);  // no truth support: no row
+  EXPECT_NE(table.find("no truth points of above, noise"), std::string::npos) << table;
+}
+
+TEST(EvaluationReport, MethodTableAndComparisonCsv) {
+  pcl_greenseg::MethodEvaluation a{"a", evaluate({G, O}, {G, G}), {}, 12.345};
+  a.frames.push_back({"f.pcd", a.total});
+  pcl_greenseg::MethodEvaluation b{
+      "b", evaluate({G, O}, {G, O}), {}, std::numeric_limits<double>::quiet_NaN()};
+  b.frames.push_back({"f.pcd", b.total});
+  const std::string table = pcl_greenseg::formatMethodTable({a, b});
+  // a: ground P 0.5 R 1 IoU 0.5; obstacle never predicted; missed 1 of 1 obstacle.
+  EXPECT_NE(table.find("| a | 0.500 | 1.000 | 0.500 | - | 0.000 | 0.000 |"), std::string::npos)
+      << table;
+  EXPECT_NE(table.find("| 100.0 % | 12.3 |"), std::string::npos) << table;
+  EXPECT_NE(table.find("| b | 1.000 | 1.000 | 1.000 | 1.000 | 1.000 | 1.000 |"), std::string::npos)
+      << table;
+  EXPECT_NE(table.find("| 0.0 % | - |"), std::string::npos) << table;
+  const std::string csv = pcl_greenseg::formatComparisonCsv({a, b});
+  std::istringstream in(csv);
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  ASSERT_EQ(lines.size(), 1U + 2U * 2U * 5U);
+  EXPECT_EQ(lines[0], "method,frame,class,tp,fp,fn,precision,recall,f1,iou,agreement");
+  EXPECT_EQ(lines[1], "a,f.pcd,ground,1,1,0,0.5,1,0.6666666667,0.5,0.5");
+  EXPECT_EQ(lines[11].rfind("b,f.pcd,ground,1,0,0,", 0), 0U) << lines[11];
+}

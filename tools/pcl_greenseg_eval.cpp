@@ -2,13 +2,18 @@
 // micro-averaged over two folders of same-name clouds.
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <limits>
+#include <sstream>
 #include <string>
 #include <system_error>
 #include <vector>
 
 #include <pcl/console/parse.h>
 #include <pcl/console/print.h>
+
+#include <nlohmann/json.hpp>
 
 #include "pcl_greenseg/evaluation.h"
 #include "pcl_greenseg/evaluation_report.h"
@@ -17,9 +22,8 @@
 
 namespace fs = std::filesystem;
 namespace pg = pcl_greenseg;
-using pcl_greenseg::tools::OptionSpec;
-
 namespace tools = pcl_greenseg::tools;
+using tools::OptionSpec;
 
 namespace {
 
@@ -37,6 +41,10 @@ const std::vector<OptionSpec> kOptions = {
     {"-truth_dir", "dir", "truth clouds, same file names as in -pred_dir", ""},
     {"-csv", "file", "write per-frame scores and the micro-averaged \"all\" block", ""},
     {"-json", "", "print one JSON object instead of the table", ""},
+    {"-compare", "name=dir[:times.jsonl],...",
+     "compare methods: each dir against -truth_dir; times = pcl_greenseg -json output", ""},
+    {"-base", "name", "-compare: the Base column of the paper's table", "the first method"},
+    {"-ours", "name", "-compare: the Ours column of the paper's table", "greenseg, else the last"},
 };
 
 constexpr const char* kDescription =
@@ -47,7 +55,11 @@ constexpr const char* kDescription =
     "Two labellings of one frame compare the same way: pcl_greenseg_eval a.pcd b.pcd gives\n"
     "their agreement on b's labelled points and the IoU of their ground.\n"
     "With -pred_dir/-truth_dir the frames' confusion matrices are summed (micro-average);\n"
-    "a frame that fails is reported on stderr and left out, and the exit status is 1.";
+    "a frame that fails is reported on stderr and left out, and the exit status is 1.\n"
+    "With -compare (and -truth_dir) several methods' folders are scored the same way and\n"
+    "printed as one Markdown row per method plus the paper's Base vs Ours table (Tables\n"
+    "3-6: per class P, R, F1, IoU, the Mean and the relative Improvement); -csv then holds\n"
+    "every method's per-frame scores.";
 
 struct Options {
   pg::TruthMap truth_map;
@@ -110,17 +122,117 @@ bool listFrames(const std::string& pred_dir, const std::string& truth_dir,
   return true;
 }
 
+/// One frame folder scored against truth_dir; false only when nothing could be scored.
+bool evaluateFolder(const std::string& pred_dir, const std::string& truth_dir,
+                    const Options& options, std::vector<pg::FrameEvaluation>& results,
+                    pg::ConfusionMatrix& total, std::vector<std::string>& frame_errors,
+                    std::string& error) {
+  std::vector<FramePaths> frames;
+  if (!listFrames(pred_dir, truth_dir, frames, frame_errors, error)) return false;
+  for (const FramePaths& frame : frames) {
+    pg::ConfusionMatrix matrix;
+    if (!evaluateFrame(frame, options, matrix, error)) {
+      frame_errors.push_back("frame " + frame.name + ": " + error);
+      continue;
+    }
+    total += matrix;
+    results.push_back({frame.name, matrix});
+  }
+  if (results.empty() && frame_errors.empty()) {
+    error = "no .pcd in " + pred_dir;
+    return false;
+  }
+  return !results.empty();
+}
+
+/// Median of the "timings_ms"."total" of every line of pcl_greenseg -json output.
+bool medianTotalMs(const std::string& path, double& median, std::string& error) {
+  std::ifstream in(path);
+  if (!in) {
+    error = "cannot read " + path;
+    return false;
+  }
+  std::vector<double> totals;
+  std::string line;
+  for (std::size_t number = 1; std::getline(in, line); ++number) {
+    if (line.empty()) continue;
+    const auto json = nlohmann::json::parse(line, nullptr, false);
+    if (json.is_discarded() || !json.contains("timings_ms") ||
+        !json["timings_ms"].contains("total") || !json["timings_ms"]["total"].is_number()) {
+      error = path + ":" + std::to_string(number) + ": no timings_ms.total (pcl_greenseg -json?)";
+      return false;
+    }
+    totals.push_back(json["timings_ms"]["total"].get<double>());
+  }
+  if (totals.empty()) {
+    error = path + ": no frames";
+    return false;
+  }
+  std::sort(totals.begin(), totals.end());
+  const std::size_t n = totals.size();
+  median = n % 2 == 1 ? totals[n / 2] : 0.5 * (totals[n / 2 - 1] + totals[n / 2]);
+  return true;
+}
+
+/// -compare name=dir[:times.jsonl],... against truth_dir.
+int runCompare(const std::string& spec, const std::string& truth_dir, const Options& options,
+               const std::string& base_name, const std::string& ours_name, const std::string& csv) {
+  std::vector<pg::MethodEvaluation> methods;
+  std::vector<std::string> frame_errors;
+  std::string error;
+  std::stringstream items(spec);
+  for (std::string item; std::getline(items, item, ',');) {
+    const auto equals = item.find('=');
+    if (equals == std::string::npos || equals == 0 || equals + 1 == item.size())
+      return tools::fail(kTool, "-compare: '" + item + "' is not name=dir[:times.jsonl]");
+    pg::MethodEvaluation method;
+    method.name = item.substr(0, equals);
+    std::string dir = item.substr(equals + 1), times;
+    if (const auto colon = dir.find(':'); colon != std::string::npos) {
+      times = dir.substr(colon + 1);
+      dir = dir.substr(0, colon);
+    }
+    method.median_ms = std::numeric_limits<double>::quiet_NaN();
+    if (!times.empty() && !medianTotalMs(times, method.median_ms, error))
+      return tools::fail(kTool, error);
+    std::vector<std::string> errors;
+    if (!evaluateFolder(dir, truth_dir, options, method.frames, method.total, errors, error))
+      return tools::fail(kTool, method.name + ": " + (errors.empty() ? error : errors.front()));
+    for (const auto& e : errors) frame_errors.push_back(method.name + ": " + e);
+    methods.push_back(std::move(method));
+  }
+  if (methods.size() < 2) return tools::fail(kTool, "-compare needs at least two methods");
+  auto find = [&](const std::string& name) -> const pg::MethodEvaluation* {
+    for (const auto& m : methods)
+      if (m.name == name) return &m;
+    return nullptr;
+  };
+  const pg::MethodEvaluation* base = base_name.empty() ? &methods.front() : find(base_name);
+  const pg::MethodEvaluation* ours = !ours_name.empty()
+                                         ? find(ours_name)
+                                         : (find("greenseg") ? find("greenseg") : &methods.back());
+  if (base == nullptr || ours == nullptr)
+    return tools::fail(kTool, "-base/-ours '" + (base ? ours_name : base_name) +
+                                  "' is not one of the -compare names");
+  for (const std::string& e : frame_errors) tools::fail(kTool, e);
+  if (!csv.empty() && !pg::writeTextFileAtomic(csv, pg::formatComparisonCsv(methods), error))
+    return tools::fail(kTool, error);
+  std::cout << pg::formatMethodTable(methods) << '\n'
+            << pg::formatPaperTable(*base, *ours) << "\nframes: " << methods.front().frames.size()
+            << " (micro-averaged); binary = ground vs everything else\n";
+  return frame_errors.empty() ? 0 : 1;
+}
+
 int run(int argc, char** argv) {
   if (pcl::console::find_switch(argc, argv, "-h") ||
       pcl::console::find_switch(argc, argv, "--help")) {
-    pcl_greenseg::tools::printHelp(std::cout, kTool, "predicted.pcd truth.pcd [options]",
-                                   kDescription, kOptions);
+    tools::printHelp(std::cout, kTool, "predicted.pcd truth.pcd [options]", kDescription, kOptions);
     return 0;
   }
   std::vector<std::string> positional;
   std::string error;
-  if (!pcl_greenseg::tools::checkArguments(argc, argv, kOptions, positional, error))
-    return pcl_greenseg::tools::fail(kTool, error);
+  if (!tools::checkArguments(argc, argv, kOptions, positional, error))
+    return tools::fail(kTool, error);
 
   Options options;
   std::string truth_map = "greenseg", scheme = "greenseg", pred_dir, truth_dir, csv;
@@ -132,53 +244,57 @@ int run(int argc, char** argv) {
   pcl::console::parse_argument(argc, argv, "-truth_dir", truth_dir);
   pcl::console::parse_argument(argc, argv, "-csv", csv);
   const bool json = pcl::console::find_switch(argc, argv, "-json");
+  std::string compare, base_name, ours_name;
+  pcl::console::parse_argument(argc, argv, "-compare", compare);
+  pcl::console::parse_argument(argc, argv, "-base", base_name);
+  pcl::console::parse_argument(argc, argv, "-ours", ours_name);
 
   const auto map = pg::truthMapFromString(truth_map);
   if (!map)
-    return pcl_greenseg::tools::fail(
+    return tools::fail(
         kTool, "unknown -truth_map " + truth_map + " (greenseg, reference, groundfloor, mosd)");
   options.truth_map = *map;
   const auto label_scheme = pg::labelSchemeFromString(scheme);
   if (!label_scheme)
-    return pcl_greenseg::tools::fail(
-        kTool, "unknown -label_scheme " + scheme + " (greenseg, reference, groundfloor)");
+    return tools::fail(kTool,
+                       "unknown -label_scheme " + scheme + " (greenseg, reference, groundfloor)");
   options.scheme = *label_scheme;
 
-  std::vector<FramePaths> frames;
-  std::vector<std::string> frame_errors;
-  const bool folders = !pred_dir.empty() || !truth_dir.empty();
-  if (folders) {
-    if (pred_dir.empty() || truth_dir.empty())
-      return pcl_greenseg::tools::fail(kTool, "-pred_dir and -truth_dir go together");
-    if (!positional.empty())
-      return pcl_greenseg::tools::fail(kTool, "give either two files or -pred_dir/-truth_dir");
-    if (!listFrames(pred_dir, truth_dir, frames, frame_errors, error))
-      return pcl_greenseg::tools::fail(kTool, error);
-  } else {
-    if (positional.size() != 2)
-      return pcl_greenseg::tools::fail(kTool, "need predicted.pcd truth.pcd (see -h)");
-    frames.push_back({fs::path(positional[0]).filename().string(), positional[0], positional[1]});
+  if (!compare.empty()) {
+    if (truth_dir.empty() || !pred_dir.empty() || !positional.empty() || json)
+      return tools::fail(kTool, "-compare takes -truth_dir and no -pred_dir, -json or file names");
+    pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
+    return runCompare(compare, truth_dir, options, base_name, ours_name, csv);
   }
+  if (!base_name.empty() || !ours_name.empty())
+    return tools::fail(kTool, "-base and -ours go with -compare");
 
-  // PCL's reader logs its own complaints; loadPCD already reports one line per failure.
-  pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
+  std::vector<std::string> frame_errors;
   std::vector<pg::FrameEvaluation> results;
   pg::ConfusionMatrix total;
-  for (const FramePaths& frame : frames) {
+  // PCL's reader logs its own complaints; loadPCD already reports one line per failure.
+  pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
+  if (!pred_dir.empty() || !truth_dir.empty()) {
+    if (pred_dir.empty() || truth_dir.empty())
+      return tools::fail(kTool, "-pred_dir and -truth_dir go together");
+    if (!positional.empty())
+      return tools::fail(kTool, "give either two files or -pred_dir/-truth_dir");
+    const bool scored =
+        evaluateFolder(pred_dir, truth_dir, options, results, total, frame_errors, error);
+    for (const std::string& e : frame_errors) tools::fail(kTool, e);
+    if (!scored) return frame_errors.empty() ? tools::fail(kTool, error) : 1;
+  } else {
+    if (positional.size() != 2) return tools::fail(kTool, "need predicted.pcd truth.pcd (see -h)");
+    const FramePaths frame{fs::path(positional[0]).filename().string(), positional[0],
+                           positional[1]};
     pg::ConfusionMatrix matrix;
-    if (!evaluateFrame(frame, options, matrix, error)) {
-      frame_errors.push_back(folders ? "frame " + frame.name + ": " + error : error);
-      continue;
-    }
+    if (!evaluateFrame(frame, options, matrix, error)) return tools::fail(kTool, error);
     total += matrix;
     results.push_back({frame.name, matrix});
   }
-  for (const std::string& e : frame_errors) pcl_greenseg::tools::fail(kTool, e);
-  if (results.empty())
-    return frame_errors.empty() ? pcl_greenseg::tools::fail(kTool, "no .pcd in " + pred_dir) : 1;
 
   if (!csv.empty() && !pg::writeTextFileAtomic(csv, pg::formatCsv(results, total), error))
-    return pcl_greenseg::tools::fail(kTool, error);
+    return tools::fail(kTool, error);
   if (json)
     std::cout << pg::formatJson(total, results.size()) << '\n';
   else

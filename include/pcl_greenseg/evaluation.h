@@ -27,6 +27,17 @@ struct ClassMetrics {
   double iou = 0.0;           ///< Eq. 25
 };
 
+/// The two-class reading of a confusion matrix: drivable ground against everything else
+/// (obstacle, above and noise merged into "non-ground"), which is what a planner consumes.
+/// Confusing obstacle with noise costs nothing here; calling an obstacle ground does. A
+/// truth point predicted kUnknown is a false negative of its binary class, as in metrics().
+struct GroundBinaryMetrics {
+  ClassMetrics ground;
+  ClassMetrics non_ground;
+  double mean_iou = 0.0;  ///< over the two classes that have support (NaN with none)
+  double accuracy = 0.0;  ///< points in their binary class / points in D_GT
+};
+
 /// Counts (truth, predicted) pairs over the five label values; micro-averaging over frames
 /// is adding matrices. Truth kUnknown means "not in D_GT": those points stay in row 0 so a
 /// report can say how many were left out, but they never enter total() or any score.
@@ -54,6 +65,9 @@ class ConfusionMatrix {
 
   /// The classes mean() averages, in kEvaluatedClasses order.
   std::vector<Label> supportedClasses() const;
+
+  /// Ground vs non-ground (see GroundBinaryMetrics).
+  GroundBinaryMetrics groundBinary() const;
 
   /// Share of truth obstacle points predicted ground: the costly error for a robot.
   /// NaN without obstacle truth.

@@ -14,6 +14,33 @@ struct FrameEvaluation {
   ConfusionMatrix matrix;
 };
 
+/// One method's scores over a labelled set, for the comparison tables.
+struct MethodEvaluation {
+  std::string name;
+  ConfusionMatrix total;                ///< micro-average: the frames' matrices summed
+  std::vector<FrameEvaluation> frames;  ///< per frame, in the order evaluated
+  double median_ms = 0.0;               ///< median time per frame; NaN when not measured
+};
+
+/// (ours - base) / base, the paper's "Improvement" row (a relative change, not points).
+/// NaN when base is zero or either value is undefined.
+double relativeImprovement(double base, double ours);
+
+/// The layout of the paper's Tables 3-6 in Markdown: one row per class with truth support,
+/// P, R, F1 and IoU side by side for `base` and `ours` (three decimals, the better one in
+/// bold), the Mean row (ConfusionMatrix::mean()) and the Improvement row
+/// (relativeImprovement of the means, in percent). Classes without truth support are named
+/// below the table rather than shown as rows of undefined recall.
+std::string formatPaperTable(const MethodEvaluation& base, const MethodEvaluation& ours);
+
+/// One Markdown row per method: ground P/R/IoU, obstacle P/R/IoU, mean F1 and IoU (the
+/// classes with truth support), the binary ground / non-ground IoUs and accuracy, the
+/// missed-obstacle rate and the median ms per frame.
+std::string formatMethodTable(const std::vector<MethodEvaluation>& methods);
+
+/// formatCsv of every method, with a leading `method` column and one header line.
+std::string formatComparisonCsv(const std::vector<MethodEvaluation>& methods);
+
 /// Points of D_GT (truth not kUnknown) whose predicted class is their truth class: the sum
 /// of the confusion matrix's diagonal over the four classes of K. A truth point predicted
 /// kUnknown disagrees.
