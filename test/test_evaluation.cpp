@@ -431,10 +431,7 @@ TEST(EvaluationReport, Table) {
 }
 
 TEST(ConfusionMatrix, GroundBinaryMergesObstacleAboveAndNoise) {
-  // kTruth/kPred plus a noise point called obstacle and an obstacle left unknown:
-  // binary ground: tp 3, fp 1 (the obstacle called ground), fn 0;
-  // non-ground (obstacle, above, noise truth = 7 points): called non-ground 5 (O->O x3,
-  // A->A, A->O, N->O = 6, minus none) ... counted below by hand.
+  // kTruth/kPred plus a noise point called obstacle and an obstacle left unknown.
   const ConfusionMatrix m =
       evaluate({G, G, G, O, O, O, O, A, A, U, N, O}, {G, G, G, G, O, O, O, A, O, A, O, U});
   const pcl_greenseg::GroundBinaryMetrics b = m.groundBinary();
