@@ -76,3 +76,4 @@ endforeach()
 greenseg_add_test(test_organized_exactness test_organized_exactness.cpp)
 # The organized fast path against the kd-tree reference on ray-cast depth images (issue 4).
 greenseg_add_test(test_organized_path test_organized_path.cpp)
+greenseg_add_test(test_pcl_comparators test_pcl_comparators.cpp)

@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <random>
 #include <stdexcept>
 
 #include <pcl/common/transforms.h>
@@ -16,6 +15,7 @@
 #include "pcl_greenseg/organized_projection.h"
 #include "pcl_greenseg/organized_seeded_region_growing.h"
 #include "pcl_greenseg/seeded_region_growing.h"
+#include "ray_cast_scene.h"
 
 namespace pcl_greenseg::test {
 namespace {
@@ -30,49 +30,16 @@ struct DepthScene {
   Eigen::Isometry3f mount = fromXyzRpy(0.0, 0.0, 1.0, 0.0, 45.0, 0.0).cast<float>();
 };
 
-/// Nearest hit of a base_link ray with the floor z = 0 (minus the no-return strips) and the
-/// box [1.0, 1.2] x [-0.1, 0.1] x [0, 0.3]; infinity when nothing is hit.
-float castRay(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction) {
-  float best = std::numeric_limits<float>::infinity();
-  if (direction.z() < 0.0F) {
-    const float t = -origin.z() / direction.z();
-    const float x = origin.x() + t * direction.x();
-    const bool no_return = (x > 1.60F && x < 1.62F) || (x > 1.90F && x < 2.00F);
-    if (!no_return) best = t;
-  }
-  const Eigen::Vector3f lo(1.0F, -0.1F, 0.0F), hi(1.2F, 0.1F, 0.3F);
-  float t_near = 0.0F, t_far = best;
-  for (int k = 0; k < 3; ++k) {
-    const float a = (lo[k] - origin[k]) / direction[k], b = (hi[k] - origin[k]) / direction[k];
-    t_near = std::max(t_near, std::min(a, b));
-    t_far = std::min(t_far, std::max(a, b));
-  }
-  return t_near <= t_far ? t_near : best;
-}
-
+/// The floor z = 0 with two strips without returns (2 cm and 10 cm wide) and the box
+/// [1.0, 1.2] x [-0.1, 0.1] x [0, 0.3].
 DepthScene renderScene(float noise_m) {
   DepthScene scene;
-  scene.camera.width = kWidth;
-  scene.camera.height = kHeight;
-  scene.camera.is_dense = false;
-  scene.camera.resize(static_cast<std::size_t>(kWidth) * kHeight);
-  std::mt19937 rng(7U);
-  std::uniform_real_distribution<float> jitter(-noise_m, noise_m);
-  const Eigen::Matrix3f rotation = scene.mount.linear();
-  for (int v = 0; v < kHeight; ++v) {
-    for (int u = 0; u < kWidth; ++u) {
-      const Eigen::Vector3f ray((u - kCx) / kF, (v - kCy) / kF, 1.0F);  // optical, z = 1
-      const float t = castRay(scene.mount.translation(), rotation * ray);
-      pcl::PointXYZL& point = scene.camera[v * kWidth + u];
-      point.label = 0;
-      if (!std::isfinite(t) || t > 4.0F) {
-        point.x = point.y = point.z = std::numeric_limits<float>::quiet_NaN();
-        continue;
-      }
-      const float depth = t * (1.0F + (noise_m > 0.0F ? jitter(rng) : 0.0F));
-      point.getVector3fMap() = ray * depth;
-    }
-  }
+  const std::vector<Box> boxes = {{{1.0F, -0.1F, 0.0F}, {1.2F, 0.1F, 0.3F}}};
+  const FloorReturns strips = [](float x, float) {
+    return !((x > 1.60F && x < 1.62F) || (x > 1.90F && x < 2.00F));
+  };
+  scene.camera =
+      renderDepth(PinholeImage{kWidth, kHeight, kF, kCx, kCy}, scene.mount, boxes, strips, noise_m);
   return scene;
 }
 

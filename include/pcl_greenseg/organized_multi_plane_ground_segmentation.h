@@ -1,0 +1,154 @@
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <pcl/ModelCoefficients.h>
+#include <pcl/PointIndices.h>
+#include <pcl/features/integral_image_normal.h>
+#include <pcl/pcl_base.h>
+#include <pcl/point_types.h>
+#include <pcl/segmentation/organized_multi_plane_segmentation.h>
+#include <Eigen/StdVector>
+
+#include "pcl_greenseg/ground_plane.h"
+#include "pcl_greenseg/labels.h"
+#include "pcl_greenseg/parameters.h"
+
+namespace pcl_greenseg {
+
+/// `organized_multiplane`: ground as PCL's organized plane extraction sees it.
+/// pcl::IntegralImageNormalEstimation, then pcl::OrganizedMultiPlaneSegmentation (connected
+/// components of pixels with similar plane equations, a PCA plane per component); the
+/// largest plane within theta_max of z (Eq. 4) is ground, its region's pixels the ground
+/// set, and the rest is split by height on that plane (classifyAgainstGroundSet: in-band
+/// pixels outside the region are obstacles). Input: an organized cloud in base_link,
+/// indices = the valid points; pixels outside the indices are NaN in a work copy, so PCL
+/// never sees them. Deterministic (no sampling). Work buffers are members: one object per
+/// thread, frames of one size reuse them.
+///
+/// Two adaptations to base_link, where z is height and the camera position is unknown:
+/// - Normals are flipped towards a view point 1 km above the base_link origin: every normal
+///   not within a fraction of a degree of horizontal points up, so all ground candidates
+///   agree in sign whatever the mount; vertical faces point towards the robot's z axis.
+///   (PCL's default, the cloud's sensor origin, is 0 here, on the floor itself: floor
+///   normals flip at random and on learn0 only 4 % of the table joins the region.)
+/// - OMPS always makes its plane-distance threshold depth dependent, t * z^2, with z the
+///   camera-frame depth; in base_link that z is height, ~0 on the floor, which would join
+///   no floor pixels at all. The comparator here is PCL's own with depth dependence off
+///   (PlaneCoefficientComparator's default mode, which OMPS cannot select): a constant t.
+///   Scaling t by |p|^2 in base_link instead was tried: on learn0 the largest table region
+///   falls from 131,104 to 70,517 points (the origin sits on the table, so |p|^2 is much
+///   smaller than the camera depth the scaling was made for).
+/// IntegralImageNormalEstimation's border detection likewise reads z: in base_link its
+/// "depth change" is a height step between neighbouring pixels (the top edge of an object
+/// over the floor behind it), not an occlusion between surfaces of similar height.
+/// Pixels without a normal (within normal_smoothing_size of the image border, next to a
+/// hole or a hidden pixel) belong to no region, so in-band ones are obstacles.
+template <typename PointT>
+class OrganizedMultiPlaneGroundSegmentation : public pcl::PCLBase<PointT> {
+ public:
+  using Ptr = pcl::shared_ptr<OrganizedMultiPlaneGroundSegmentation<PointT>>;
+  using ConstPtr = pcl::shared_ptr<const OrganizedMultiPlaneGroundSegmentation<PointT>>;
+  using PointCloud = pcl::PointCloud<PointT>;
+  using NormalCloud = pcl::PointCloud<pcl::Normal>;
+  using NormalEstimation = pcl::IntegralImageNormalEstimation<PointT, pcl::Normal>;
+  using NormalEstimationMethod = typename NormalEstimation::NormalEstimationMethod;
+
+  OrganizedMultiPlaneGroundSegmentation();
+  /// Copies take the settings, the input and the last result; their work buffers (and the
+  /// PCL objects holding pointers into them) are their own.
+  OrganizedMultiPlaneGroundSegmentation(const OrganizedMultiPlaneGroundSegmentation& other);
+  OrganizedMultiPlaneGroundSegmentation& operator=(
+      const OrganizedMultiPlaneGroundSegmentation& other);
+
+  /// Takes h_ground, theta_max, H_robot and height_reference.
+  void setParameters(const GreenSegParameters& parameters) { parameters_ = parameters; }
+  const GreenSegParameters& getParameters() const { return parameters_; }
+
+  /// `ground` = the region's pixels (ascending), `coefficients` = its PCA plane (n_x, n_y,
+  /// n_z, d) with n_z >= 0. Returns false with PCL_ERROR (outputs cleared) when the cloud
+  /// is not organized, false without error when no plane qualifies.
+  bool segment(pcl::PointIndices& ground, pcl::ModelCoefficients& coefficients);
+
+  const GroundPlane& getPlane() const { return plane_; }
+  bool planeFound() const { return plane_found_; }
+
+  /// As SacPlaneGroundSegmentation::applyLabels, with the region as the ground set.
+  void applyLabels(PointCloud& cloud) const;
+
+  /// The normals of the last segment() (NaN where IntegralImage gave none).
+  const NormalCloud& getNormals() const { return *normals_; }
+
+  // ---- OMPS knobs: PCL's OrganizedMultiPlaneSegmentation defaults -------------------
+  /// Smallest region (pixels, exclusive) that becomes a plane. Default 1000: at 640x480
+  /// about 0.3 % of the image, large enough to ignore object tops, small enough for a
+  /// floor seen past clutter.
+  void setMinInliers(unsigned min_inliers) { min_inliers_ = min_inliers; }
+  unsigned getMinInliers() const { return min_inliers_; }
+  /// Largest angle between neighbouring normals in one region [rad]. Default 3 degrees:
+  /// Kinect-class normal noise over a 10-pixel window stays well below it on a floor.
+  void setAngularThreshold(double radians) { angular_threshold_ = radians; }
+  double getAngularThreshold() const { return angular_threshold_; }
+  /// Largest difference of d = n^T p between neighbours [m], the same at every range (see
+  /// above). Default 0.02.
+  void setDistanceThreshold(double metres) { distance_threshold_ = metres; }
+  double getDistanceThreshold() const { return distance_threshold_; }
+  /// Largest PCA curvature lambda_0 / (lambda_0 + lambda_1 + lambda_2) of a region. Default
+  /// 0.001: a flat floor's region is orders of magnitude below, a bent one is not a plane.
+  void setMaximumCurvature(double curvature) { maximum_curvature_ = curvature; }
+  double getMaximumCurvature() const { return maximum_curvature_; }
+
+  // ---- IntegralImageNormalEstimation knobs: PCL's defaults, which its tutorial uses -----
+  /// Default AVERAGE_3D_GRADIENT: the cheapest of the smoothed estimators on organized data.
+  void setNormalEstimationMethod(NormalEstimationMethod method) { normal_method_ = method; }
+  NormalEstimationMethod getNormalEstimationMethod() const { return normal_method_; }
+  /// Steps between neighbouring pixels larger than factor * (|z| + 1) * 2 break the
+  /// smoothing window. Default 0.02 (4 cm at z = 0).
+  void setMaxDepthChangeFactor(float factor) { max_depth_change_factor_ = factor; }
+  float getMaxDepthChangeFactor() const { return max_depth_change_factor_; }
+  /// Smoothing window [pixels]; pixels this close to the image border get no normal.
+  /// Default 10.
+  void setNormalSmoothingSize(float pixels) { normal_smoothing_size_ = pixels; }
+  float getNormalSmoothingSize() const { return normal_smoothing_size_; }
+
+ protected:
+  using pcl::PCLBase<PointT>::input_;
+  using pcl::PCLBase<PointT>::indices_;
+
+ private:
+  class ConstantThresholdComparator;
+  using Segmentation = pcl::OrganizedMultiPlaneSegmentation<PointT, pcl::Normal, pcl::Label>;
+
+  void copySettings(const OrganizedMultiPlaneGroundSegmentation& other);
+  void clearOutputs(pcl::PointIndices& ground, pcl::ModelCoefficients& coefficients);
+  /// Index of the largest region within theta_max, or -1.
+  int groundRegion(GroundPlane& plane) const;
+
+  GreenSegParameters parameters_;
+  unsigned min_inliers_ = 1000;
+  double angular_threshold_ = 3.0 * M_PI / 180.0;
+  double distance_threshold_ = 0.02;
+  double maximum_curvature_ = 0.001;
+  NormalEstimationMethod normal_method_ = NormalEstimation::AVERAGE_3D_GRADIENT;
+  float max_depth_change_factor_ = 0.02F;
+  float normal_smoothing_size_ = 10.0F;
+
+  GroundPlane plane_;
+  bool plane_found_ = false;
+
+  // Work buffers, reused frame to frame.
+  NormalEstimation normal_estimation_;
+  Segmentation segmentation_;
+  typename PointCloud::Ptr work_ = pcl::make_shared<PointCloud>();
+  NormalCloud::Ptr normals_ = pcl::make_shared<NormalCloud>();
+  std::vector<pcl::ModelCoefficients> region_coefficients_;
+  std::vector<pcl::PointIndices> region_inliers_;
+  std::vector<Eigen::Vector4f, Eigen::aligned_allocator<Eigen::Vector4f>> region_centroids_;
+  std::vector<Eigen::Matrix3f, Eigen::aligned_allocator<Eigen::Matrix3f>> region_covariances_;
+  pcl::PointCloud<pcl::Label> component_labels_;
+  std::vector<pcl::PointIndices> component_indices_;
+  std::vector<std::uint8_t> in_ground_;  ///< per input point: in the ground region
+};
+
+}  // namespace pcl_greenseg
