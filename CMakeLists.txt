@@ -63,6 +63,7 @@ add_library(pcl_greenseg
   src/evaluation_report.cpp
   src/pcd_io.cpp
   src/extrinsics.cpp
+  src/mount_calibration.cpp
   src/camera_intrinsics.cpp
   src/intrinsics_io.cpp
   src/depth_image_io.cpp

@@ -25,6 +25,7 @@ greenseg_add_tool(pcl_greenseg_curvature pcl_greenseg_curvature.cpp)
 greenseg_add_tool(pcl_greenseg_region_growing pcl_greenseg_region_growing.cpp)
 greenseg_add_tool(pcl_greenseg_fuse pcl_greenseg_fuse.cpp)
 greenseg_add_tool(pcl_greenseg_depth2pcd pcl_greenseg_depth2pcd.cpp)
+greenseg_add_tool(pcl_greenseg_calibrate pcl_greenseg_calibrate.cpp)
 
 # Benchmark table (issue 4): no Google Benchmark needed. bench_memory.cpp replaces malloc
 # for this executable only (heap per frame), so it is compiled into it, not into a library.
