@@ -76,6 +76,7 @@ endforeach()
 greenseg_add_test(test_organized_exactness test_organized_exactness.cpp)
 # The organized fast path against the kd-tree reference on ray-cast depth images (issue 4).
 greenseg_add_test(test_organized_path test_organized_path.cpp)
+greenseg_add_test(test_column_scan test_column_scan.cpp)
 greenseg_add_test(test_pcl_comparators test_pcl_comparators.cpp)
 greenseg_add_test(test_mount_calibration test_mount_calibration.cpp)
 if(TARGET tool_pcl_greenseg_calibrate)
