@@ -3,6 +3,7 @@
 #include <chrono>
 #include <limits>
 #include <stdexcept>
+#include <utility>
 
 #include <pcl/point_types.h>
 
@@ -13,9 +14,11 @@
 #include "pcl_greenseg/local_surface_estimation.h"
 #include "pcl_greenseg/normal_consistency_filter.h"
 #include "pcl_greenseg/organized_local_surface_estimation.h"
+#include "pcl_greenseg/organized_multi_plane_ground_segmentation.h"
 #include "pcl_greenseg/organized_projection.h"
 #include "pcl_greenseg/organized_seeded_region_growing.h"
 #include "pcl_greenseg/range_filter.h"
+#include "pcl_greenseg/sac_plane_ground_segmentation.h"
 #include "pcl_greenseg/seeded_region_growing.h"
 
 namespace pcl_greenseg {
@@ -66,7 +69,50 @@ void growRegion(Growing& growing, Workspace& ws, const GreenSegParameters& p,
   result.region_points = ws.region.indices.size();
 }
 
+/// The set-up both PCL plane comparators share: a plane over P_valid, then labels.
+template <typename Segmentation, typename Workspace>
+void segmentPlane(Segmentation& segmentation, Workspace& ws, const GreenSegParameters& p,
+                  GreenSegResult& result) {
+  segmentation.setParameters(p);
+  segmentation.setInputCloud(result.cloud);
+  segmentation.setIndices(ws.valid);
+  result.plane_found = segmentation.segment(ws.inliers, ws.coefficients);
+  result.plane = segmentation.getPlane();
+  segmentation.applyLabels(*result.cloud);
+}
+
+constexpr std::pair<Method, const char*> kMethodNames[] = {
+    {Method::kGreenSeg, "greenseg"},
+    {Method::kBase, "base"},
+    {Method::kColumnScan, "column_scan"},
+    {Method::kSacPlane, "sac_plane"},
+    {Method::kOrganizedMultiPlane, "organized_multiplane"},
+};
+
 }  // namespace
+
+std::string toString(Method method) {
+  for (const auto& [m, name] : kMethodNames)
+    if (m == method) return name;
+  return "unknown";
+}
+
+bool fromString(const std::string& text, Method& out) {
+  for (const auto& [m, name] : kMethodNames) {
+    if (text == name) {
+      out = m;
+      return true;
+    }
+  }
+  return false;
+}
+
+std::string methodNames() {
+  std::string names;
+  for (const auto& entry : kMethodNames)
+    names += (names.empty() ? "" : ", ") + std::string(entry.second);
+  return names;
+}
 
 struct GreenSegPipeline::Workspace {
   RangeFilter<Point> range_filter;
@@ -84,6 +130,11 @@ struct GreenSegPipeline::Workspace {
   NormalConsistencyFilter<Point> rho_filter;
   CurvatureFilter<Point> kappa_filter;
   LabelFuser<Point> fuser;
+  ColumnScanSegmentation<Point> column_scan;
+  std::vector<ColumnScanLabel> column_labels;
+  std::vector<float> column_confidences;
+  SacPlaneGroundSegmentation<Point> sac_plane;
+  OrganizedMultiPlaneGroundSegmentation<Point> multiplane;
 };
 
 GreenSegPipeline::GreenSegPipeline(const GreenSegParameters& parameters, Method method)
@@ -98,6 +149,7 @@ GreenSegPipeline::GreenSegPipeline(const GreenSegPipeline& other)
       method_(other.method_),
       extrinsics_(other.extrinsics_),
       camera_pose_(other.camera_pose_),
+      column_scan_(other.column_scan_),
       workspace_(std::make_unique<Workspace>()) {}
 
 GreenSegPipeline& GreenSegPipeline::operator=(const GreenSegPipeline& other) {
@@ -106,8 +158,15 @@ GreenSegPipeline& GreenSegPipeline::operator=(const GreenSegPipeline& other) {
     method_ = other.method_;
     extrinsics_ = other.extrinsics_;
     camera_pose_ = other.camera_pose_;
+    column_scan_ = other.column_scan_;
   }
   return *this;
+}
+
+void GreenSegPipeline::setColumnScanParameters(const ColumnScanParameters& parameters) {
+  const std::string problem = validate(parameters);
+  if (!problem.empty()) throw std::invalid_argument(problem);
+  column_scan_ = parameters;
 }
 
 void GreenSegPipeline::setParameters(const GreenSegParameters& parameters) {
@@ -149,6 +208,7 @@ void GreenSegPipeline::run(GreenSegResult& result, double transform_ms) const {
   result.label_counts.fill(0);
   result.search.clear();
   result.search_note.clear();
+  result.method = toString(method_);
   result.rho.assign(n, kNaN);
   result.neighbours.assign(n, 0);
   pcl::Normal no_surface;
@@ -174,6 +234,18 @@ void GreenSegPipeline::run(GreenSegResult& result, double transform_ms) const {
   ws.range_filter.filter(*ws.valid);
   result.valid_points = ws.valid->size();
   clock.lap("range_filter");
+
+  if (method_ != Method::kGreenSeg && method_ != Method::kBase) {
+    runComparator(result);
+    clock.lap(method_ == Method::kColumnScan ? "column_scan" : "plane_segmentation");
+    for (const auto i : *ws.valid) {
+      const Label label = labelFromValue((*cloud)[i].label);
+      if (label == Label::kGround) ++result.base_ground_points;
+      if (label == Label::kObstacle) result.obstacle_indices.push_back(i);
+    }
+    for (const auto& point : *cloud) ++result.label_counts[toValue(labelFromValue(point.label))];
+    return;
+  }
 
   // Eqs. 3-8.
   ws.fitter.setParameters(p);
@@ -202,6 +274,33 @@ void GreenSegPipeline::run(GreenSegResult& result, double transform_ms) const {
   }
   for (const auto& point : *cloud) ++result.label_counts[toValue(labelFromValue(point.label))];
 }
+void GreenSegPipeline::runComparator(GreenSegResult& result) const {
+  auto& ws = *workspace_;
+  auto& cloud = *result.cloud;
+  if ((method_ == Method::kColumnScan || method_ == Method::kOrganizedMultiPlane) &&
+      !cloud.isOrganized())
+    throw std::runtime_error("method " + toString(method_) +
+                             " needs an organized cloud (a depth image or an organized .pcd)");
+  switch (method_) {
+    case Method::kColumnScan:
+      ws.column_scan.setParameters(
+          column_scan_.value_or(ColumnScanParameters::fromTable2(parameters_)));
+      ws.column_scan.setInputCloud(result.cloud);
+      ws.column_scan.setIndices(ws.valid);
+      ws.column_scan.segment(ws.column_labels, ws.column_confidences);
+      for (const auto i : *ws.valid) cloud[i].label = toValue(toLabel(ws.column_labels[i]));
+      break;
+    case Method::kSacPlane:
+      segmentPlane(ws.sac_plane, ws, parameters_, result);
+      break;
+    case Method::kOrganizedMultiPlane:
+      segmentPlane(ws.multiplane, ws, parameters_, result);
+      break;
+    default:
+      break;
+  }
+}
+
 void GreenSegPipeline::verify(GreenSegResult& result, bool organized) const {
   auto& ws = *workspace_;
   const auto& p = parameters_;

@@ -61,7 +61,9 @@ std::string GreenSegResult::summary() const {
   for (Label label :
        {Label::kGround, Label::kObstacle, Label::kAbove, Label::kNoise, Label::kUnknown})
     line << ' ' << toString(label) << ' ' << label_counts[toValue(label)];
-  if (plane_found) {
+  if (method == "column_scan") {
+    line << " | column scan (no plane)";
+  } else if (plane_found) {
     line << " | plane " << plane.normal.x() << ' ' << plane.normal.y() << ' ' << plane.normal.z()
          << ' ' << plane.d << " (theta " << std::setprecision(2) << plane.inclineDegrees()
          << " deg)";
@@ -77,6 +79,7 @@ std::string GreenSegResult::summary() const {
 
 std::string GreenSegResult::summaryJson() const {
   nlohmann::ordered_json json;
+  json["method"] = method;
   json["points"] = cloud->size();
   json["valid_points"] = valid_points;
   nlohmann::ordered_json labels;

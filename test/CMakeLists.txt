@@ -82,3 +82,5 @@ greenseg_add_test(test_mount_calibration test_mount_calibration.cpp)
 if(TARGET tool_pcl_greenseg_calibrate)
   add_dependencies(test_mount_calibration tool_pcl_greenseg_calibrate)
 endif()
+# The five -method choices on one ray-cast scene (issue 5).
+greenseg_add_test(test_methods test_methods.cpp)

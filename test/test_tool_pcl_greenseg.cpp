@@ -226,5 +226,43 @@ TEST_F(PclGreenSegTool, BatchGoesOnPastABadFrame) {
   EXPECT_EQ(linesOf(r.out).size(), 2U) << r.out;  // one summary per good frame
 }
 
+TEST_F(PclGreenSegTool, EveryMethodLabelsTheRealFixture) {
+  // The organized 160x120 learn0 fixture on its calibrated mount, through all five methods:
+  // each writes an organized labelled cloud and names itself in the JSON summary.
+  for (const std::string method :
+       {"greenseg", "base", "column_scan", "sac_plane", "organized_multiplane"}) {
+    const std::string out = path("out/" + method + ".pcd");
+    const ToolRun r =
+        greenseg({kFixture, out, "-transform", kLearn0Transform, "-method", method, "-json"});
+    ASSERT_EQ(r.status, 0) << method << ": " << r.err;
+    const nlohmann::json j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["method"], method);
+    EXPECT_GT(j["labels"]["ground"].get<int>(), 5000) << method;
+    EXPECT_GT(j["labels"]["obstacle"].get<int>(), 100) << method;
+    const auto labelled = readGreenSegCloud(out);
+    EXPECT_EQ(labelled.width, 160U) << method;
+    EXPECT_EQ(labelled.height, 120U) << method;
+  }
+  const ToolRun shipped =
+      greenseg({kFixture, path("out/shipped.pcd"), "-transform", kLearn0Transform, "-method",
+                "column_scan", "-column_scan_defaults", "shipped", "-json"});
+  ASSERT_EQ(shipped.status, 0) << shipped.err;
+}
+
+TEST_F(PclGreenSegTool, MethodErrorsAreOneLine) {
+  const ToolRun unknown = greenseg({kFixture, path("out/x.pcd"), "-method", "kmeans"});
+  EXPECT_TRUE(failedWithOneErrorLine(unknown));
+  EXPECT_NE(unknown.err.find("column_scan, sac_plane, organized_multiplane"), std::string::npos)
+      << unknown.err;
+  EXPECT_TRUE(failedWithOneErrorLine(
+      greenseg({kFixture, path("out/x.pcd"), "-column_scan_defaults", "intel"})));
+  // The column scan walks image columns: an unorganized cloud has none.
+  const ToolRun flat =
+      greenseg({path("scene.pcd"), path("out/flat.pcd"), "-method", "column_scan"});
+  EXPECT_TRUE(failedWithOneErrorLine(flat));
+  EXPECT_NE(flat.err.find("organized"), std::string::npos) << flat.err;
+  EXPECT_FALSE(fs::exists(path("out/flat.pcd")));
+}
+
 }  // namespace
 }  // namespace pcl_greenseg::test

@@ -3,6 +3,7 @@
 
 #include <cstdio>
 #include <iostream>
+#include <stdexcept>
 
 #include "depth_source.h"
 #include "pcl_greenseg/greenseg_pipeline.h"
@@ -18,8 +19,14 @@ constexpr const char* kTool = "pcl_greenseg";
 std::vector<tools::OptionSpec> options() {
   std::vector<tools::OptionSpec> list = {
       {"-h", "", "print this help", ""},
-      {"-method", "greenseg|base", "the full pipeline, or the base stage alone (Eqs. 1-8)",
+      {"-method", "name",
+       "greenseg (the full pipeline), base (Eqs. 1-8 alone), column_scan (the paper's "
+       "baseline), sac_plane or organized_multiplane (PCL's plane segmentations)",
        "greenseg"},
+      {"-column_scan_defaults", "table2|shipped",
+       "column_scan parameters: the paper's Table 2 values, or the package's own YAML "
+       "(0.05 m, 0.4 m, 15 deg, 2.0 m)",
+       "table2"},
       {"-obstacles", "F.pcd", "also write the obstacle cloud P_obs^RG (Eq. 21)", ""},
       {"-input_dir", "D", "process every .pcd of a folder (with -output_dir)", ""},
       {"-output_dir", "D", "where batch outputs go: same file names, frame_NNNNNN.pcd for a .bag",
@@ -38,10 +45,17 @@ std::vector<tools::OptionSpec> options() {
 struct Settings {
   gs::GreenSegParameters parameters;
   gs::Method method = gs::Method::kGreenSeg;
+  std::optional<gs::ColumnScanParameters> column_scan;  ///< unset: Table 2 (fromTable2)
   gs::LabelScheme scheme = gs::LabelScheme::kGreenSeg;
   tools::ExtrinsicsSource extrinsics;
   bool json = false;
 };
+
+gs::GreenSegPipeline makePipeline(const Settings& settings) {
+  gs::GreenSegPipeline pipeline(settings.parameters, settings.method);
+  if (settings.column_scan) pipeline.setColumnScanParameters(*settings.column_scan);
+  return pipeline;
+}
 
 /// Segments one cloud and writes its outputs; `name` heads the summary line. `result` is
 /// reused frame after frame, so a sequence does not reallocate its buffers.
@@ -50,7 +64,12 @@ bool segmentAndWrite(const Settings& settings, const gs::GreenSegPipeline& pipel
                      const pcl::PointCloud<PointT>& cloud, const std::string& name,
                      const std::string& output, const std::string& obstacles,
                      gs::GreenSegResult& result, std::string& error) {
-  pipeline.compute(cloud, result);
+  try {
+    pipeline.compute(cloud, result);
+  } catch (const std::runtime_error& e) {  // a frame the method cannot take: that frame fails
+    error = name + ": " + e.what();
+    return false;
+  }
   if (!tools::saveCloud(output, result.toGreenSegCloud(settings.scheme), error)) return false;
   if (!obstacles.empty()) {
     auto obstacle_cloud = result.obstacleCloud();
@@ -69,16 +88,17 @@ bool segmentAndWrite(const Settings& settings, const gs::GreenSegPipeline& pipel
   return true;
 }
 
-/// One PCD file: load, segment, write. Returns false with a one-line error.
-bool processFile(const Settings& settings, const std::string& input, const std::string& output,
+/// One PCD file: load, segment, write. Returns false with a one-line error. A batch passes
+/// the same pipeline and result for every file, so buffers are reused and the times it
+/// reports are those of a running node, not of a first frame.
+bool processFile(const Settings& settings, gs::GreenSegPipeline& pipeline,
+                 gs::GreenSegResult& result, const std::string& input, const std::string& output,
                  const std::string& obstacles, std::string& error) {
   tools::Frame frame;
   if (!tools::loadFrame(input, frame, error)) return false;
   std::optional<gs::Extrinsics> extrinsics;
   if (!settings.extrinsics.lookup(input, extrinsics, error)) return false;
-  gs::GreenSegPipeline pipeline(settings.parameters, settings.method);
   tools::setFramePose(pipeline, frame, extrinsics);
-  gs::GreenSegResult result;
   return segmentAndWrite(settings, pipeline, *frame.cloud, tools::baseName(input), output,
                          obstacles, result, error);
 }
@@ -101,7 +121,7 @@ int processDepth(const Settings& settings, const tools::Arguments& arguments,
       (obstacles_dir && !tools::ensureFolder(*obstacles_dir, error)))
     return tools::fail(kTool, error);
 
-  gs::GreenSegPipeline pipeline(settings.parameters, settings.method);
+  gs::GreenSegPipeline pipeline = makePipeline(settings);
   if (settings.extrinsics.fixed)
     pipeline.setExtrinsics(settings.extrinsics.fixed->cast<float>());
   else
@@ -144,13 +164,15 @@ int run(int argc, char** argv) {
   const tools::Arguments arguments(argc, argv);
 
   Settings settings;
-  if (const auto method = arguments.value("-method")) {
-    if (*method == "greenseg")
-      settings.method = gs::Method::kGreenSeg;
-    else if (*method == "base")
-      settings.method = gs::Method::kBase;
-    else
-      return tools::fail(kTool, "-method '" + *method + "' is not one of greenseg, base");
+  if (const auto method = arguments.value("-method"))
+    if (!gs::fromString(*method, settings.method))
+      return tools::fail(kTool, "-method '" + *method + "' is not one of " + gs::methodNames());
+  if (const auto defaults = arguments.value("-column_scan_defaults")) {
+    if (*defaults == "shipped")
+      settings.column_scan = gs::ColumnScanParameters::shipped();
+    else if (*defaults != "table2")
+      return tools::fail(kTool,
+                         "-column_scan_defaults '" + *defaults + "' is not one of table2, shipped");
   }
   settings.json = arguments.has("-json");
   if (!tools::parseLabelScheme(arguments, settings.scheme, error) ||
@@ -173,11 +195,14 @@ int run(int argc, char** argv) {
         (obstacles_dir && !tools::ensureFolder(*obstacles_dir, error)))
       return tools::fail(kTool, error);
     std::size_t failed = 0;
+    gs::GreenSegPipeline pipeline = makePipeline(settings);
+    gs::GreenSegResult result;
     for (std::size_t k = 0; k < files.size(); ++k) {
       const std::string name = tools::baseName(files[k]);
       std::cerr << "[" << (k + 1) << "/" << files.size() << "] " << name << std::endl;
       const std::string obstacles = obstacles_dir ? tools::joinPath(*obstacles_dir, name) : "";
-      if (!processFile(settings, files[k], tools::joinPath(*output_dir, name), obstacles, error)) {
+      if (!processFile(settings, pipeline, result, files[k], tools::joinPath(*output_dir, name),
+                       obstacles, error)) {
         tools::fail(kTool, error);  // one bad frame is reported; the batch goes on
         ++failed;
       }
@@ -189,7 +214,9 @@ int run(int argc, char** argv) {
   }
 
   if (positional.size() != 2) return tools::fail(kTool, "need input.pcd output.pcd (see -h)");
-  if (!processFile(settings, positional[0], positional[1],
+  gs::GreenSegPipeline pipeline = makePipeline(settings);
+  gs::GreenSegResult result;
+  if (!processFile(settings, pipeline, result, positional[0], positional[1],
                    arguments.value("-obstacles").value_or(""), error))
     return tools::fail(kTool, error);
   return 0;

@@ -335,6 +335,8 @@ std::vector<OptionSpec> stageParameterOptions(const std::vector<std::string>& ke
 
 void setFramePose(GreenSegPipeline& pipeline, const Frame& frame,
                   const std::optional<Extrinsics>& extrinsics) {
+  pipeline.clearExtrinsics();  // a batch reuses one pipeline: no pose from the last frame
+  pipeline.clearCameraPose();
   if (extrinsics) {
     pipeline.setExtrinsics(extrinsics->cast<float>());
     return;

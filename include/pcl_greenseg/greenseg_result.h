@@ -30,6 +30,7 @@ struct GreenSegResult {
   std::vector<std::uint32_t> neighbours;  ///< |N_i| (Eq. 10); 0 where not computed
   pcl::Indices obstacle_indices;          ///< P_obs (Eq. 8 base) or P_obs^RG (Eq. 21)
 
+  std::string method;  ///< toString(Method) of what labelled the frame
   bool plane_found = false;
   GroundPlane plane;
   pcl::index_t seed = -1;  ///< p_s of Eq. 17, -1 without region growing

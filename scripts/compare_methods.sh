@@ -1,0 +1,61 @@
+#!/usr/bin/env bash
+# The comparison of issue 5: every method of `pcl_greenseg -method` over the labelled mOSD
+# learn frames, in two mount settings, scored with the paper's metrics (Eqs. 22-25,
+# micro-averaged over frames) and printed in the layout of the paper's Tables 3-6.
+#
+#   scripts/compare_methods.sh OUT_DIR
+#
+# Settings: "calibrated" (extrinsics_calibrated.txt, one fitted mount per frame) and
+# "nominal" (one mount for every frame: 0.59 m, 38.5 deg down, no roll; several degrees of
+# mount error, like a robot on uneven ground). Writes OUT_DIR/<setting>/<method>/ (labels),
+# <method>.jsonl (pcl_greenseg -json: times), per_frame.csv and tables.md, and prints the
+# tables. Env: BUILD (default build), DATA (default ../shared/data/mosd_learn), METHODS.
+set -euo pipefail
+here=$(cd "$(dirname "$0")/.." && pwd)
+build=${BUILD:-$here/build}
+data=${DATA:-$here/../shared/data/mosd_learn}
+out=${1:?usage: compare_methods.sh OUT_DIR}
+# column_scan_shipped = column_scan with the package's own defaults (0.05 m, 0.4 m, 15 deg, 2 m)
+methods=${METHODS:-column_scan column_scan_shipped base greenseg sac_plane organized_multiplane}
+nominal="0,-0.622515,0.782608,0,-1,0,0,0,0,-0.782608,-0.622515,0.59"
+
+for tool in pcl_greenseg pcl_greenseg_eval; do
+  [[ -x $build/tools/$tool ]] || { echo "compare_methods.sh: build first ($build/tools/$tool)" >&2; exit 1; }
+done
+[[ -d $data ]] || { echo "compare_methods.sh: no data folder $data" >&2; exit 1; }
+
+for setting in calibrated nominal; do
+  if [[ $setting == calibrated ]]; then
+    mount=(-extrinsics_table "$data/extrinsics_calibrated.txt")
+  else
+    mount=(-transform "$nominal")
+  fi
+  dir=$out/$setting
+  rm -rf "$dir"
+  mkdir -p "$dir"
+  spec=""
+  for method in $methods; do
+    echo "[$setting] $method" >&2
+    if [[ $method == column_scan_shipped ]]; then
+      how=(-method column_scan -column_scan_defaults shipped)
+    else
+      how=(-method "$method")
+    fi
+    "$build/tools/pcl_greenseg" -input_dir "$data" -output_dir "$dir/$method" "${how[@]}" \
+      "${mount[@]}" -json > "$dir/$method.jsonl" 2> "$dir/$method.log"
+    spec+="${spec:+,}$method=$dir/$method:$dir/$method.jsonl"
+  done
+  {
+    echo "## $setting mount ($(ls "$data"/*.pcd | wc -l) mOSD learn frames)"
+    echo
+    "$build/tools/pcl_greenseg_eval" -compare "$spec" -truth_dir "$data" -truth_map mosd \
+      -base column_scan -ours greenseg -csv "$dir/per_frame.csv"
+    echo
+    echo "Ablation, the base stage alone against GreenSeg:"
+    echo
+    "$build/tools/pcl_greenseg_eval" -compare "$spec" -truth_dir "$data" -truth_map mosd \
+      -base base -ours greenseg | sed -n '/^| class k/,/^| \*\*Improvement/p'
+    echo
+  } > "$dir/tables.md"
+  cat "$dir/tables.md"
+done
