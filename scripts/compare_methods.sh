@@ -17,6 +17,7 @@ data=${DATA:-$here/../shared/data/mosd_learn}
 out=${1:?usage: compare_methods.sh OUT_DIR}
 # column_scan_shipped = column_scan with the package's own defaults (0.05 m, 0.4 m, 15 deg, 2 m)
 methods=${METHODS:-column_scan column_scan_shipped base greenseg sac_plane organized_multiplane}
+export OMP_NUM_THREADS=1  # every figure single-threaded (PCL parts may use OpenMP)
 nominal="0,-0.622515,0.782608,0,-1,0,0,0,0,-0.782608,-0.622515,0.59"
 
 for tool in pcl_greenseg pcl_greenseg_eval; do
