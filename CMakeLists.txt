@@ -64,6 +64,7 @@ add_library(pcl_greenseg
   src/evaluation_report.cpp
   src/pcd_io.cpp
   src/extrinsics.cpp
+  src/tum_trajectory.cpp
   src/mount_calibration.cpp
   src/camera_intrinsics.cpp
   src/intrinsics_io.cpp
