@@ -47,6 +47,7 @@ add_library(pcl_greenseg
   src/ground_plane.cpp
   src/range_filter.cpp
   src/ground_plane_fitter.cpp
+  src/ground_set_labels.cpp
   src/column_scan_segmentation.cpp
   src/sac_plane_ground_segmentation.cpp
   src/organized_multi_plane_ground_segmentation.cpp

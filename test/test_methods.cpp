@@ -88,8 +88,9 @@ TEST_P(EveryMethod, KeepsTheImageAndLabelsTheFloorAndTheBoxTop) {
   EXPECT_GT(share(t.box_high_obstacle, t.box_high), 0.95) << name;
   // The comparators' obstacle cloud is exactly their obstacle-labelled points (GreenSeg's
   // P_obs^RG of Eq. 21 also holds the rejected ground it promoted).
-  if (GetParam() != Method::kGreenSeg)
+  if (GetParam() != Method::kGreenSeg) {
     EXPECT_EQ(result.obstacle_indices.size(), result.label_counts[toValue(Label::kObstacle)]);
+  }
 
   GreenSegResult again;
   run(GetParam(), again);

@@ -12,6 +12,7 @@
 #include <Eigen/StdVector>
 
 #include "pcl_greenseg/ground_plane.h"
+#include "pcl_greenseg/ground_set_labels.h"
 #include "pcl_greenseg/labels.h"
 #include "pcl_greenseg/parameters.h"
 

@@ -9,19 +9,11 @@
 #include <pcl/segmentation/sac_segmentation.h>
 
 #include "pcl_greenseg/ground_plane.h"
+#include "pcl_greenseg/ground_set_labels.h"
 #include "pcl_greenseg/labels.h"
 #include "pcl_greenseg/parameters.h"
 
 namespace pcl_greenseg {
-
-/// Eq. 6 for a comparator whose ground set is not the plane band: a point the method called
-/// ground is ground; every other point goes by height on `plane` (classifyBase), except that
-/// a point inside the h_ground band the method left out is an obstacle (the method saw
-/// something there that is not its ground surface, so it is not drivable). Without a plane,
-/// classifyBase's base_link z rule.
-Label classifyAgainstGroundSet(const Eigen::Vector3f& p, bool in_ground_set,
-                               const GroundPlane* plane, float h_ground, float robot_height,
-                               HeightReference reference);
 
 /// `sac_plane`: ground as a PCL user first writes it. One pcl::SACSegmentation with
 /// SACMODEL_PERPENDICULAR_PLANE about base_link z, eps angle theta_max (the horizontal prior

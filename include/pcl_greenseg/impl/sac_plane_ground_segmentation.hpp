@@ -59,21 +59,9 @@ bool SacPlaneGroundSegmentation<PointT>::segment(pcl::PointIndices& ground,
 
 template <typename PointT>
 void SacPlaneGroundSegmentation<PointT>::applyLabels(PointCloud& cloud) const {
-  if (!indices_) return;
-  const auto h_ground = static_cast<float>(parameters_.max_surface_height);
-  const auto robot_height = static_cast<float>(parameters_.robot_height);
-  const GroundPlane* plane = plane_found_ ? &plane_ : nullptr;
-  for (const auto i : *indices_) {
-    const auto k = static_cast<std::size_t>(i);
-    if (k >= cloud.size()) continue;
-    const Eigen::Vector3f p = cloud[k].getVector3fMap();
-    const bool in_ground = k < in_ground_.size() && in_ground_[k] != 0;
-    cloud[k].label =
-        p.allFinite()
-            ? toValue(classifyAgainstGroundSet(p, in_ground, plane, h_ground, robot_height,
-                                               parameters_.height_reference))
-            : toValue(Label::kUnknown);
-  }
+  if (indices_)
+    applyGroundSetLabels(cloud, *indices_, in_ground_, plane_found_ ? &plane_ : nullptr,
+                         parameters_);
 }
 
 }  // namespace pcl_greenseg
