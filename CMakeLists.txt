@@ -66,6 +66,7 @@ add_library(pcl_greenseg
   src/pcd_io.cpp
   src/extrinsics.cpp
   src/tum_trajectory.cpp
+  src/temporal_ground_truth.cpp
   src/mount_calibration.cpp
   src/camera_intrinsics.cpp
   src/intrinsics_io.cpp

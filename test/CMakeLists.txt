@@ -31,6 +31,7 @@ greenseg_add_test(test_pipeline test_pipeline.cpp)
 greenseg_add_test(test_pcd_io test_pcd_io.cpp)
 greenseg_add_test(test_extrinsics test_extrinsics.cpp)
 greenseg_add_test(test_tum_trajectory test_tum_trajectory.cpp)
+greenseg_add_test(test_temporal_ground_truth test_temporal_ground_truth.cpp)
 greenseg_add_test(test_parameters_io test_parameters_io.cpp)
 
 # A user's project: install the package, build samples/ against it, run both samples.
