@@ -30,5 +30,6 @@ gpf_seed_threshold: 0.1             # GPF [m]: seeds lie below LPR height + this
 plane_max_samples: 20000            # points used for the initial plane fit (fixed stride)
 seed_rule: band                     # closest | band: region-growing seed (Eq. 17)
 seed_band: 0.5                      # [m] width of the xy band for seed_rule band
+max_step: 0.0                       # [m] largest |delta_i - delta_j| of one Eq. 18 link; 0 = no limit
 kappa_noise: 0.25                   # rejected ground above this kappa becomes noise
 search: auto                        # auto | organized | kdtree: neighbours for Eqs. 10-19: image grid (organized) or kd-tree (the exact reference)

@@ -50,6 +50,8 @@ std::string validate(const GreenSegParameters& p) {
   if (p.plane_max_samples < 3) return describe("plane_max_samples", p.plane_max_samples, ">= 3");
   if (!(std::isfinite(p.seed_band) && p.seed_band >= 0.0))
     return describe("seed_band", p.seed_band, ">= 0");
+  if (!(std::isfinite(p.max_step) && p.max_step >= 0.0))
+    return describe("max_step", p.max_step, ">= 0 (0 = no limit)");
   if (!(std::isfinite(p.kappa_noise) && p.kappa_noise >= 0.0))
     return describe("kappa_noise", p.kappa_noise, ">= 0");
   return {};

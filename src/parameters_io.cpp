@@ -109,6 +109,7 @@ const Field kFields[] = {
      "points used for the initial plane fit (fixed stride)"},
     {"seed_rule", &P::seed_rule, "region-growing seed (Eq. 17)", "closest | band"},
     {"seed_band", &P::seed_band, "[m] width of the xy band for seed_rule band"},
+    {"max_step", &P::max_step, "[m] largest |delta_i - delta_j| of one Eq. 18 link; 0 = no limit"},
     {"kappa_noise", &P::kappa_noise, "rejected ground above this kappa becomes noise"},
     {"search", &P::search,
      "neighbours for Eqs. 10-19: image grid (organized) or kd-tree (the exact reference)",

@@ -6,6 +6,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <random>
 #include <string>
 
@@ -50,6 +51,7 @@ GreenSegParameters nonDefault() {
   p.plane_max_samples = 3;
   p.seed_rule = pcl_greenseg::SeedRule::kClosest;
   p.seed_band = 2.5;
+  p.max_step = 0.1 / 3.0;
   p.kappa_noise = 0.2;
   return p;
 }
@@ -86,10 +88,10 @@ TEST(ParametersIo, RoundTripsNonDefaultValuesExactly) {
 
 TEST(ParametersIo, ToYamlWritesEveryKeyWithAComment) {
   const std::string yaml = toYaml(GreenSegParameters());
-  for (const char* line :
-       {"max_surface_height: 0.12", "n_neighbors: 30", "ransac_seed: 0x9e3779b9",
-        "max_incline: 30.0", "plane_method: ransac", "seed_rule: band",
-        "distance_reference: camera_depth", "height_reference: plane", "kappa_noise: 0.25"}) {
+  for (const char* line : {"max_surface_height: 0.12", "n_neighbors: 30", "ransac_seed: 0x9e3779b9",
+                           "max_incline: 30.0", "plane_method: ransac", "seed_rule: band",
+                           "distance_reference: camera_depth", "height_reference: plane",
+                           "kappa_noise: 0.25", "max_step: 0.0"}) {
     const std::size_t at = yaml.find(std::string("\n") + line + " ");
     ASSERT_NE(at, std::string::npos) << line << "\n" << yaml;
     EXPECT_NE(yaml.substr(at + 1, yaml.find('\n', at + 1) - at - 1).find("  # "), std::string::npos)
@@ -158,6 +160,18 @@ TEST(ParametersIo, RejectsValuesThatFailValidation) {
   expectParseError("rho_min: 1.5\n", "parameter rho_min = 1.5 must be in (0, 1]");
   expectParseError("robot_height: 0.1\n",
                    "parameter robot_height = 0.1 must be > max_surface_height");
+  expectParseError("max_step: -0.01\n", "parameter max_step = -0.01 must be >= 0 (0 = no limit)");
+}
+
+TEST(ParametersIo, ValidateRejectsNegativeAndNonFiniteMaxStep) {
+  GreenSegParameters p;
+  EXPECT_EQ(pcl_greenseg::validate(p), "");  // 0: no limit, the paper's reading
+  p.max_step = 0.02;
+  EXPECT_EQ(pcl_greenseg::validate(p), "");
+  for (const double bad : {-1e-9, -0.02, std::nan(""), std::numeric_limits<double>::infinity()}) {
+    p.max_step = bad;
+    EXPECT_NE(pcl_greenseg::validate(p).find("parameter max_step = "), std::string::npos) << bad;
+  }
 }
 
 TEST(ParametersIo, RejectsSyntaxErrorsAndNonMappings) {

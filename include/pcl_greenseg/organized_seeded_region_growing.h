@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -24,6 +25,8 @@ namespace pcl_greenseg {
 /// that the kd-tree's sphere sees (on a locally flat surface the far component's border
 /// lies between p and any of its points within r_g). Seed rules and tie-breaking are
 /// SeededRegionGrowing's, so both give the same region when they find the same components.
+/// A step limit (setMaxStep) applies to both kinds of link; a grid neighbour it refuses
+/// makes the pixel a border, so the window search still looks across the step.
 ///
 /// Work buffers persist between calls: frames of one size allocate nothing.
 template <typename PointT>
@@ -33,7 +36,7 @@ class OrganizedSeededRegionGrowing : public pcl::PCLBase<PointT> {
   using ConstPtr = pcl::shared_ptr<const OrganizedSeededRegionGrowing<PointT>>;
   using NormalCloud = pcl::PointCloud<pcl::Normal>;
 
-  /// Takes h_ground, rho_min, r_g, seed_rule and seed_band.
+  /// Takes h_ground, rho_min, r_g, max_step, seed_rule and seed_band.
   void setParameters(const GreenSegParameters& parameters);
   void setGroundPlane(const GroundPlane& plane) { plane_ = plane; }
   void setInputNormals(const NormalCloud::ConstPtr& normals) { normals_ = normals; }
@@ -41,6 +44,8 @@ class OrganizedSeededRegionGrowing : public pcl::PCLBase<PointT> {
   void setMaxSurfaceHeight(float h_ground) { h_ground_ = h_ground; }
   void setRhoMin(float rho_min) { rho_min_ = rho_min; }
   void setGrowingRadius(float r_g) { r_g_ = r_g; }
+  /// Largest |delta_i - delta_j| of one link (as SeededRegionGrowing); <= 0 is no limit.
+  void setMaxStep(float max_step) { max_step_ = max_step; }
   void setSeedRule(SeedRule rule, float band = 0.0F) {
     seed_rule_ = rule;
     seed_band_ = band;
@@ -63,6 +68,10 @@ class OrganizedSeededRegionGrowing : public pcl::PCLBase<PointT> {
   void linkGridNeighbours();
   void linkAcrossGaps();
   pcl::index_t chooseRoot(pcl::index_t closest, float closest_distance);
+  /// The step condition of a link i -> j (always true without a limit).
+  bool stepAllowed(pcl::index_t i, pcl::index_t j) const {
+    return max_step_ <= 0.0F || std::abs(delta_[i] - delta_[j]) <= max_step_;
+  }
 
   GroundPlane plane_;
   NormalCloud::ConstPtr normals_;
@@ -70,6 +79,7 @@ class OrganizedSeededRegionGrowing : public pcl::PCLBase<PointT> {
   float h_ground_ = 0.12F;
   float rho_min_ = 0.9F;
   float r_g_ = 0.05F;
+  float max_step_ = 0.0F;
   SeedRule seed_rule_ = SeedRule::kBand;
   float seed_band_ = 0.5F;
   pcl::index_t seed_ = -1;
@@ -79,6 +89,7 @@ class OrganizedSeededRegionGrowing : public pcl::PCLBase<PointT> {
   std::vector<std::uint8_t> eligible_;
   std::vector<std::uint8_t> border_;
   std::vector<pcl::index_t> parent_;
+  std::vector<float> delta_;             ///< delta_i (Eq. 5) of eligible pixels
   std::vector<pcl::index_t> members_;    ///< eligible indices, in index order
   std::vector<std::uint32_t> in_band_;   ///< per root
   std::vector<int> border_columns_;      ///< border pixels' columns, row after row

@@ -68,7 +68,11 @@ struct GreenSegParameters {
   int gpf_iterations = 3;                   ///< GPF: refits of the seed plane on its inliers
   int plane_max_samples = 20000;            ///< points used for the initial fit (fixed stride)
   SeedRule seed_rule = SeedRule::kBand;
-  double seed_band = 0.5;     ///< [m] width of the xy band for SeedRule::kBand
+  double seed_band = 0.5;  ///< [m] width of the xy band for SeedRule::kBand
+  /// [m] largest |delta_i - delta_j| across one link of Eq. 18 (iii); 0 = no limit, the
+  /// paper's reading. A flat top less than r_g above the floor is joined by near-vertical
+  /// links from the floor at its foot to its rim; a step limit cuts exactly those.
+  double max_step = 0.0;
   double kappa_noise = 0.25;  ///< rejected ground above this kappa becomes noise
   SearchMethod search = SearchMethod::kAuto;
 };

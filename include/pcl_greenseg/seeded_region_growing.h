@@ -40,6 +40,11 @@ pcl::index_t closestToRobot(const pcl::PointCloud<PointT>& cloud, const pcl::Ind
 /// member lies within r_g (Eq. 18). The region is therefore the connected component (under
 /// r_g adjacency) of the seed among the candidates that pass (i) and (ii).
 ///
+/// With a step limit (setMaxStep > 0) a link p_k -> p_j of Eq. 18 (iii) also needs
+/// |delta_j - delta_k| <= max_step: a flat top lower than r_g is otherwise joined to the
+/// floor by near-vertical links from the floor at its foot to its rim. The condition is
+/// symmetric, so the region is still a connected component. 0 (the default) is no limit.
+///
 /// Seed rules: SeedRule::kClosest is Eq. 17 (the candidate closest to the robot in the xy
 /// plane of base_link). SeedRule::kBand picks, among the components, the one with most
 /// candidates whose xy distance lies within seed_band of the closest candidate's; on real
@@ -52,7 +57,7 @@ class SeededRegionGrowing : public pcl::PCLBase<PointT> {
   using ConstPtr = pcl::shared_ptr<const SeededRegionGrowing<PointT>>;
   using NormalCloud = pcl::PointCloud<pcl::Normal>;
 
-  /// Takes h_ground, rho_min, r_g, seed_rule and seed_band.
+  /// Takes h_ground, rho_min, r_g, max_step, seed_rule and seed_band.
   void setParameters(const GreenSegParameters& parameters);
   void setGroundPlane(const GroundPlane& plane) { plane_ = plane; }
   /// One normal per input point (as the filters take them).
@@ -60,6 +65,8 @@ class SeededRegionGrowing : public pcl::PCLBase<PointT> {
   void setMaxSurfaceHeight(float h_ground) { h_ground_ = h_ground; }
   void setRhoMin(float rho_min) { rho_min_ = rho_min; }
   void setGrowingRadius(float r_g) { r_g_ = r_g; }
+  /// Largest |delta_i - delta_j| of one link; <= 0 is no limit.
+  void setMaxStep(float max_step) { max_step_ = max_step; }
   void setSeedRule(SeedRule rule, float band = 0.0F) {
     seed_rule_ = rule;
     seed_band_ = band;
@@ -83,6 +90,7 @@ class SeededRegionGrowing : public pcl::PCLBase<PointT> {
   float h_ground_ = 0.12F;
   float rho_min_ = 0.9F;
   float r_g_ = 0.05F;
+  float max_step_ = 0.0F;
   SeedRule seed_rule_ = SeedRule::kBand;
   float seed_band_ = 0.5F;
   pcl::index_t seed_ = -1;

@@ -15,6 +15,7 @@ void OrganizedSeededRegionGrowing<PointT>::setParameters(const GreenSegParameter
   h_ground_ = static_cast<float>(parameters.max_surface_height);
   rho_min_ = static_cast<float>(parameters.rho_min);
   r_g_ = static_cast<float>(parameters.r_growing);
+  max_step_ = static_cast<float>(parameters.max_step);
   seed_rule_ = parameters.seed_rule;
   seed_band_ = static_cast<float>(parameters.seed_band);
 }
@@ -46,7 +47,8 @@ void OrganizedSeededRegionGrowing<PointT>::linkGridNeighbours() {
   const int width = static_cast<int>(cloud.width), height = static_cast<int>(cloud.height);
   const float r2 = r_g_ * r_g_;
   // Each pixel looks at all 8 neighbours (to know whether it is on a border) and joins the
-  // ones within r_g (Eq. 18 iii); every pair is joined from both sides, harmlessly.
+  // ones within r_g (Eq. 18 iii) and the step limit; a refused neighbour makes a border,
+  // as a hole does. Every pair is joined from both sides, harmlessly.
   for (const auto i : members_) {
     const int u = i % width, v = i / width;
     const Eigen::Vector3f p = cloud[i].getVector3fMap();
@@ -58,7 +60,8 @@ void OrganizedSeededRegionGrowing<PointT>::linkGridNeighbours() {
         const int x = u + du;
         if ((du == 0 && dv == 0) || x < 0 || x >= width) continue;
         const pcl::index_t j = y * width + x;
-        if (eligible_[j] && organized_detail::squaredDistance(cloud[j].getVector3fMap(), p) < r2) {
+        if (eligible_[j] && organized_detail::squaredDistance(cloud[j].getVector3fMap(), p) < r2 &&
+            stepAllowed(i, j)) {
           join(i, j);
         } else {
           border = true;
@@ -100,7 +103,9 @@ void OrganizedSeededRegionGrowing<PointT>::linkAcrossGaps() {
       const auto last = border_columns_.begin() + row_start_[y + 1];
       for (auto it = std::lower_bound(first, last, u0); it != last && *it <= u1; ++it) {
         const pcl::index_t j = y * width + *it;
-        if (organized_detail::squaredDistance(cloud[j].getVector3fMap(), p) < r2) join(i, j);
+        if (organized_detail::squaredDistance(cloud[j].getVector3fMap(), p) < r2 &&
+            stepAllowed(i, j))
+          join(i, j);
       }
     }
   }
@@ -161,14 +166,17 @@ void OrganizedSeededRegionGrowing<PointT>::segment(pcl::PointIndices& region) {
   eligible_.assign(n, 0);
   border_.resize(n);
   parent_.resize(n);
+  delta_.resize(n);
   in_band_.resize(n);
   members_.clear();
   for (const auto i : *indices_) {
     const Eigen::Vector3f p = cloud[i].getVector3fMap();
-    if (!p.allFinite() || std::abs(plane_.signedDistance(p)) > h_ground_) continue;
+    const float delta = plane_.signedDistance(p);
+    if (!p.allFinite() || std::abs(delta) > h_ground_) continue;
     if (normals_ && !(normalConsistency((*normals_)[i], plane_.normal) >= rho_min_)) continue;
     if (eligible_[i]) continue;  // a repeated index
     eligible_[i] = 1;
+    delta_[i] = delta;
     parent_[i] = i;
     members_.push_back(i);
   }

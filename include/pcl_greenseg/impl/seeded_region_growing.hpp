@@ -15,6 +15,7 @@ void SeededRegionGrowing<PointT>::setParameters(const GreenSegParameters& parame
   h_ground_ = static_cast<float>(parameters.max_surface_height);
   rho_min_ = static_cast<float>(parameters.rho_min);
   r_g_ = static_cast<float>(parameters.r_growing);
+  max_step_ = static_cast<float>(parameters.max_step);
   seed_rule_ = parameters.seed_rule;
   seed_band_ = static_cast<float>(parameters.seed_band);
 }
@@ -58,14 +59,22 @@ void SeededRegionGrowing<PointT>::segment(pcl::PointIndices& region) {
   std::vector<int> component(input_->size(), -1);
   pcl::Indices neighbours;
   std::vector<float> squared_distances;
+  const bool limit_step = max_step_ > 0.0F;
+  const auto delta = [this](pcl::index_t i) {
+    return plane_.signedDistance((*input_)[i].getVector3fMap());
+  };
   const auto grow = [&](pcl::index_t start, int id, pcl::Indices& members) {
     members.clear();
     component[start] = id;
     members.push_back(start);
     for (std::size_t head = 0; head < members.size(); ++head) {
-      tree.radiusSearch((*input_)[members[head]], r_g_, neighbours, squared_distances);
+      const pcl::index_t k = members[head];
+      tree.radiusSearch((*input_)[k], r_g_, neighbours, squared_distances);
+      const float delta_k = limit_step ? delta(k) : 0.0F;
       for (const auto j : neighbours) {  // Eq. 18 (iii): within r_g of a member
         if (component[j] >= 0) continue;
+        // Refused here, j may still join through another member.
+        if (limit_step && !(std::abs(delta(j) - delta_k) <= max_step_)) continue;
         component[j] = id;
         members.push_back(j);
       }
