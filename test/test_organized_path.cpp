@@ -43,9 +43,10 @@ DepthScene renderScene(float noise_m) {
   return scene;
 }
 
-GreenSegResult runPipeline(const DepthScene& scene, SearchMethod search) {
+GreenSegResult runPipeline(const DepthScene& scene, SearchMethod search, double max_step = 0.0) {
   GreenSegParameters parameters;
   parameters.search = search;
+  parameters.max_step = max_step;
   GreenSegPipeline pipeline(parameters);
   pipeline.setExtrinsics(scene.mount);
   GreenSegResult result;
@@ -171,6 +172,52 @@ TEST_P(OrganizedPipeline, LabelsAreTheReferenceLabels) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Noise, OrganizedPipeline, ::testing::Values(0.0F, 0.003F));
+
+/// The floor and a low flat box [0.8, 1.0] x [-0.1, 0.1] x [0, kLowTop] in front of the robot:
+/// the floor at the foot of its near wall and the top near its rim pass rho and kappa and lie
+/// within r_g of each other, so without a step limit the top is "ground".
+constexpr float kLowTop = 0.03F;
+DepthScene renderLowTopScene(float noise_m) {
+  DepthScene scene;
+  const std::vector<Box> boxes = {{{0.8F, -0.1F, 0.0F}, {1.0F, 0.1F, kLowTop}}};
+  scene.camera =
+      renderDepth(PinholeImage{kWidth, kHeight, kF, kCx, kCy}, scene.mount, boxes, {}, noise_m);
+  return scene;
+}
+
+/// Ground points on the box top.
+std::size_t groundOnLowTop(const GreenSegResult& result) {
+  std::size_t count = 0;
+  for (const auto& p : *result.cloud)
+    if (p.label == toValue(Label::kGround) && p.x > 0.801F && p.x < 0.999F &&
+        std::abs(p.y) < 0.099F && p.z > kLowTop / 2)
+      ++count;
+  return count;
+}
+
+class OrganizedStepLimit : public ::testing::TestWithParam<float> {};
+
+TEST_P(OrganizedStepLimit, LabelsAreTheReferenceLabelsWithAStepLimit) {
+  const DepthScene scene = renderLowTopScene(GetParam());
+  const GreenSegResult joined = runPipeline(scene, SearchMethod::kAuto);
+  const std::size_t top = groundOnLowTop(joined);
+  EXPECT_GT(top, 500U);  // the paper's reading: the 3 cm top is ground
+  const GreenSegResult reference = runPipeline(scene, SearchMethod::kKdTree, 0.02);
+  const GreenSegResult organized = runPipeline(scene, SearchMethod::kAuto, 0.02);
+  ASSERT_EQ(organized.search, "organized") << organized.search_note;
+  ASSERT_EQ(organized.cloud->size(), reference.cloud->size());
+  std::size_t differ = 0;
+  for (std::size_t i = 0; i < reference.cloud->size(); ++i)
+    differ += (*reference.cloud)[i].label != (*organized.cloud)[i].label ? 1 : 0;
+  EXPECT_EQ(differ, 0U);
+  EXPECT_EQ(organized.region_points, reference.region_points);
+  EXPECT_EQ(organized.seed, reference.seed);
+  // The limit takes the top out of the region and nothing else: the floor stays whole.
+  EXPECT_EQ(groundOnLowTop(organized), 0U);
+  EXPECT_EQ(organized.region_points, joined.region_points - top);
+}
+
+INSTANTIATE_TEST_SUITE_P(Noise, OrganizedStepLimit, ::testing::Values(0.0F, 0.003F));
 
 TEST(OrganizedSeededRegionGrowing, BridgesGapsNarrowerThanRgOnly) {
   const DepthScene scene = renderScene(0.0F);

@@ -5,6 +5,9 @@
 
 #include "pcl_greenseg/label_fuser.h"
 #include "pcl_greenseg/labels.h"
+#include "pcl_greenseg/organized_projection.h"
+#include "pcl_greenseg/organized_seeded_region_growing.h"
+#include "pcl_greenseg/parameters.h"
 #include "pcl_greenseg/seeded_region_growing.h"
 #include "synthetic_scenes.h"
 
@@ -98,6 +101,119 @@ TEST(SeededRegionGrowing, Eq18ConditionsExcludePoints) {
     ASSERT_LT((*scene.cloud)[i].x, 1.004F - 0.03F);  // growth stops at the broken column
     ASSERT_NE(static_cast<std::size_t>(i), scene.floor_end - 1);
   }
+}
+
+// What joins a low flat top to the floor on the real mOSD frames (learn33, learn20): no
+// chain of small steps, but a few near-vertical links of 4.3-5.0 cm from the floor at the
+// foot of the near wall to the top's rounded rim (rho and kappa pass there, the wall's own
+// points do not), within r_g = 5 cm. Here: a camera 1 m above the floor z = 0 looking
+// straight down (f = 100 px, 1 cm pixels on the floor), a top at z = 6 cm (u 51-64, v 12-27)
+// whose near column u = 50 is the rim at 4.5 cm, no wall points. Every point is a candidate
+// (vertical normals). Floor-rim links: step 4.5 cm, 4.5-4.9 cm long; rim-top: 1.5 cm;
+// floor-top: never (6 cm > r_g).
+struct LowTopScene {
+  static constexpr int kWidth = 80, kHeight = 40;
+  static constexpr float kF = 100.0F, kCx = 39.25F, kCy = 19.25F;
+  pcl::shared_ptr<Cloud> cloud = pcl::make_shared<Cloud>();
+  Eigen::Isometry3f mount = Eigen::Isometry3f::Identity();  ///< camera -> base_link
+  pcl::Indices floor, top;                                  ///< top holds the rim
+  LowTopScene() {
+    mount.linear() = Eigen::Vector3f(1.0F, -1.0F, -1.0F).asDiagonal();
+    mount.translation() = Eigen::Vector3f(0.8F, 0.0F, 1.0F);
+    for (int v = 0; v < kHeight; ++v)
+      for (int u = 0; u < kWidth; ++u) {
+        const bool on_top = u >= 50 && u <= 64 && v >= 12 && v <= 27;
+        const float h = !on_top ? 0.0F : (u == 50 ? 0.045F : 0.06F);
+        const float depth = 1.0F - h;
+        const Eigen::Vector3f camera((u - kCx) / kF * depth, (v - kCy) / kF * depth, depth);
+        const Eigen::Vector3f p = mount * camera;
+        (on_top ? top : floor).push_back(static_cast<pcl::index_t>(cloud->size()));
+        cloud->push_back(point(p.x(), p.y(), p.z()));
+      }
+    cloud->width = kWidth;  // push_back left it unorganized
+    cloud->height = kHeight;
+  }
+};
+
+/// Both growers on LowTopScene with `max_step` (Table 2 otherwise); the kd-tree region in
+/// `kdtree`, the organized one in `organized`.
+void growLowTop(const LowTopScene& scene, double max_step, SeedRule rule, pcl::Indices& kdtree,
+                pcl::Indices& organized) {
+  GreenSegParameters parameters;
+  parameters.max_step = max_step;
+  parameters.seed_rule = rule;
+  GroundPlane plane;
+  plane.normal = Eigen::Vector3f::UnitZ();
+  plane.d = 0.0F;
+  const auto normals = verticalNormals(scene.cloud->size());
+  pcl::PointIndices region;
+
+  SeededRegionGrowing<pcl::PointXYZL> reference;
+  reference.setParameters(parameters);
+  reference.setInputCloud(scene.cloud);
+  reference.setInputNormals(normals);
+  reference.setGroundPlane(plane);
+  reference.segment(region);
+  kdtree = region.indices;
+
+  OrganizedProjection projection;
+  projection.set(LowTopScene::kF, LowTopScene::kF, LowTopScene::kCx, LowTopScene::kCy, scene.mount);
+  OrganizedSeededRegionGrowing<pcl::PointXYZL> fast;
+  fast.setParameters(parameters);
+  fast.setInputCloud(scene.cloud);
+  fast.setInputNormals(normals);
+  fast.setGroundPlane(plane);
+  fast.setProjection(projection);
+  fast.segment(region);
+  organized = region.indices;
+}
+
+TEST(SeededRegionGrowing, LowTopJoinsTheFloorThroughItsRimWithoutAStepLimit) {
+  const LowTopScene scene;
+  ASSERT_EQ(scene.top.size(), 15U * 16U);
+  pcl::Indices all(scene.cloud->size());
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<pcl::index_t>(i);
+  // The scene is what it claims: floor-rim links exist, every distance clears r_g by 10 um.
+  std::size_t rim_links = 0;
+  for (const auto i : scene.floor)
+    for (const auto j : scene.top) {
+      const float distance =
+          ((*scene.cloud)[i].getVector3fMap() - (*scene.cloud)[j].getVector3fMap()).norm();
+      ASSERT_GT(std::abs(distance - 0.05F), 1e-5F) << i << " " << j;
+      if (distance < 0.05F) {
+        ASSERT_NEAR((*scene.cloud)[j].z, 0.045F, 1e-6F);  // only the rim reaches the floor
+        ++rim_links;
+      }
+    }
+  EXPECT_GT(rim_links, 16U);
+
+  for (const SeedRule rule : {SeedRule::kBand, SeedRule::kClosest}) {
+    pcl::Indices kdtree, organized;
+    growLowTop(scene, 0.0, rule, kdtree, organized);  // the paper: joined
+    EXPECT_EQ(kdtree, all);
+    EXPECT_EQ(organized, all);
+    growLowTop(scene, 0.05, rule, kdtree, organized);  // a limit above the 4.5 cm step
+    EXPECT_EQ(kdtree, all);
+    EXPECT_EQ(organized, all);
+  }
+}
+
+TEST(SeededRegionGrowing, StepLimitSeparatesTheLowTop) {
+  const LowTopScene scene;
+  for (const SeedRule rule : {SeedRule::kBand, SeedRule::kClosest}) {
+    for (const double max_step : {0.02, 0.04}) {
+      pcl::Indices kdtree, organized;
+      growLowTop(scene, max_step, rule, kdtree, organized);
+      EXPECT_EQ(kdtree, scene.floor) << max_step;
+      EXPECT_EQ(organized, scene.floor) << max_step;
+    }
+  }
+  // Below the rim-top step (1.5 cm) the rim is cut off from the top as well; the floor
+  // (steps of 0) stays one region.
+  pcl::Indices kdtree, organized;
+  growLowTop(scene, 0.01, SeedRule::kBand, kdtree, organized);
+  EXPECT_EQ(kdtree, scene.floor);
+  EXPECT_EQ(organized, scene.floor);
 }
 
 TEST(SeededRegionGrowing, NoCandidatesGiveNoRegion) {
