@@ -32,6 +32,10 @@ greenseg_add_test(test_pcd_io test_pcd_io.cpp)
 greenseg_add_test(test_extrinsics test_extrinsics.cpp)
 greenseg_add_test(test_tum_trajectory test_tum_trajectory.cpp)
 greenseg_add_test(test_temporal_ground_truth test_temporal_ground_truth.cpp)
+target_link_libraries(test_temporal_ground_truth PRIVATE nlohmann_json::nlohmann_json)
+if(TARGET tool_pcl_greenseg_ground_truth)
+  add_dependencies(test_temporal_ground_truth tool_pcl_greenseg_ground_truth)
+endif()
 greenseg_add_test(test_parameters_io test_parameters_io.cpp)
 
 # A user's project: install the package, build samples/ against it, run both samples.

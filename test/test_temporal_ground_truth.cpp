@@ -2,15 +2,25 @@
 // 0.1 m per frame along world x past a fixed row of 5 cm voxels, so every voxel is seen at a
 // different base_link x in every frame (2 voxels further back each frame).
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <limits>
+#include <sstream>
 #include <vector>
 
+#include <pcl/io/pcd_io.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
+#include <nlohmann/json.hpp>
 
+#include "pcl_greenseg/extrinsics.h"
 #include "pcl_greenseg/temporal_ground_truth.h"
+#include "pcl_greenseg/tum_trajectory.h"
+#include "temp_folder.h"
 
 using pcl_greenseg::PsiDenominator;
 using pcl_greenseg::TemporalGroundTruth;
@@ -335,4 +345,211 @@ TEST(TemporalGroundTruth, PointXYZRGBLIsInstantiated) {
   pcl::PointCloud<pcl::PointXYZRGBL> output;
   ASSERT_TRUE(truth.compute(1, output));
   EXPECT_EQ(output[0].label, G);
+}
+
+// ---- the tool ---------------------------------------------------------------------------
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string quote(const std::string& arg) {
+  std::string quoted = "'";
+  for (char c : arg) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return quoted + "'";
+}
+
+std::string readFile(const fs::path& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+struct ToolRun {
+  int status = -1;
+  std::string out, err;
+};
+
+class GroundTruthTool : public pcl_greenseg::test::TempFolderTest {
+ protected:
+  void SetUp() override {
+    TempFolderTest::SetUp();
+    fs::create_directories(path("in"));
+    std::vector<pcl_greenseg::TumPose> poses;
+    for (std::size_t f = 0; f < kFrames; ++f) {
+      char name[32];
+      std::snprintf(name, sizeof(name), "frame_%06zu.pcd", f);
+      writeFrame(path("in/") + name, makeFrame(f));
+      pcl_greenseg::TumPose pose;
+      pose.timestamp = 0.1 * static_cast<double>(f);
+      pose.pose = ::pose(f);
+      poses.push_back(pose);
+    }
+    std::string error;
+    ASSERT_TRUE(pcl_greenseg::saveTumTrajectory(path("base_trajectory.txt"), poses, error))
+        << error;
+  }
+
+  /// As PointXYZRGBL, rgb = the slot, to see that every field but the label is carried.
+  static void writeFrame(const std::string& file, const Cloud& cloud) {
+    pcl::PointCloud<pcl::PointXYZRGBL> rgbl(cloud.width, cloud.height);
+    for (std::size_t i = 0; i < cloud.size(); ++i) {
+      rgbl[i].getVector3fMap() = cloud[i].getVector3fMap();
+      rgbl[i].label = cloud[i].label;
+      rgbl[i].r = static_cast<std::uint8_t>(i);
+    }
+    rgbl.is_dense = false;
+    ASSERT_EQ(pcl::io::savePCDFileBinary(file, rgbl), 0);
+  }
+
+  ToolRun run(const std::vector<std::string>& args) {
+    std::string command = quote(std::string(PCL_GREENSEG_TOOLS_DIR) + "/pcl_greenseg_ground_truth");
+    for (const std::string& a : args) command += " " + quote(a);
+    command += " > " + quote(path("stdout.txt")) + " 2> " + quote(path("stderr.txt"));
+    ToolRun r;
+    const int raw = std::system(command.c_str());
+    r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+    r.out = readFile(path("stdout.txt"));
+    r.err = readFile(path("stderr.txt"));
+    return r;
+  }
+
+  /// The tool must fail with one error line holding `part`, writing no truth file.
+  void expectFailure(const std::vector<std::string>& args, const std::string& part) {
+    const ToolRun r = run(args);
+    EXPECT_EQ(r.status, 1) << r.err;
+    EXPECT_EQ(r.err.rfind("pcl_greenseg_ground_truth: error: ", 0), 0u) << r.err;
+    EXPECT_NE(r.err.find(part), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    if (fs::exists(path("out"))) {
+      EXPECT_TRUE(fs::is_empty(path("out")));
+    }
+  }
+
+  std::vector<std::string> base() {
+    return {"-input_dir",  path("in"), "-trajectory", path("base_trajectory.txt"),
+            "-output_dir", path("out")};
+  }
+
+  std::vector<std::uint32_t> outputLabels(std::size_t f) {
+    char name[32];
+    std::snprintf(name, sizeof(name), "out/frame_%06zu.pcd", f);
+    pcl::PointCloud<pcl::PointXYZRGBL> cloud;
+    EXPECT_EQ(pcl::io::loadPCDFile(path(name), cloud), 0);
+    EXPECT_EQ(cloud.width, 4u);
+    EXPECT_EQ(cloud.height, 4u);
+    std::vector<std::uint32_t> labels;
+    for (std::size_t i = 0; i < cloud.size(); ++i) {
+      EXPECT_EQ(cloud[i].r, i);
+      labels.push_back(cloud[i].label);
+    }
+    return labels;
+  }
+};
+
+}  // namespace
+
+TEST_F(GroundTruthTool, WritesTruthFramesAndCoverage) {
+  const ToolRun r = run(base());
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(r.err.empty()) << r.err;
+  for (std::size_t t = 0; t < kFrames; ++t)
+    EXPECT_EQ(outputLabels(t), expected(t >= 7 ? G : U, U, U)) << "frame " << t;
+  EXPECT_NE(r.out.find("frame_000000.pcd: window [0, 10) labelled 10 defined 7 coverage 0.7000 "
+                       "(ground 5, obstacle 2, above 0, noise 0)\n"),
+            std::string::npos)
+      << r.out;
+  // 12 frames x 10 labelled (9 in frames 4, 5); defined 7 a frame, + B in frames 7-11.
+  EXPECT_NE(r.out.find("total (12 frames): window [0, 12) labelled 118 defined 89 coverage 0.7542"),
+            std::string::npos)
+      << r.out;
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 13);
+  EXPECT_EQ(std::distance(fs::directory_iterator(path("out")), fs::directory_iterator()), 12);
+}
+
+TEST_F(GroundTruthTool, JsonAndOptions) {
+  std::vector<std::string> args = base();
+  for (const char* a : {"-denominator", "observed", "-window_edges", "clip", "-json"})
+    args.push_back(a);
+  const ToolRun r = run(args);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["frames"].size(), kFrames);
+  EXPECT_EQ(j["frames"][0]["name"], "frame_000000.pcd");
+  EXPECT_EQ(j["frames"][0]["window"], nlohmann::json({0, 5}));
+  // Clip + observed at t 0: C 4 of 4 and G 5 of 5 join A D T E.
+  EXPECT_EQ(j["frames"][0]["defined"], 9);
+  EXPECT_DOUBLE_EQ(j["frames"][0]["coverage"].get<double>(), 0.9);
+  EXPECT_EQ(j["frames"][0]["truth"]["obstacle"], 3);
+  EXPECT_EQ(j["denominator"], "observed");
+  EXPECT_EQ(j["window_edges"], "clip");
+  EXPECT_EQ(j["window"], 10);
+  EXPECT_EQ(outputLabels(0), expected(U, O, G));
+}
+
+TEST_F(GroundTruthTool, CameraTrajectoryAndMountGiveTheSameTruth) {
+  const pcl_greenseg::Extrinsics base_T_cam = pcl_greenseg::fromXyzRpy(0.2, 0.05, 0.6, 1, 30, 5);
+  std::string error;
+  ASSERT_TRUE(pcl_greenseg::saveExtrinsicsFile(path("mount.yaml"), base_T_cam, error)) << error;
+  std::vector<pcl_greenseg::TumPose> camera;
+  for (std::size_t f = 0; f < kFrames; ++f) {
+    pcl_greenseg::TumPose pose;
+    pose.timestamp = static_cast<double>(f);
+    pose.pose = ::pose(f) * base_T_cam;
+    camera.push_back(pose);
+  }
+  ASSERT_TRUE(pcl_greenseg::saveTumTrajectory(path("trajectory.txt"), camera, error)) << error;
+  const ToolRun r = run({"-input_dir", path("in"), "-camera_trajectory", path("trajectory.txt"),
+                         "-extrinsics_file", path("mount.yaml"), "-output_dir", path("out")});
+  ASSERT_EQ(r.status, 0) << r.err;
+  for (std::size_t t = 0; t < kFrames; ++t)
+    EXPECT_EQ(outputLabels(t), expected(t >= 7 ? G : U, U, U)) << "frame " << t;
+}
+
+TEST_F(GroundTruthTool, BadInputIsOneLineAndNoOutput) {
+  auto with = [&](std::vector<std::string> extra) {
+    std::vector<std::string> args = base();
+    args.insert(args.end(), extra.begin(), extra.end());
+    return args;
+  };
+  expectFailure({"-input_dir", path("none"), "-trajectory", path("base_trajectory.txt"),
+                 "-output_dir", path("out")},
+                "none: not a readable folder");
+  expectFailure(with({"-psi_min", "1.5"}), "-psi_min '1.5' is not in (0, 1]");
+  expectFailure(with({"-psi_min", "abc"}), "-psi_min 'abc' is not a positive number");
+  expectFailure(with({"-voxel", "-0.05"}), "-voxel '-0.05' is not a positive number");
+  expectFailure(with({"-window", "2.5"}), "-window '2.5' is not a whole number");
+  expectFailure(with({"-denominator", "all"}), "unknown -denominator all (window, observed)");
+  expectFailure(with({"-window_edges", "wrap"}), "unknown -window_edges wrap");
+  expectFailure(with({"-psi"}), "unknown option -psi");
+  expectFailure(with({"-camera_trajectory", path("base_trajectory.txt")}),
+                "give either -trajectory or -camera_trajectory");
+  expectFailure({"-input_dir", path("in"), "-camera_trajectory", path("base_trajectory.txt"),
+                 "-output_dir", path("out")},
+                "-camera_trajectory and -extrinsics_file go together");
+
+  // One pose too few.
+  std::ifstream in(path("base_trajectory.txt"));
+  std::string text, line;
+  for (int n = 0; std::getline(in, line) && n < 12; ++n) text += line + "\n";  // header + 11
+  writeFile("short.txt", text);
+  expectFailure(
+      {"-input_dir", path("in"), "-trajectory", path("short.txt"), "-output_dir", path("out")},
+      "in has 12 clouds but " + path("short.txt") + " has 11 poses");
+  writeFile("broken.txt", "0 0 0 0 0 0 0 1\n1 0 0 x 0 0 0 1\n");
+  expectFailure(
+      {"-input_dir", path("in"), "-trajectory", path("broken.txt"), "-output_dir", path("out")},
+      "broken.txt: line 2: tz ('x') is not a finite number");
+  expectFailure({"-input_dir", path("in"), "-trajectory", path("base_trajectory.txt"),
+                 "-output_dir", path("in")},
+                "refusing to overwrite the input");
+
+  // A bad label in the last frame: earlier truths were computed, none may be left behind.
+  Cloud bad = makeFrame(11);
+  bad[kA].label = 7;
+  writeFrame(path("in/frame_000011.pcd"), bad);
+  expectFailure(base(), "frame_000011.pcd: point 0 has label 7, not a greenseg label (0-4)");
+  writeFile("in/frame_000011.pcd", "not a pcd");
+  expectFailure(base(), "frame_000011.pcd");
 }

@@ -26,6 +26,8 @@ greenseg_add_tool(pcl_greenseg_region_growing pcl_greenseg_region_growing.cpp)
 greenseg_add_tool(pcl_greenseg_fuse pcl_greenseg_fuse.cpp)
 greenseg_add_tool(pcl_greenseg_depth2pcd pcl_greenseg_depth2pcd.cpp)
 greenseg_add_tool(pcl_greenseg_calibrate pcl_greenseg_calibrate.cpp)
+greenseg_add_tool(pcl_greenseg_ground_truth pcl_greenseg_ground_truth.cpp)
+target_link_libraries(tool_pcl_greenseg_ground_truth PRIVATE nlohmann_json::nlohmann_json)
 
 # Benchmark table (issue 4): no Google Benchmark needed. bench_memory.cpp replaces malloc
 # for this executable only (heap per frame), so it is compiled into it, not into a library.
