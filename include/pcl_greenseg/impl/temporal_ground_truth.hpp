@@ -14,6 +14,11 @@ namespace detail {
 /// A key holds 21 bits per axis: +-2^20 voxels, +-52 km at 5 cm.
 constexpr std::int64_t kVoxelKeyOffset = std::int64_t{1} << 20;
 
+/// Packed keys use 63 bits: this one is never a voxel.
+constexpr std::uint64_t kNoKey = ~std::uint64_t{0};
+/// Entries of the direct-mapped voxel caches (a power of two).
+constexpr std::size_t kVoxelCacheSize = 4096;
+
 /// Within-frame tie order: a voxel split evenly between ground and anything else must not
 /// vote drivable.
 constexpr std::uint32_t kTieOrder[kNumLabels - 1] = {toValue(Label::kObstacle),
@@ -49,9 +54,12 @@ void TemporalGroundTruth<PointT>::clear() {
 template <typename PointT>
 bool TemporalGroundTruth<PointT>::voxelKey(const Eigen::Vector3d& p_world,
                                            std::uint64_t& key) const {
+  // A product, not a division: the same cell up to an ulp at a voxel face, and it is the
+  // cost of every point.
+  const double inverse = 1.0 / voxel_size_;
   std::uint64_t packed = 0;
   for (int axis = 0; axis < 3; ++axis) {
-    const double cell = std::floor(p_world[axis] / voxel_size_);
+    const double cell = std::floor(p_world[axis] * inverse);
     if (!(cell >= -detail::kVoxelKeyOffset && cell < detail::kVoxelKeyOffset)) return false;
     packed = (packed << 21) |
              static_cast<std::uint64_t>(static_cast<std::int64_t>(cell) + detail::kVoxelKeyOffset);
@@ -74,9 +82,11 @@ bool TemporalGroundTruth<PointT>::addFrame(const PointCloud& cloud,
   }
   std::unordered_map<std::uint64_t, VoteCounts, KeyHash> frame;
   frame.reserve(cloud.size() / 16 + 16);
-  // Neighbouring points mostly share a voxel: remember the last one instead of hashing.
-  std::uint64_t last_key = 0;
-  VoteCounts* last = nullptr;
+  // Points of one voxel come in runs along image rows and recur on the next rows: a small
+  // direct-mapped cache in front of the map saves most lookups (map nodes never move).
+  std::vector<std::pair<std::uint64_t, VoteCounts*>> cache(detail::kVoxelCacheSize,
+                                                           {detail::kNoKey, nullptr});
+  const KeyHash hash;
   for (const PointT& point : cloud) {
     if (point.label == 0 || !pcl::isFinite(point)) continue;
     if (point.label >= kNumLabels) {
@@ -89,11 +99,9 @@ bool TemporalGroundTruth<PointT>::addFrame(const PointCloud& cloud,
       PCL_ERROR("[pcl_greenseg::TemporalGroundTruth::addFrame] a point is too far out\n");
       return false;
     }
-    if (last == nullptr || key != last_key) {
-      last = &frame[key];  // value-initialised: all counts 0
-      last_key = key;
-    }
-    ++(*last)[point.label];
+    auto& slot = cache[hash(key) & (detail::kVoxelCacheSize - 1)];
+    if (slot.first != key) slot = {key, &frame[key]};  // value-initialised: all counts 0
+    ++(*slot.second)[point.label];
   }
   FrameVotes votes;
   votes.world_T_base = world_T_base;
@@ -200,9 +208,9 @@ bool TemporalGroundTruth<PointT>::compute(std::size_t t, PointCloud& output) {
   TruthCoverage coverage;
   coverage.window_first = first;
   coverage.window_last = last;
-  std::uint64_t last_key = 0;
-  std::uint32_t last_truth = 0;
-  bool cached = false;
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> cache(detail::kVoxelCacheSize,
+                                                             {detail::kNoKey, 0});
+  const KeyHash hash;
   for (const pcl::index_t index : *indices_) {
     const PointT& point = (*input_)[index];
     if (!pcl::isFinite(point)) continue;
@@ -211,14 +219,13 @@ bool TemporalGroundTruth<PointT>::compute(std::size_t t, PointCloud& output) {
     if (!labelled && !label_unlabelled_) continue;
     std::uint64_t key = 0;
     if (!voxelKey(world_T_base * point.getVector3fMap().template cast<double>(), key)) continue;
-    if (!cached || key != last_key) {
+    auto& slot = cache[hash(key) & (detail::kVoxelCacheSize - 1)];
+    if (slot.first != key) {
       const auto found = votes_.find(key);
-      last_truth = found == votes_.end() ? 0 : accepted(found->second, last - first);
-      last_key = key;
-      cached = true;
+      slot = {key, found == votes_.end() ? 0 : accepted(found->second, last - first)};
     }
-    output[index].label = last_truth;
-    if (last_truth != 0 && labelled) ++coverage.defined;
+    output[index].label = slot.second;
+    if (slot.second != 0 && labelled) ++coverage.defined;
   }
   for (const PointT& point : output) ++coverage.truth[point.label];
   coverage_ = coverage;
