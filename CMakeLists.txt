@@ -98,6 +98,20 @@ target_link_libraries(pcl_greenseg PRIVATE PNG::PNG TIFF::TIFF)
 target_link_libraries(pcl_greenseg PRIVATE BZip2::BZip2 ${LZ4_LIBRARY})
 target_include_directories(pcl_greenseg SYSTEM PRIVATE ${LZ4_INCLUDE_DIR})
 
+# The greenhouse D435 simulator (docs/simulator.md), a library of its own on top of the core.
+add_library(pcl_greenseg_sim
+  src/sim/scene_io.cpp src/sim/terrain.cpp src/sim/primitive.cpp src/sim/world.cpp
+  src/sim/greenhouse_builder.cpp src/sim/solar_scenario.cpp src/sim/d435_model.cpp
+  src/sim/depth_renderer.cpp src/sim/trajectory.cpp src/sim/simulation_writer.cpp
+  src/sim/simulation.cpp)
+target_link_libraries(pcl_greenseg_sim PUBLIC pcl_greenseg)
+target_compile_options(pcl_greenseg_sim PRIVATE ${PCL_GREENSEG_WARNINGS})
+set_target_properties(pcl_greenseg_sim PROPERTIES
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR} POSITION_INDEPENDENT_CODE ON)
+install(TARGETS pcl_greenseg_sim EXPORT pcl_greensegTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
 if(PCL_GREENSEG_BUILD_TOOLS)
   add_subdirectory(tools)
 endif()

@@ -90,3 +90,11 @@ if(TARGET tool_pcl_greenseg_calibrate)
 endif()
 # The five -method choices on one ray-cast scene (issue 5).
 greenseg_add_test(test_methods test_methods.cpp)
+# The greenhouse D435 simulator (issue 6): geometry, exact labels, artefacts, files, tool.
+greenseg_add_test(test_simulator test_simulator.cpp)
+target_link_libraries(test_simulator PRIVATE pcl_greenseg_sim)
+foreach(tool pcl_greenseg pcl_greenseg_simulate)
+  if(TARGET tool_${tool})
+    add_dependencies(test_simulator tool_${tool})
+  endif()
+endforeach()

@@ -36,3 +36,5 @@ greenseg_add_tool(pcl_greenseg_bench pcl_greenseg_bench.cpp bench_memory.cpp fra
 target_link_libraries(tool_pcl_greenseg_bench PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(tool_pcl_greenseg_bench PRIVATE
   PCL_GREENSEG_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+greenseg_add_tool(pcl_greenseg_simulate pcl_greenseg_simulate.cpp)
+target_link_libraries(tool_pcl_greenseg_simulate PRIVATE pcl_greenseg_sim)

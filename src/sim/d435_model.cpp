@@ -1,0 +1,48 @@
+#include "pcl_greenseg/sim/d435_model.h"
+
+namespace pcl_greenseg::sim {
+
+bool D435Model::parseResolution(const std::string& text, Resolution& out) {
+  if (text == "848x480")
+    out = Resolution::k848x480;
+  else if (text == "640x480")
+    out = Resolution::k640x480;
+  else
+    return false;
+  return true;
+}
+
+std::string D435Model::toString(Resolution resolution) {
+  return resolution == Resolution::k848x480 ? "848x480" : "640x480";
+}
+
+CameraIntrinsics D435Model::intrinsics(Resolution resolution) {
+  CameraIntrinsics k;
+  k.height = 480;
+  if (resolution == Resolution::k848x480) {
+    k.width = 848;
+    k.fx = k.fy = 426.0;
+    k.cx = 424.7;
+    k.cy = 238.7;
+  } else {
+    constexpr double kScale = 0.6 / 0.6625;
+    k.width = 640;
+    k.fx = k.fy = 385.8;  // 426.0 * kScale, rounded as a calibration would report it
+    k.cx = 319.5 + (424.7 - 423.5) * kScale;
+    k.cy = 239.5 + (238.7 - 239.5) * kScale;
+  }
+  k.model = DistortionModel::kNone;
+  k.depth_scale = 0.001;
+  return k;
+}
+
+double D435Model::depthSigma(double z, double focal_px, double subpixel_px, double baseline_m) {
+  return z * z * subpixel_px / (focal_px * baseline_m);
+}
+
+Extrinsics D435Model::mount(const SceneDescription& scene) {
+  const auto& m = scene.mount;
+  return fromXyzRpy(m[0], m[1], m[2], m[3], m[4], m[5]);
+}
+
+}  // namespace pcl_greenseg::sim
