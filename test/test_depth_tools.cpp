@@ -83,6 +83,40 @@ TEST_F(DepthTools, GreenSegRunsOnARecordingAndSaysThereIsNoFloor) {
   for (const auto& p : labelled) ASSERT_NE(p.label, 1U);  // a wall corner: nothing is ground
 }
 
+TEST_F(DepthTools, EveryComparisonMethodRunsOnARecordingAndADepthImage) {
+  // The wall corner of the bag: the column scan leaves almost every column at once (a wall
+  // rises right in front); PCL's perpendicular-plane RANSAC accepts a wall 28 deg from level,
+  // which the base stage refuses (its Eq. 7 refit leaves the prior).
+  for (const std::string method : {"column_scan", "sac_plane", "organized_multiplane"}) {
+    const ToolRun r = run("pcl_greenseg", {"-bag", kBag, "-output_dir", path("bag_" + method),
+                                           "-extrinsics", "0.4,0,0.5,0,30,0", "-method", method});
+    ASSERT_EQ(r.status, 0) << method << ": " << r.err;
+    EXPECT_EQ(linesOf(r.out).size(), 2U) << r.out;
+    const auto labelled = readGreenSegCloud(dir_ / ("bag_" + method) / "frame_000000.pcd");
+    EXPECT_EQ(labelled.height, 480U);
+    std::size_t ground = 0;
+    for (const auto& p : labelled) ground += p.label == 1U;
+    if (method == "sac_plane") {
+      EXPECT_GT(ground, 50000U);
+    } else {
+      EXPECT_LT(ground, 1000U) << method;
+    }
+    const ToolRun nyu =
+        run("pcl_greenseg", {"-depth", kData + "/rgbd/nyu_dining_rawdepth.png", "-intrinsics",
+                             kConfig + "/intrinsics_nyu_crop.json", "-extrinsics_file",
+                             kData + "/rgbd/nyu_dining.extrinsics.yaml", "-method", method, "-json",
+                             path("nyu_" + method + ".pcd")});
+    ASSERT_EQ(nyu.status, 0) << method << ": " << nyu.err;
+    EXPECT_NE(nyu.out.find("\"method\":\"" + method + "\""), std::string::npos) << nyu.out;
+    if (method != "organized_multiplane") {  // the tiled floor (67,640 points for the base stage)
+      const auto floor = readGreenSegCloud(path("nyu_" + method + ".pcd"));
+      std::size_t floor_ground = 0;
+      for (const auto& p : floor) floor_ground += p.label == 1U;
+      EXPECT_GT(floor_ground, 60000U) << method;
+    }
+  }
+}
+
 TEST_F(DepthTools, GreenSegFindsTheFloorOfARealDepthImage) {
   const ToolRun r =
       run("pcl_greenseg", {"-depth", kData + "/rgbd/nyu_dining_rawdepth.png", "-intrinsics",

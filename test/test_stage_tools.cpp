@@ -319,7 +319,7 @@ TEST_F(StageTools, HelpListsEachToolsOptionsWithDefaults) {
       {"pcl_greenseg_curvature", {"-negative", "-keep_organized", "-kappa_max"}},
       {"pcl_greenseg_region_growing",
        {"-plane", "-keep_organized", "-max_surface_height", "-rho_min", "-r_growing", "-seed_rule",
-        "-seed_band"}},
+        "-seed_band", "-max_step"}},
       {"pcl_greenseg_fuse", {"-obstacles", "-label_scheme", "-kappa_noise"}},
   };
   for (const auto& [tool, names] : options) {

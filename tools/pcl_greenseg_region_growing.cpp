@@ -19,9 +19,9 @@ tools::ToolSpec spec() {
       tools::planeOption("Eq. 7 on the label-1 points; pass ground_plane's to match pcl_greenseg"),
   };
   options = tools::join(options, tools::filterOutputOptions(false));
-  options =
-      tools::join(options, tools::stageParameterOptions({"max_surface_height", "rho_min",
-                                                         "r_growing", "seed_rule", "seed_band"}));
+  options = tools::join(options,
+                        tools::stageParameterOptions({"max_surface_height", "rho_min", "r_growing",
+                                                      "seed_rule", "seed_band", "max_step"}));
   return {kTool, "input.pcd output.pcd [options]",
           "Stage 5 of GreenSeg (Eqs. 17-19): grows the verified ground from a seed near the\n"
           "robot over the candidates (label 1, finite x y z) within max_surface_height of the\n"
