@@ -98,3 +98,8 @@ foreach(tool pcl_greenseg pcl_greenseg_simulate)
     add_dependencies(test_simulator tool_${tool})
   endif()
 endforeach()
+# pcl_greenseg_label_image: sensor view and -top_view colours (issue 6's pictures).
+greenseg_add_test(test_label_image_tool test_label_image_tool.cpp)
+if(TARGET tool_pcl_greenseg_label_image)
+  add_dependencies(test_label_image_tool tool_pcl_greenseg_label_image)
+endif()

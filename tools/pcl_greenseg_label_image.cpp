@@ -1,14 +1,19 @@
 // pcl_greenseg_label_image: an organized labelled cloud as a PNG in the sensor's view,
-// one colour per label; several clouds side by side (e.g. Base | GreenSeg).
+// one colour per label; several clouds side by side (e.g. Base | GreenSeg). -top_view draws
+// the same labels from above instead (a bird's-eye view of base_link).
 
 #include <algorithm>
+#include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <optional>
 
 #include <pcl/PCLImage.h>
+#include <pcl/conversions.h>
 #include <pcl/io/png_io.h>
+#include <pcl/point_types.h>
 #include <unistd.h>
 
 #include "pcl_greenseg/depth_image_io.h"
@@ -23,11 +28,56 @@ namespace {
 constexpr const char* kTool = "pcl_greenseg_label_image";
 constexpr std::uint32_t kGap = 8;  // pixels between panels
 
+/// The ground rectangle of a top view: x (forward) up the image, y (left) to the left.
+struct TopView {
+  double x0 = 0.0, x1 = 4.0, y0 = -2.0, y1 = 2.0, resolution = 0.02;
+  std::uint32_t width() const { return static_cast<std::uint32_t>((y1 - y0) / resolution + 0.5); }
+  std::uint32_t height() const { return static_cast<std::uint32_t>((x1 - x0) / resolution + 0.5); }
+};
+
+bool parseTopView(const std::string& text, TopView& view, std::string& error) {
+  double v[5];
+  char tail = 0;
+  if (std::sscanf(text.c_str(), "%lf,%lf,%lf,%lf,%lf%c", &v[0], &v[1], &v[2], &v[3], &v[4],
+                  &tail) != 5 ||
+      !(v[1] > v[0]) || !(v[3] > v[2]) || !(v[4] > 0.0) || (v[1] - v[0]) / v[4] > 8192.0 ||
+      (v[3] - v[2]) / v[4] > 8192.0) {
+    error = "-top_view '" + text +
+            "' is not x0,x1,y0,y1,metres_per_pixel (x1 > x0, y1 > y0, at "
+            "most 8192 pixels a side)";
+    return false;
+  }
+  view = {v[0], v[1], v[2], v[3], v[4]};
+  return true;
+}
+
+/// Per top-view pixel, the index of the highest point that falls in it (-1: none), so an
+/// overhang hides what lies under it, as seen from above.
+std::vector<std::int64_t> topViewIndex(const pcl::PointCloud<pcl::PointXYZ>& cloud,
+                                       const TopView& view) {
+  const std::uint32_t w = view.width(), h = view.height();
+  std::vector<std::int64_t> index(static_cast<std::size_t>(w) * h, -1);
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const auto& p = cloud[i];
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) continue;
+    const double col = (view.y1 - p.y) / view.resolution, row = (view.x1 - p.x) / view.resolution;
+    if (col < 0.0 || row < 0.0 || col >= w || row >= h) continue;
+    auto& slot = index[static_cast<std::size_t>(row) * w + static_cast<std::size_t>(col)];
+    if (slot < 0 || cloud[static_cast<std::size_t>(slot)].z < p.z)
+      slot = static_cast<std::int64_t>(i);
+  }
+  return index;
+}
+
 int run(int argc, char** argv) {
   const std::vector<tools::OptionSpec> options = {
       {"-h", "", "print this help", ""},
       {"-field", "name", "the label field to draw", "label"},
       {"-rgb", "F.png", "put this colour image (same size) first, e.g. the camera's view", ""},
+      {"-top_view", "x0,x1,y0,y1,m",
+       "draw from above instead: the first cloud's x y z (base_link, x up the image) at m "
+       "metres per pixel, every panel's labels on those points (same point order)",
+       ""},
       tools::labelSchemeOption(),
   };
   if (argc < 3 || tools::Arguments(argc, argv).has("-h")) {
@@ -49,19 +99,40 @@ int run(int argc, char** argv) {
   const std::string output = positional.back();
   positional.pop_back();
 
+  std::optional<TopView> top_view;
+  if (const auto text = arguments.value("-top_view")) {
+    top_view.emplace();
+    if (!parseTopView(*text, *top_view, error)) return tools::fail(kTool, error);
+  }
   std::vector<std::vector<std::uint32_t>> panels;
   std::uint32_t width = 0, height = 0;
+  pcl::PointCloud<pcl::PointXYZ> first_points;
   for (const auto& path : positional) {
     gs::PCDCloud cloud;
     std::vector<std::uint32_t> labels;
     if (!gs::loadPCD(path, cloud, error) || !gs::readLabelField(cloud.blob, field, labels, error))
       return tools::fail(kTool, error);
-    if (cloud.blob.height <= 1) return tools::fail(kTool, path + ": not an organized cloud");
+    if (cloud.blob.height <= 1 && !top_view)
+      return tools::fail(kTool, path + ": not an organized cloud");
     if (!panels.empty() && (cloud.blob.width != width || cloud.blob.height != height))
       return tools::fail(kTool, path + ": size differs from the first cloud");
     width = cloud.blob.width;
     height = cloud.blob.height;
+    if (top_view && panels.empty()) pcl::fromPCLPointCloud2(cloud.blob, first_points);
     panels.push_back(std::move(labels));
+  }
+  if (top_view) {
+    // Each panel becomes a top view: pixel -> the highest point above it -> that point's label.
+    const std::vector<std::int64_t> index = topViewIndex(first_points, *top_view);
+    for (auto& labels : panels) {
+      std::vector<std::uint32_t> drawn(index.size(), 0);
+      for (std::size_t k = 0; k < index.size(); ++k)
+        if (index[k] >= 0) drawn[k] = labels[static_cast<std::size_t>(index[k])];
+      labels = std::move(drawn);
+    }
+    width = top_view->width();
+    height = top_view->height();
+    if (arguments.has("-rgb")) return tools::fail(kTool, "-rgb goes with the sensor's view only");
   }
 
   std::optional<gs::ColorImage> color;
