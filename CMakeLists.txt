@@ -104,7 +104,8 @@ add_library(pcl_greenseg_sim
   src/sim/greenhouse_builder.cpp src/sim/solar_scenario.cpp src/sim/d435_model.cpp
   src/sim/depth_renderer.cpp src/sim/trajectory.cpp src/sim/simulation_writer.cpp
   src/sim/simulation.cpp)
-target_link_libraries(pcl_greenseg_sim PUBLIC pcl_greenseg)
+find_package(Threads REQUIRED)  # frames are written while the next one renders
+target_link_libraries(pcl_greenseg_sim PUBLIC pcl_greenseg PRIVATE Threads::Threads)
 target_compile_options(pcl_greenseg_sim PRIVATE ${PCL_GREENSEG_WARNINGS})
 set_target_properties(pcl_greenseg_sim PROPERTIES
   VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR} POSITION_INDEPENDENT_CODE ON)

@@ -1,5 +1,6 @@
 #include "pcl_greenseg/sim/simulation.h"
 
+#include <future>
 #include <stdexcept>
 
 #include "pcl_greenseg/sim/greenhouse_builder.h"
@@ -36,12 +37,27 @@ bool Simulation::run(const std::string& folder, std::string& error,
                      const std::function<void(std::size_t, const FrameStats&)>& progress) const {
   SimulationWriter writer;
   if (!writer.open(folder, scene_, intrinsics(), mount_, error)) return false;
-  pcl::PointCloud<pcl::PointXYZL> cloud;
+  // Frame i is written on a second thread while frame i + 1 renders (two clouds in turn);
+  // rendering itself stays single-threaded, and one write at a time keeps the order.
+  pcl::PointCloud<pcl::PointXYZL> clouds[2];
+  std::future<bool> pending;
+  std::string write_error;
   for (std::size_t i = 0; i < options_.frames; ++i) {
     FrameStats stats;
+    pcl::PointCloud<pcl::PointXYZL>& cloud = clouds[i % 2];
     renderFrame(i, cloud, &stats);
-    if (!writer.writeFrame(i, time(i), cloud, cameraPose(i), basePose(i), error)) return false;
+    if (pending.valid() && !pending.get()) {
+      error = write_error;
+      return false;
+    }
+    pending = std::async(std::launch::async, [this, &writer, &cloud, &write_error, i] {
+      return writer.writeFrame(i, time(i), cloud, cameraPose(i), basePose(i), write_error);
+    });
     if (progress) progress(i, stats);
+  }
+  if (pending.valid() && !pending.get()) {
+    error = write_error;
+    return false;
   }
   return writer.finish(error);
 }

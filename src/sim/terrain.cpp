@@ -158,19 +158,24 @@ bool Terrain::intersect(const Eigen::Vector3d& o, const Eigen::Vector3d& d, doub
       double tb = std::min(ta + step, t_block);
       double fb = f(tb);
       if (fb <= 0.0) {
-        for (int k = 0; k < 8; ++k) {  // regula falsi: exact on a linear piece
+        int side = 0;  // Illinois: halve the end that stays, or regula falsi crawls
+        for (int k = 0; k < 12; ++k) {
           const double tm = ta + (tb - ta) * fa / (fa - fb);
           const double fm = f(tm);
-          if (std::abs(fm) < 1e-6) {
+          if (std::abs(fm) < 1e-5) {  // 10 um: far below the sensor's noise
             ta = tb = tm;
             break;
           }
           if (fm > 0.0) {
             ta = tm;
             fa = fm;
+            if (side == 1) fb *= 0.5;
+            side = 1;
           } else {
             tb = tm;
             fb = fm;
+            if (side == -1) fa *= 0.5;
+            side = -1;
           }
         }
         t = tb;

@@ -42,7 +42,8 @@ class Simulation {
   void renderFrame(std::size_t index, pcl::PointCloud<pcl::PointXYZL>& cloud,
                    FrameStats* stats = nullptr) const;
 
-  /// Renders and writes every frame into `folder` (SimulationWriter); `progress` after each.
+  /// Renders and writes every frame into `folder` (SimulationWriter); `progress` after each
+  /// render. Writing overlaps the next render on a second thread; rendering is single-threaded.
   bool run(const std::string& folder, std::string& error,
            const std::function<void(std::size_t, const FrameStats&)>& progress = {}) const;
 

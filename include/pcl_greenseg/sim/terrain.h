@@ -29,8 +29,10 @@ class Terrain {
 
   /// First crossing of origin + t direction (t > 0, t <= t_max) into the floor; false if none.
   /// Flat terrain (no roughness, no offsets) is intersected exactly; otherwise the ray is
-  /// marched two grid cells at a time inside the band the relief can reach, then refined by
-  /// regula falsi, so the hit lies on the bilinear surface to well below a millimetre.
+  /// marched two grid cells at a time inside the band the relief can reach, crossing 8 x 8
+  /// cell blocks whose highest sample it passes above in one step, and refined by the Illinois
+  /// method: the hit lies on the bilinear surface within 10 um. A bump narrower than two cells
+  /// may be passed through; the ray then ends on the surface behind it, still exactly ground.
   bool intersect(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double t_max,
                  double& t) const;
 
@@ -43,7 +45,7 @@ class Terrain {
   double x0_, y0_, cell_, inv_cell_;
   int nx_ = 0, ny_ = 0;
   std::vector<float> grid_;  ///< relief samples, row-major in y
-  static constexpr int kBlock = 16;
+  static constexpr int kBlock = 8;
   int bx_ = 0, by_ = 0;
   std::vector<float> block_lo_, block_hi_;  ///< relief bounds of each kBlock^2 block
   double relief_lo_ = 0.0, relief_hi_ = 0.0;
