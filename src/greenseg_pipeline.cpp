@@ -294,6 +294,12 @@ void GreenSegPipeline::runComparator(GreenSegResult& result) const {
       segmentPlane(ws.sac_plane, ws, parameters_, result);
       break;
     case Method::kOrganizedMultiPlane:
+      // OMPS runs in the camera frame when the camera is known (its depth-dependent
+      // threshold reads z as depth); otherwise in the cloud's frame.
+      if (const auto pose = extrinsics_ ? extrinsics_ : camera_pose_)
+        ws.multiplane.setCameraPose(*pose);
+      else
+        ws.multiplane.clearCameraPose();
       segmentPlane(ws.multiplane, ws, parameters_, result);
       break;
     default:

@@ -243,14 +243,36 @@ TEST(SacPlaneGroundSegmentation, SameInputSameLabelsAndCoefficients) {
 
 /// A pinhole camera 0.6 m above the base_link origin, pitched 35 degrees down, 160x120,
 /// f = 130; it sees a floor plane (n^T p + d = 0) and optionally one box standing on z = 0.
+/// Optionally depth noise of a Kinect-class camera and a largest depth (beyond: holes).
 struct RayCastScene {
   int width = 160, height = 120;
   float f = 130.0F, cx = 79.5F, cy = 59.5F;
+  double pitch_deg = 35.0;
   Eigen::Vector3f floor_normal = Eigen::Vector3f::UnitZ();
   float floor_d = 0.0F;
   bool box = false;
   Eigen::Vector3f box_lo{1.0F, -0.15F, 0.0F}, box_hi{1.3F, 0.15F, 0.15F};
+  bool depth_noise = false;
+  float max_depth = std::numeric_limits<float>::infinity();
 };
+
+/// The camera's pose in base_link (Eq. 1), what setCameraPose takes.
+Eigen::Isometry3f mountOf(const RayCastScene& scene) {
+  return fromXyzRpy(0.0, 0.0, 0.6, 0.0, scene.pitch_deg, 0.0).cast<float>();
+}
+
+/// Axial depth noise sigma(z) = 0.0012 + 0.0019 (z - 0.4)^2 [m] (Nguyen, Izadi, Lovell 2012,
+/// Kinect v1): a standard normal from a fixed LCG, so every run renders the same cloud.
+float noisyDepth(float z, std::uint32_t& state) {
+  const auto uniform = [&state] {
+    state = state * 1664525U + 1013904223U;
+    return (static_cast<float>(state >> 8) + 0.5F) / static_cast<float>(1U << 24);
+  };
+  const float u1 = uniform(), u2 = uniform();
+  const float gauss =
+      std::sqrt(-2.0F * std::log(u1)) * std::cos(2.0F * static_cast<float>(M_PI) * u2);
+  return z + (0.0012F + 0.0019F * (z - 0.4F) * (z - 0.4F)) * gauss;
+}
 
 enum class Hit { kNone, kFloor, kBox };
 
@@ -260,8 +282,9 @@ struct Rendered {
 };
 
 Rendered render(const RayCastScene& scene) {
-  const Eigen::Isometry3f mount = fromXyzRpy(0.0, 0.0, 0.6, 0.0, 35.0, 0.0).cast<float>();
+  const Eigen::Isometry3f mount = mountOf(scene);
   const Eigen::Vector3f origin = mount.translation();
+  std::uint32_t noise_state = 11U;
   Rendered out;
   out.cloud->resize(static_cast<std::size_t>(scene.width * scene.height));
   out.cloud->width = static_cast<std::uint32_t>(scene.width);
@@ -290,6 +313,9 @@ Rendered render(const RayCastScene& scene) {
         }
         if (t_near <= t_far) best = t_near, hit = Hit::kBox;
       }
+      // The ray's optical z is 1, so `best` is the depth.
+      if (hit != Hit::kNone && scene.depth_noise) best = noisyDepth(best, noise_state);
+      if (best > scene.max_depth) hit = Hit::kNone;
       const auto i = static_cast<std::size_t>(v * scene.width + u);
       out.hits[i] = hit;
       (*out.cloud)[i] = hit == Hit::kNone ? nanPoint() : [&] {
@@ -318,6 +344,18 @@ std::vector<bool> awayFrom(const Rendered& r, Hit kind, int margin) {
 
 constexpr int kWindowMargin = 12;  // normal smoothing size 10, plus 2 for the depth-change map
 
+using Omps = OrganizedMultiPlaneGroundSegmentation<pcl::PointXYZL>;
+
+/// Both ways the comparator runs: in the cloud's frame (no pose) and in the camera's.
+const char* frameName(bool with_pose) { return with_pose ? "camera frame" : "cloud frame"; }
+
+void setFrame(Omps& omps, const RayCastScene& scene, bool with_pose) {
+  if (with_pose)
+    omps.setCameraPose(mountOf(scene));
+  else
+    omps.clearCameraPose();
+}
+
 TEST(OrganizedMultiPlaneGroundSegmentation, FloorWithBoxTheFloorRegionIsGround) {
   RayCastScene scene;
   scene.box = true;
@@ -327,40 +365,51 @@ TEST(OrganizedMultiPlaneGroundSegmentation, FloorWithBoxTheFloorRegionIsGround) 
   (*r.cloud)[159] = point(2.5F, -1.0F, -0.2F);
   r.hits[0] = r.hits[159] = Hit::kNone;
   for (auto& p : *r.cloud) p.label = kUntouched;
-
-  OrganizedMultiPlaneGroundSegmentation<pcl::PointXYZL> omps;
-  pcl::PointIndices ground;
-  pcl::ModelCoefficients coefficients;
-  bool found = false;
-  const Cloud labelled =
-      segmentAndLabel(omps, r.cloud, allIndices(*r.cloud), ground, coefficients, found);
-  ASSERT_TRUE(found);
-  EXPECT_LT((omps.getPlane().normal - Eigen::Vector3f::UnitZ()).norm(), 1e-3F);
-  EXPECT_NEAR(omps.getPlane().d, 0.0F, 1e-3F);
-  EXPECT_EQ(labelled[0].label, kAbove);
-  EXPECT_EQ(labelled[159].label, kNoise);
-
   const std::vector<bool> clear = awayFrom(r, Hit::kBox, kWindowMargin);
-  std::size_t box_pixels = 0, clear_floor = 0, halo = 0, halo_ground = 0;
-  for (std::size_t i = 0; i < r.hits.size(); ++i) {
-    if (r.hits[i] == Hit::kBox) {
-      ++box_pixels;
-      EXPECT_EQ(labelled[i].label, kObstacle)
-          << "box pixel " << i;  // every face, even below h_ground
-    } else if (r.hits[i] == Hit::kFloor && clear[i]) {
-      ++clear_floor;
-      EXPECT_EQ(labelled[i].label, kGround) << "floor pixel " << i;
-    } else if (r.hits[i] == Hit::kFloor) {
-      // Border strip and the box's halo: ground where the region reached, else in-band obstacle.
-      ++halo;
-      halo_ground += labelled[i].label == kGround ? 1 : 0;
-      EXPECT_TRUE(labelled[i].label == kGround || labelled[i].label == kObstacle) << i;
+
+  for (const bool with_pose : {false, true}) {
+    SCOPED_TRACE(frameName(with_pose));
+    Omps omps;
+    setFrame(omps, scene, with_pose);
+    pcl::PointIndices ground;
+    pcl::ModelCoefficients coefficients;
+    bool found = false;
+    const Cloud labelled =
+        segmentAndLabel(omps, r.cloud, allIndices(*r.cloud), ground, coefficients, found);
+    ASSERT_TRUE(found);
+    EXPECT_LT((omps.getPlane().normal - Eigen::Vector3f::UnitZ()).norm(), 1e-3F);
+    EXPECT_NEAR(omps.getPlane().d, 0.0F, 1e-3F);
+    EXPECT_EQ(labelled[0].label, kAbove);
+    EXPECT_EQ(labelled[159].label, kNoise);
+    // The floor's normals face up, in the frame they were estimated in: towards the view
+    // point 1 km up in base_link, towards the camera (above the floor) in its own frame.
+    const Eigen::Vector3f up =
+        with_pose ? Eigen::Vector3f(mountOf(scene).linear().transpose() * Eigen::Vector3f::UnitZ())
+                  : Eigen::Vector3f::UnitZ();
+
+    std::size_t box_pixels = 0, clear_floor = 0, halo = 0, halo_ground = 0;
+    for (std::size_t i = 0; i < r.hits.size(); ++i) {
+      if (r.hits[i] == Hit::kBox) {
+        ++box_pixels;
+        EXPECT_EQ(labelled[i].label, kObstacle)
+            << "box pixel " << i;  // every face, even below h_ground
+      } else if (r.hits[i] == Hit::kFloor && clear[i]) {
+        ++clear_floor;
+        EXPECT_EQ(labelled[i].label, kGround) << "floor pixel " << i;
+        EXPECT_LT((omps.getNormals()[i].getNormalVector3fMap() - up).norm(), 1e-3F) << i;
+      } else if (r.hits[i] == Hit::kFloor) {
+        // Border strip and the box's halo: ground where the region reached, else in-band
+        // obstacle.
+        ++halo;
+        halo_ground += labelled[i].label == kGround ? 1 : 0;
+        EXPECT_TRUE(labelled[i].label == kGround || labelled[i].label == kObstacle) << i;
+      }
     }
+    EXPECT_GT(box_pixels, 500U);
+    EXPECT_GT(clear_floor, 8000U);
+    std::printf("OMPS built scene, %s: %zu box pixels, %zu clear floor, halo %zu (%zu ground)\n",
+                frameName(with_pose), box_pixels, clear_floor, halo, halo_ground);
   }
-  EXPECT_GT(box_pixels, 500U);
-  EXPECT_GT(clear_floor, 8000U);
-  std::printf("OMPS built scene: %zu box pixels, %zu clear floor, halo %zu (%zu ground)\n",
-              box_pixels, clear_floor, halo, halo_ground);
 }
 
 TEST(OrganizedMultiPlaneGroundSegmentation, FloorTiltedBeyondMaxInclineIsNoPlane) {
@@ -371,23 +420,27 @@ TEST(OrganizedMultiPlaneGroundSegmentation, FloorTiltedBeyondMaxInclineIsNoPlane
       Eigen::Vector3f::UnitZ();
   scene.floor_d = -scene.floor_normal.dot(Eigen::Vector3f(1.5F, 0.0F, 0.0F));
   const Rendered r = render(scene);
-  OrganizedMultiPlaneGroundSegmentation<pcl::PointXYZL> omps;
-  pcl::PointIndices ground;
-  pcl::ModelCoefficients coefficients;
-  bool found = true;
-  const Cloud labelled =
-      segmentAndLabel(omps, r.cloud, allIndices(*r.cloud), ground, coefficients, found);
-  EXPECT_FALSE(found);
-  EXPECT_FALSE(omps.planeFound());
-  EXPECT_TRUE(ground.indices.empty());
-  EXPECT_TRUE(coefficients.values.empty());
-  std::size_t hits = 0;
-  for (std::size_t i = 0; i < r.hits.size(); ++i) {
-    if (r.hits[i] == Hit::kNone) continue;
-    ++hits;
-    EXPECT_EQ(labelled[i].label, noPlaneLabel((*r.cloud)[i].z)) << i;
+  for (const bool with_pose : {false, true}) {
+    SCOPED_TRACE(frameName(with_pose));
+    Omps omps;
+    setFrame(omps, scene, with_pose);
+    pcl::PointIndices ground;
+    pcl::ModelCoefficients coefficients;
+    bool found = true;
+    const Cloud labelled =
+        segmentAndLabel(omps, r.cloud, allIndices(*r.cloud), ground, coefficients, found);
+    EXPECT_FALSE(found);
+    EXPECT_FALSE(omps.planeFound());
+    EXPECT_TRUE(ground.indices.empty());
+    EXPECT_TRUE(coefficients.values.empty());
+    std::size_t hits = 0;
+    for (std::size_t i = 0; i < r.hits.size(); ++i) {
+      if (r.hits[i] == Hit::kNone) continue;
+      ++hits;
+      EXPECT_EQ(labelled[i].label, noPlaneLabel((*r.cloud)[i].z)) << i;
+    }
+    EXPECT_EQ(hits, r.hits.size());
   }
-  EXPECT_EQ(hits, r.hits.size());
 }
 
 TEST(OrganizedMultiPlaneGroundSegmentation, FloorTiltedWithinMaxInclineIsFound) {
@@ -400,21 +453,26 @@ TEST(OrganizedMultiPlaneGroundSegmentation, FloorTiltedWithinMaxInclineIsFound) 
       Eigen::AngleAxisf(20.0F * static_cast<float>(M_PI) / 180.0F, axis) * Eigen::Vector3f::UnitZ();
   scene.floor_d = 0.0F;
   const Rendered r = render(scene);
-  OrganizedMultiPlaneGroundSegmentation<pcl::PointXYZL> omps;
-  pcl::PointIndices ground;
-  pcl::ModelCoefficients coefficients;
-  bool found = false;
-  const Cloud labelled =
-      segmentAndLabel(omps, r.cloud, allIndices(*r.cloud), ground, coefficients, found);
-  ASSERT_TRUE(found);
-  EXPECT_LT((omps.getPlane().normal - scene.floor_normal).norm(), 1e-3F);
-  EXPECT_NEAR(omps.getPlane().d, 0.0F, 1e-3F);
-  EXPECT_NEAR(omps.getPlane().inclineDegrees(), 20.0, 0.05);
-  // The whole image is one plane: every pixel with a normal is in the region.
-  const auto w = static_cast<int>(r.cloud->width), h = static_cast<int>(r.cloud->height);
-  for (int v = kWindowMargin; v < h - kWindowMargin; ++v)
-    for (int u = kWindowMargin; u < w - kWindowMargin; ++u)
-      EXPECT_EQ(labelled[static_cast<std::size_t>(v * w + u)].label, kGround) << u << "," << v;
+  for (const bool with_pose : {false, true}) {
+    SCOPED_TRACE(frameName(with_pose));
+    Omps omps;
+    setFrame(omps, scene, with_pose);
+    pcl::PointIndices ground;
+    pcl::ModelCoefficients coefficients;
+    bool found = false;
+    const Cloud labelled =
+        segmentAndLabel(omps, r.cloud, allIndices(*r.cloud), ground, coefficients, found);
+    ASSERT_TRUE(found);
+    // With the pose the plane was fitted in the camera frame and carried back (Eq. 1).
+    EXPECT_LT((omps.getPlane().normal - scene.floor_normal).norm(), 1e-3F);
+    EXPECT_NEAR(omps.getPlane().d, 0.0F, 1e-3F);
+    EXPECT_NEAR(omps.getPlane().inclineDegrees(), 20.0, 0.05);
+    // The whole image is one plane: every pixel with a normal is in the region.
+    const auto w = static_cast<int>(r.cloud->width), h = static_cast<int>(r.cloud->height);
+    for (int v = kWindowMargin; v < h - kWindowMargin; ++v)
+      for (int u = kWindowMargin; u < w - kWindowMargin; ++u)
+        EXPECT_EQ(labelled[static_cast<std::size_t>(v * w + u)].label, kGround) << u << "," << v;
+  }
 }
 
 TEST(OrganizedMultiPlaneGroundSegmentation, IndicesHidePixelsFromPcl) {
@@ -428,28 +486,33 @@ TEST(OrganizedMultiPlaneGroundSegmentation, IndicesHidePixelsFromPcl) {
   constexpr int kFirstRow = 50;
   for (std::size_t i = static_cast<std::size_t>(kFirstRow * w); i < r.cloud->size(); ++i)
     indices->push_back(static_cast<pcl::index_t>(i));
-
-  OrganizedMultiPlaneGroundSegmentation<pcl::PointXYZL> omps;
-  pcl::PointIndices ground;
-  pcl::ModelCoefficients coefficients;
-  bool found = false;
-  const Cloud labelled = segmentAndLabel(omps, r.cloud, indices, ground, coefficients, found);
-  ASSERT_TRUE(found);
-  ASSERT_FALSE(ground.indices.empty());
-  EXPECT_GE(ground.indices.front(), kFirstRow * w);  // the region never saw the hidden rows
   const std::vector<bool> clear = awayFrom(r, Hit::kBox, kWindowMargin);
-  for (std::size_t i = 0; i < r.hits.size(); ++i) {
-    const int v = static_cast<int>(i) / w;
-    if (v < kFirstRow) {
-      EXPECT_EQ(labelled[i].label, kUntouched) << i;
-    } else if (r.hits[i] == Hit::kBox) {
-      EXPECT_EQ(labelled[i].label, kObstacle) << i;
-    } else if (clear[i] && v >= kFirstRow + kWindowMargin) {
-      EXPECT_EQ(labelled[i].label, kGround) << i;
+
+  for (const bool with_pose : {false, true}) {
+    SCOPED_TRACE(frameName(with_pose));
+    Omps omps;
+    setFrame(omps, scene, with_pose);
+    pcl::PointIndices ground;
+    pcl::ModelCoefficients coefficients;
+    bool found = false;
+    const Cloud labelled = segmentAndLabel(omps, r.cloud, indices, ground, coefficients, found);
+    ASSERT_TRUE(found);
+    ASSERT_FALSE(ground.indices.empty());
+    EXPECT_GE(ground.indices.front(), kFirstRow * w);  // the region never saw the hidden rows
+    for (std::size_t i = 0; i < r.hits.size(); ++i) {
+      const int v = static_cast<int>(i) / w;
+      if (v < kFirstRow) {
+        EXPECT_EQ(labelled[i].label, kUntouched) << i;
+      } else if (r.hits[i] == Hit::kBox) {
+        EXPECT_EQ(labelled[i].label, kObstacle) << i;
+      } else if (clear[i] && v >= kFirstRow + kWindowMargin) {
+        EXPECT_EQ(labelled[i].label, kGround) << i;
+      }
     }
+    // The hidden rows are hidden from the normals too: the mask edge has none.
+    EXPECT_TRUE(
+        std::isnan(omps.getNormals()[static_cast<std::size_t>(kFirstRow * w + 80)].normal_z));
   }
-  // The hidden rows are hidden from the normals too: the mask edge has none.
-  EXPECT_TRUE(std::isnan(omps.getNormals()[static_cast<std::size_t>(kFirstRow * w + 80)].normal_z));
 }
 
 TEST(OrganizedMultiPlaneGroundSegmentation, SameInputSameLabelsAcrossFramesAndCopies) {
@@ -459,31 +522,123 @@ TEST(OrganizedMultiPlaneGroundSegmentation, SameInputSameLabelsAcrossFramesAndCo
   tilted.floor_normal =
       Eigen::AngleAxisf(0.2F, Eigen::Vector3f::UnitX()) * Eigen::Vector3f::UnitZ();
   const Rendered a = render(with_box), b = render(tilted);
-  OrganizedMultiPlaneGroundSegmentation<pcl::PointXYZL> omps;
-  pcl::PointIndices ground_first, ground_other, ground_again;
-  pcl::ModelCoefficients coefficients_first, coefficients_other, coefficients_again;
-  bool found = false;
-  const Cloud first =
-      segmentAndLabel(omps, a.cloud, allIndices(*a.cloud), ground_first, coefficients_first, found);
-  ASSERT_TRUE(found);
-  // Another frame through the same object, then the first again: the buffers it reuses
-  // (PCL's component labels among them) must not carry anything over.
-  segmentAndLabel(omps, b.cloud, allIndices(*b.cloud), ground_other, coefficients_other, found);
-  ASSERT_TRUE(found);
-  EXPECT_NE(ground_other.indices, ground_first.indices);
-  const Cloud again =
-      segmentAndLabel(omps, a.cloud, allIndices(*a.cloud), ground_again, coefficients_again, found);
-  EXPECT_EQ(labelsOf(first), labelsOf(again));
-  EXPECT_EQ(ground_first.indices, ground_again.indices);
-  EXPECT_EQ(coefficients_first.values, coefficients_again.values);
+  for (const bool with_pose : {false, true}) {
+    SCOPED_TRACE(frameName(with_pose));
+    Omps omps;
+    setFrame(omps, with_box, with_pose);  // both scenes share the mount
+    pcl::PointIndices ground_first, ground_other, ground_again;
+    pcl::ModelCoefficients coefficients_first, coefficients_other, coefficients_again;
+    bool found = false;
+    const Cloud first = segmentAndLabel(omps, a.cloud, allIndices(*a.cloud), ground_first,
+                                        coefficients_first, found);
+    ASSERT_TRUE(found);
+    // Another frame through the same object, then the first again: the buffers it reuses
+    // (PCL's component labels among them) must not carry anything over.
+    segmentAndLabel(omps, b.cloud, allIndices(*b.cloud), ground_other, coefficients_other, found);
+    ASSERT_TRUE(found);
+    EXPECT_NE(ground_other.indices, ground_first.indices);
+    const Cloud again = segmentAndLabel(omps, a.cloud, allIndices(*a.cloud), ground_again,
+                                        coefficients_again, found);
+    EXPECT_EQ(labelsOf(first), labelsOf(again));
+    EXPECT_EQ(ground_first.indices, ground_again.indices);
+    EXPECT_EQ(coefficients_first.values, coefficients_again.values);
 
-  OrganizedMultiPlaneGroundSegmentation<pcl::PointXYZL> copy(omps);
-  pcl::PointIndices ground_copy;
-  pcl::ModelCoefficients coefficients_copy;
-  const Cloud copied =
-      segmentAndLabel(copy, a.cloud, allIndices(*a.cloud), ground_copy, coefficients_copy, found);
-  EXPECT_EQ(labelsOf(first), labelsOf(copied));
-  EXPECT_EQ(coefficients_first.values, coefficients_copy.values);
+    Omps copy(omps);
+    EXPECT_EQ(copy.hasCameraPose(), with_pose);
+    pcl::PointIndices ground_copy;
+    pcl::ModelCoefficients coefficients_copy;
+    const Cloud copied =
+        segmentAndLabel(copy, a.cloud, allIndices(*a.cloud), ground_copy, coefficients_copy, found);
+    EXPECT_EQ(labelsOf(first), labelsOf(copied));
+    EXPECT_EQ(coefficients_first.values, coefficients_copy.values);
+  }
+}
+
+TEST(OrganizedMultiPlaneGroundSegmentation, ClearingThePoseRunsInTheCloudFrameAgain) {
+  RayCastScene scene;
+  scene.box = true;
+  const Rendered r = render(scene);
+  pcl::PointIndices ground_plain, ground_posed, ground_cleared;
+  pcl::ModelCoefficients coefficients_plain, coefficients_posed, coefficients_cleared;
+  bool found = false;
+  Omps plain;
+  segmentAndLabel(plain, r.cloud, allIndices(*r.cloud), ground_plain, coefficients_plain, found);
+  ASSERT_TRUE(found);
+  Omps omps;
+  omps.setCameraPose(mountOf(scene));
+  EXPECT_TRUE(omps.hasCameraPose());
+  segmentAndLabel(omps, r.cloud, allIndices(*r.cloud), ground_posed, coefficients_posed, found);
+  ASSERT_TRUE(found);
+  // The two frames differ (other normals at the box's edges, other plane rounding) ...
+  EXPECT_TRUE(ground_posed.indices != ground_plain.indices ||
+              coefficients_posed.values != coefficients_plain.values);
+  // ... and clearing the pose gives the cloud frame's result to the bit.
+  omps.clearCameraPose();
+  EXPECT_FALSE(omps.hasCameraPose());
+  segmentAndLabel(omps, r.cloud, allIndices(*r.cloud), ground_cleared, coefficients_cleared, found);
+  EXPECT_EQ(ground_cleared.indices, ground_plain.indices);
+  EXPECT_EQ(coefficients_cleared.values, coefficients_plain.values);
+}
+
+TEST(OrganizedMultiPlaneGroundSegmentation, CameraFrameLosesTheGrazingFarFloorToDepthSteps) {
+  // A level floor out to 6 m (a Kinect's range), 15 degrees down, with the depth noise of a
+  // Kinect-class camera. The camera frame's t z^2 would tolerate that noise far out, but
+  // before OMPS compares anything IntegralImage's depth-change borders (factor (z + 1) 2)
+  // cut the floor where it is seen at grazing angles: the depth step between image rows
+  // grows as z^2 / h (~0.2 m a row at 4 m from 0.6 m up), so the far floor gets no normals
+  // and joins no region. In the cloud frame the same rows step in height by millimetres.
+  RayCastScene scene;
+  scene.pitch_deg = 15.0;
+  scene.depth_noise = true;
+  scene.max_depth = 6.0F;
+  const Rendered r = render(scene);
+  const Eigen::Isometry3f camera_to_base = mountOf(scene);
+  const Eigen::Vector3f camera = camera_to_base.translation();
+  const Eigen::Vector3f axis = camera_to_base.linear().col(2);
+  std::size_t far = 0, near = 0;
+  std::size_t far_ground[2] = {0, 0}, far_normals[2] = {0, 0}, near_ground[2] = {0, 0};
+  for (const bool with_pose : {false, true}) {
+    SCOPED_TRACE(frameName(with_pose));
+    Omps omps;
+    setFrame(omps, scene, with_pose);
+    pcl::PointIndices ground;
+    pcl::ModelCoefficients coefficients;
+    bool found = false;
+    const Cloud labelled =
+        segmentAndLabel(omps, r.cloud, allIndices(*r.cloud), ground, coefficients, found);
+    ASSERT_TRUE(found);
+    EXPECT_GT(omps.getPlane().normal.z(), std::cos(1.0F * static_cast<float>(M_PI) / 180.0F));
+    EXPECT_NEAR(omps.getPlane().d, 0.0F, 0.01F);
+    far = near = 0;
+    const auto w = static_cast<int>(r.cloud->width), h = static_cast<int>(r.cloud->height);
+    for (int v = kWindowMargin; v < h - kWindowMargin; ++v)
+      for (int u = kWindowMargin; u < w - kWindowMargin; ++u) {
+        const auto i = static_cast<std::size_t>(v * w + u);
+        if (r.hits[i] != Hit::kFloor) continue;
+        const float depth = ((*r.cloud)[i].getVector3fMap() - camera).dot(axis);
+        const bool is_ground = labelled[i].label == kGround;
+        if (depth > 4.0F) {
+          ++far;
+          far_ground[with_pose] += is_ground ? 1 : 0;
+          far_normals[with_pose] += std::isfinite(omps.getNormals()[i].normal_z) ? 1 : 0;
+        }
+        if (depth < 2.0F) ++near, near_ground[with_pose] += is_ground ? 1 : 0;
+      }
+  }
+  std::printf(
+      "OMPS noisy floor: beyond 4 m %zu pixels, with normals %zu / %zu, ground %zu / %zu "
+      "(cloud / camera frame); within 2 m %zu, ground %zu / %zu\n",
+      far, far_normals[0], far_normals[1], far_ground[0], far_ground[1], near, near_ground[0],
+      near_ground[1]);
+  ASSERT_GT(far, 800U);
+  ASSERT_GT(near, 5000U);
+  // Measured at the commit of this test: far 856 pixels, normals 448 / 0, ground 432 / 0;
+  // near 5762, ground 5760 / 5760.
+  EXPECT_GT(far_ground[0], far / 3);
+  EXPECT_EQ(far_ground[1], 0U);
+  EXPECT_LT(far_normals[1], far / 10);
+  EXPECT_GT(near_ground[0], near - near / 100);
+  EXPECT_GT(near_ground[1], near - near / 100);
 }
 
 TEST(OrganizedMultiPlaneGroundSegmentation, UnorganizedInputFailsWithClearedOutputs) {

@@ -9,6 +9,8 @@
 #include <pcl/pcl_base.h>
 #include <pcl/point_types.h>
 #include <pcl/segmentation/organized_multi_plane_segmentation.h>
+#include <pcl/segmentation/plane_coefficient_comparator.h>
+#include <Eigen/Geometry>
 #include <Eigen/StdVector>
 
 #include "pcl_greenseg/ground_plane.h"
@@ -21,27 +23,33 @@ namespace pcl_greenseg {
 /// `organized_multiplane`: ground as PCL's organized plane extraction sees it.
 /// pcl::IntegralImageNormalEstimation, then pcl::OrganizedMultiPlaneSegmentation (connected
 /// components of pixels with similar plane equations, a PCA plane per component); the
-/// largest plane within theta_max of z (Eq. 4) is ground, its region's pixels the ground
-/// set, and the rest is split by height on that plane (classifyAgainstGroundSet: in-band
-/// pixels outside the region are obstacles). Input: an organized cloud in base_link,
+/// largest plane within theta_max of the cloud's z (Eq. 4) is ground, its region's pixels
+/// the ground set, and the rest is split by height on that plane (classifyAgainstGroundSet:
+/// in-band pixels outside the region are obstacles). Input: an organized cloud (base_link),
 /// indices = the valid points; pixels outside the indices are NaN in a work copy, so PCL
 /// never sees them. Deterministic (no sampling). Work buffers are members: one object per
 /// thread, frames of one size reuse them.
 ///
-/// Two adaptations to base_link, where z is height and the camera position is unknown:
+/// With a camera pose (setCameraPose), as a PCL user runs it: the work copy holds the
+/// indexed points in the camera frame, where z is depth, and both PCL stages run there on
+/// their own terms: normals face the camera (view point = its origin), OMPS's plane-distance
+/// threshold is depth dependent, t * z^2, as OMPS always sets it (a depth camera's noise
+/// grows with z^2). Each region's plane is then taken back to the cloud frame, where the
+/// Eq. 4 rule picks the ground.
+///
+/// Without a pose the cloud's frame is all there is, and base_link breaks two of OMPS's
+/// assumptions about z:
 /// - Normals are flipped towards a view point 1 km above the base_link origin: every normal
 ///   not within a fraction of a degree of horizontal points up, so all ground candidates
 ///   agree in sign whatever the mount; vertical faces point towards the robot's z axis.
 ///   (PCL's default, the cloud's sensor origin, is 0 here, on the floor itself: floor
 ///   normals flip at random and on learn0 only 4 % of the table joins the region.)
-/// - OMPS always makes its plane-distance threshold depth dependent, t * z^2, with z the
-///   camera-frame depth; in base_link that z is height, ~0 on the floor, which would join
-///   no floor pixels at all. The comparator here is PCL's own with depth dependence off
-///   (PlaneCoefficientComparator's default mode, which OMPS cannot select): a constant t.
-///   Scaling t by |p|^2 in base_link instead was tried: on learn0 the largest table region
-///   falls from 131,104 to 70,517 points (the origin sits on the table, so |p|^2 is much
-///   smaller than the camera depth the scaling was made for).
-/// IntegralImageNormalEstimation's border detection likewise reads z: in base_link its
+/// - t * z^2 with z = height, ~0 on the floor, would join no floor pixels at all. The
+///   comparator is then PCL's own with depth dependence off (PlaneCoefficientComparator's
+///   default mode, which OMPS cannot select): a constant t. Scaling t by |p|^2 in base_link
+///   instead was tried: on learn0 the largest table region falls from 131,104 to 70,517
+///   points (the origin sits on the table, so |p|^2 is much smaller than the camera depth).
+/// IntegralImageNormalEstimation's border detection likewise reads z: without a pose its
 /// "depth change" is a height step between neighbouring pixels (the top edge of an object
 /// over the floor behind it), not an occlusion between surfaces of similar height.
 /// Pixels without a normal (within normal_smoothing_size of the image border, next to a
@@ -67,6 +75,13 @@ class OrganizedMultiPlaneGroundSegmentation : public pcl::PCLBase<PointT> {
   void setParameters(const GreenSegParameters& parameters) { parameters_ = parameters; }
   const GreenSegParameters& getParameters() const { return parameters_; }
 
+  /// The camera's pose in the cloud's frame (the Eq. 1 extrinsics: p_cloud = T * p_camera):
+  /// normals and OMPS then run in the camera frame, see the class comment.
+  void setCameraPose(const Eigen::Isometry3f& camera_to_cloud);
+  /// Back to running in the cloud's frame (a cloud without a known camera).
+  void clearCameraPose() { has_camera_pose_ = false; }
+  bool hasCameraPose() const { return has_camera_pose_; }
+
   /// `ground` = the region's pixels (ascending), `coefficients` = its PCA plane (n_x, n_y,
   /// n_z, d) with n_z >= 0. Returns false with PCL_ERROR (outputs cleared) when the cloud
   /// is not organized, false without error when no plane qualifies.
@@ -78,7 +93,8 @@ class OrganizedMultiPlaneGroundSegmentation : public pcl::PCLBase<PointT> {
   /// As SacPlaneGroundSegmentation::applyLabels, with the region as the ground set.
   void applyLabels(PointCloud& cloud) const;
 
-  /// The normals of the last segment() (NaN where IntegralImage gave none).
+  /// The normals of the last segment() (NaN where IntegralImage gave none), in the frame
+  /// they were estimated in: the camera's with a pose, else the cloud's.
   const NormalCloud& getNormals() const { return *normals_; }
 
   // ---- OMPS knobs: PCL's OrganizedMultiPlaneSegmentation defaults -------------------
@@ -91,8 +107,8 @@ class OrganizedMultiPlaneGroundSegmentation : public pcl::PCLBase<PointT> {
   /// Kinect-class normal noise over a 10-pixel window stays well below it on a floor.
   void setAngularThreshold(double radians) { angular_threshold_ = radians; }
   double getAngularThreshold() const { return angular_threshold_; }
-  /// Largest difference of d = n^T p between neighbours [m], the same at every range (see
-  /// above). Default 0.02.
+  /// Largest difference of d = n^T p between neighbours [m]: times the squared camera depth
+  /// with a pose, the same at every range without (see above). Default 0.02.
   void setDistanceThreshold(double metres) { distance_threshold_ = metres; }
   double getDistanceThreshold() const { return distance_threshold_; }
   /// Largest PCA curvature lambda_0 / (lambda_0 + lambda_1 + lambda_2) of a region. Default
@@ -105,7 +121,7 @@ class OrganizedMultiPlaneGroundSegmentation : public pcl::PCLBase<PointT> {
   void setNormalEstimationMethod(NormalEstimationMethod method) { normal_method_ = method; }
   NormalEstimationMethod getNormalEstimationMethod() const { return normal_method_; }
   /// Steps between neighbouring pixels larger than factor * (|z| + 1) * 2 break the
-  /// smoothing window. Default 0.02 (4 cm at z = 0).
+  /// smoothing window (z: depth with a pose, else height). Default 0.02 (4 cm at z = 0).
   void setMaxDepthChangeFactor(float factor) { max_depth_change_factor_ = factor; }
   float getMaxDepthChangeFactor() const { return max_depth_change_factor_; }
   /// Smoothing window [pixels]; pixels this close to the image border get no normal.
@@ -119,10 +135,15 @@ class OrganizedMultiPlaneGroundSegmentation : public pcl::PCLBase<PointT> {
 
  private:
   class ConstantThresholdComparator;
+  using DepthThresholdComparator = pcl::PlaneCoefficientComparator<PointT, pcl::Normal>;
   using Segmentation = pcl::OrganizedMultiPlaneSegmentation<PointT, pcl::Normal, pcl::Label>;
 
   void copySettings(const OrganizedMultiPlaneGroundSegmentation& other);
   void clearOutputs(pcl::PointIndices& ground, pcl::ModelCoefficients& coefficients);
+  /// The indexed points into work_ (in the camera frame with a pose), the rest NaN.
+  void fillWorkCloud();
+  /// Region planes from the camera frame to the cloud's: n = R n_c, d = d_c - n^T t.
+  void regionPlanesToCloudFrame();
   /// Index of the largest region within theta_max, or -1.
   int groundRegion(GroundPlane& plane) const;
 
@@ -135,12 +156,18 @@ class OrganizedMultiPlaneGroundSegmentation : public pcl::PCLBase<PointT> {
   float max_depth_change_factor_ = 0.02F;
   float normal_smoothing_size_ = 10.0F;
 
+  bool has_camera_pose_ = false;
+  Eigen::Isometry3f camera_to_cloud_ = Eigen::Isometry3f::Identity();
+  Eigen::Isometry3f cloud_to_camera_ = Eigen::Isometry3f::Identity();
+
   GroundPlane plane_;
   bool plane_found_ = false;
 
   // Work buffers, reused frame to frame.
   NormalEstimation normal_estimation_;
   Segmentation segmentation_;
+  pcl::shared_ptr<ConstantThresholdComparator> constant_comparator_;
+  pcl::shared_ptr<DepthThresholdComparator> depth_comparator_;
   typename PointCloud::Ptr work_ = pcl::make_shared<PointCloud>();
   NormalCloud::Ptr normals_ = pcl::make_shared<NormalCloud>();
   std::vector<pcl::ModelCoefficients> region_coefficients_;

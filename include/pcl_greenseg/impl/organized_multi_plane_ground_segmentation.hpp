@@ -5,14 +5,13 @@
 #include <limits>
 
 #include <pcl/console/print.h>
-#include <pcl/segmentation/plane_coefficient_comparator.h>
 
 #include "pcl_greenseg/organized_multi_plane_ground_segmentation.h"
 
 namespace pcl_greenseg {
 
 /// PCL's plane-equation comparator with its depth dependence off whatever OMPS asks for;
-/// see the class comment.
+/// used without a camera pose, see the class comment.
 template <typename PointT>
 class OrganizedMultiPlaneGroundSegmentation<PointT>::ConstantThresholdComparator
     : public pcl::PlaneCoefficientComparator<PointT, pcl::Normal> {
@@ -26,16 +25,17 @@ class OrganizedMultiPlaneGroundSegmentation<PointT>::ConstantThresholdComparator
 };
 
 template <typename PointT>
-OrganizedMultiPlaneGroundSegmentation<PointT>::OrganizedMultiPlaneGroundSegmentation() {
-  segmentation_.setComparator(pcl::make_shared<ConstantThresholdComparator>());
-}
+OrganizedMultiPlaneGroundSegmentation<PointT>::OrganizedMultiPlaneGroundSegmentation()
+    : constant_comparator_(pcl::make_shared<ConstantThresholdComparator>()),
+      depth_comparator_(pcl::make_shared<DepthThresholdComparator>()) {}
 
 template <typename PointT>
 OrganizedMultiPlaneGroundSegmentation<PointT>::OrganizedMultiPlaneGroundSegmentation(
     const OrganizedMultiPlaneGroundSegmentation& other)
-    : pcl::PCLBase<PointT>(other) {
+    : pcl::PCLBase<PointT>(other),
+      constant_comparator_(pcl::make_shared<ConstantThresholdComparator>()),
+      depth_comparator_(pcl::make_shared<DepthThresholdComparator>()) {
   copySettings(other);
-  segmentation_.setComparator(pcl::make_shared<ConstantThresholdComparator>());
 }
 
 template <typename PointT>
@@ -55,6 +55,9 @@ template <typename PointT>
 void OrganizedMultiPlaneGroundSegmentation<PointT>::copySettings(
     const OrganizedMultiPlaneGroundSegmentation& other) {
   parameters_ = other.parameters_;
+  has_camera_pose_ = other.has_camera_pose_;
+  camera_to_cloud_ = other.camera_to_cloud_;
+  cloud_to_camera_ = other.cloud_to_camera_;
   min_inliers_ = other.min_inliers_;
   angular_threshold_ = other.angular_threshold_;
   distance_threshold_ = other.distance_threshold_;
@@ -68,12 +71,53 @@ void OrganizedMultiPlaneGroundSegmentation<PointT>::copySettings(
 }
 
 template <typename PointT>
+void OrganizedMultiPlaneGroundSegmentation<PointT>::setCameraPose(
+    const Eigen::Isometry3f& camera_to_cloud) {
+  camera_to_cloud_ = camera_to_cloud;
+  cloud_to_camera_ = camera_to_cloud.inverse();
+  has_camera_pose_ = true;
+}
+
+template <typename PointT>
 void OrganizedMultiPlaneGroundSegmentation<PointT>::clearOutputs(
     pcl::PointIndices& ground, pcl::ModelCoefficients& coefficients) {
   ground.indices.clear();
   coefficients.values.clear();
   plane_found_ = false;
   in_ground_.clear();
+}
+
+template <typename PointT>
+void OrganizedMultiPlaneGroundSegmentation<PointT>::fillWorkCloud() {
+  // Pixels outside the indices become holes, so neither stage can use them.
+  PointT hidden;
+  hidden.x = hidden.y = hidden.z = std::numeric_limits<float>::quiet_NaN();
+  work_->header = input_->header;
+  work_->points.assign(input_->size(), hidden);
+  work_->width = input_->width;
+  work_->height = input_->height;
+  work_->is_dense = false;
+  for (const auto i : *indices_) (*work_)[i] = (*input_)[i];
+  if (!has_camera_pose_) return;
+  // Inverse of Eq. 1 (NaN stays NaN).
+  for (const auto i : *indices_) {
+    auto xyz = (*work_)[i].getVector3fMap();
+    xyz = cloud_to_camera_ * Eigen::Vector3f(xyz);
+  }
+}
+
+template <typename PointT>
+void OrganizedMultiPlaneGroundSegmentation<PointT>::regionPlanesToCloudFrame() {
+  // n_c^T q + d_c = 0 with q = R^T (p - t): (R n_c)^T p + d_c - (R n_c)^T t = 0.
+  const Eigen::Matrix3f rotation = camera_to_cloud_.linear();
+  const Eigen::Vector3f translation = camera_to_cloud_.translation();
+  for (auto& coefficients : region_coefficients_) {
+    if (coefficients.values.size() != 4) continue;
+    auto& v = coefficients.values;
+    const Eigen::Vector3f n = rotation * Eigen::Vector3f(v[0], v[1], v[2]);
+    const float d = v[3] - n.dot(translation);
+    v = {n.x(), n.y(), n.z(), d};
+  }
 }
 
 template <typename PointT>
@@ -107,24 +151,22 @@ bool OrganizedMultiPlaneGroundSegmentation<PointT>::segment(pcl::PointIndices& g
     return false;
   }
   ground.header = coefficients.header = input_->header;
-
-  // Pixels outside the indices become holes, so neither stage can use them.
-  PointT hidden;
-  hidden.x = hidden.y = hidden.z = std::numeric_limits<float>::quiet_NaN();
-  work_->header = input_->header;
-  work_->points.assign(input_->size(), hidden);
-  work_->width = input_->width;
-  work_->height = input_->height;
-  work_->is_dense = false;
-  for (const auto i : *indices_) (*work_)[i] = (*input_)[i];
+  fillWorkCloud();
 
   normal_estimation_.setNormalEstimationMethod(normal_method_);
   normal_estimation_.setMaxDepthChangeFactor(max_depth_change_factor_);
   normal_estimation_.setNormalSmoothingSize(normal_smoothing_size_);
-  normal_estimation_.setViewPoint(0.0F, 0.0F, 1000.0F);  // "up", see the class comment
+  if (has_camera_pose_)
+    normal_estimation_.setViewPoint(0.0F, 0.0F, 0.0F);  // the camera, PCL's default
+  else
+    normal_estimation_.setViewPoint(0.0F, 0.0F, 1000.0F);  // "up", see the class comment
   normal_estimation_.setInputCloud(work_);
   normal_estimation_.compute(*normals_);
 
+  if (has_camera_pose_)
+    segmentation_.setComparator(depth_comparator_);  // t * z^2, as OMPS sets it
+  else
+    segmentation_.setComparator(constant_comparator_);
   segmentation_.setInputCloud(work_);
   segmentation_.setInputNormals(normals_);
   segmentation_.setMinInliers(min_inliers_);
@@ -142,6 +184,7 @@ bool OrganizedMultiPlaneGroundSegmentation<PointT>::segment(pcl::PointIndices& g
   component_indices_.clear();
   segmentation_.segment(region_coefficients_, region_inliers_, region_centroids_,
                         region_covariances_, component_labels_, component_indices_);
+  if (has_camera_pose_) regionPlanesToCloudFrame();
 
   GroundPlane plane;
   const int best = groundRegion(plane);
