@@ -108,11 +108,13 @@ TEST_F(DepthTools, EveryComparisonMethodRunsOnARecordingAndADepthImage) {
                              path("nyu_" + method + ".pcd")});
     ASSERT_EQ(nyu.status, 0) << method << ": " << nyu.err;
     EXPECT_NE(nyu.out.find("\"method\":\"" + method + "\""), std::string::npos) << nyu.out;
-    if (method != "organized_multiplane") {  // the tiled floor (67,640 points for the base stage)
+    {  // the tiled floor (67,640 points for the base stage)
       const auto floor = readGreenSegCloud(path("nyu_" + method + ".pcd"));
       std::size_t floor_ground = 0;
       for (const auto& p : floor) floor_ground += p.label == 1U;
-      EXPECT_GT(floor_ground, 60000U) << method;
+      // OMPS (in the camera frame) splits the floor into two coplanar regions and keeps
+      // the larger: 24,730 points when measured.
+      EXPECT_GT(floor_ground, method == "organized_multiplane" ? 20000U : 60000U) << method;
     }
   }
 }
