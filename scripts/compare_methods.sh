@@ -20,6 +20,12 @@ methods=${METHODS:-column_scan column_scan_shipped base greenseg sac_plane organ
 export OMP_NUM_THREADS=1  # every figure single-threaded (PCL parts may use OpenMP)
 nominal="0,-0.622515,0.782608,0,-1,0,0,0,0,-0.782608,-0.622515,0.59"
 
+# The paper's Base column is its baseline, the column scan, when it is among the methods.
+base=column_scan
+[[ " $methods " == *" column_scan "* ]] || base=${methods%% *}
+ours=greenseg
+[[ " $methods " == *" greenseg "* ]] || ours=${methods##* }
+
 for tool in pcl_greenseg pcl_greenseg_eval; do
   [[ -x $build/tools/$tool ]] || { echo "compare_methods.sh: build first ($build/tools/$tool)" >&2; exit 1; }
 done
@@ -50,13 +56,15 @@ for setting in calibrated nominal; do
     echo "## $setting mount ($(ls "$data"/*.pcd | wc -l) mOSD learn frames)"
     echo
     "$build/tools/pcl_greenseg_eval" -compare "$spec" -truth_dir "$data" -truth_map mosd \
-      -base column_scan -ours greenseg -csv "$dir/per_frame.csv"
+      -base "$base" -ours "$ours" -csv "$dir/per_frame.csv"
     echo
-    echo "Ablation, the base stage alone against GreenSeg:"
-    echo
-    "$build/tools/pcl_greenseg_eval" -compare "$spec" -truth_dir "$data" -truth_map mosd \
-      -base base -ours greenseg | sed -n '/^| class k/,/^| \*\*Improvement/p'
-    echo
+    if [[ " $methods " == *" base "* && $ours == greenseg ]]; then
+      echo "Ablation, the base stage alone against GreenSeg:"
+      echo
+      "$build/tools/pcl_greenseg_eval" -compare "$spec" -truth_dir "$data" -truth_map mosd \
+        -base base -ours greenseg | sed -n '/^| class k/,/^| \*\*Improvement/p'
+      echo
+    fi
   } > "$dir/tables.md"
   cat "$dir/tables.md"
 done
