@@ -113,6 +113,11 @@ install(TARGETS pcl_greenseg_sim EXPORT pcl_greensegTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
+option(PCL_GREENSEG_BUILD_FUZZERS "Build the libFuzzer targets (fuzz/, clang only)" OFF)
+if(PCL_GREENSEG_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
+endif()
+
 if(PCL_GREENSEG_BUILD_TOOLS)
   add_subdirectory(tools)
 endif()

@@ -1,0 +1,35 @@
+# GreenSeg ground segmentation parameters (pcl_greenseg). Keys are the
+# GreenSegParameters field names; a file may set any subset of them, and keys it
+# leaves out keep their defaults.
+
+# ---- Table 2 of the paper ----
+max_surface_height: 0.12            # h_ground [m]: plane tolerance (Eqs. 6, 18)
+max_incline: 30.0                   # theta_max [deg]: horizontal prior (Eqs. 4, 6)
+robot_height: 0.5                   # H_robot [m]: obstacle / above boundary (Eq. 6)
+n_neighbors: 30                     # minimum |N_i| for a local normal (Sec. 3.2.1)
+r_neighbors: 0.05                   # r [m]: neighbourhood radius (Eq. 10)
+rho_min: 0.9                        # rho_min: normal consistency threshold (Eq. 14)
+kappa_max: 0.05                     # kappa_max: curvature threshold (Eq. 16)
+r_growing: 0.05                     # r_g [m]: region-growing adjacency (Eq. 18)
+max_distance_filtered: 3.0          # [m] farthest distance kept (see distance_reference)
+min_distance_filtered: 0.3          # [m] nearest distance kept (see distance_reference)
+
+# ---- Eq. 2 ----
+radial_min_distance: 0.3            # d_min [m] on sqrt(x^2 + y^2) in base_link
+
+# ---- implementation choices ----
+distance_reference: camera_depth    # camera_depth | range: distance measured by min/max_distance_filtered
+plane_method: ransac                # ransac | gpf: how the global ground plane is found
+height_reference: plane             # plane | base_link: Eq. 6's z: distance to the plane, or base_link z
+ransac_iterations: 500              # RANSAC hypotheses
+ransac_seed: 0x9e3779b9             # fixed RANSAC seed: same input, same labels
+plane_refinement_iterations: 10     # most Eq. 7 refits while the inlier set still changes
+gpf_iterations: 3                   # GPF: refits of the seed plane on its inliers
+gpf_lpr_fraction: 0.05              # GPF: share of lowest points averaged as the LPR
+gpf_seed_threshold: 0.1             # GPF [m]: seeds lie below LPR height + this
+plane_max_samples: 20000            # points used for the initial plane fit (fixed stride)
+seed_rule: band                     # closest | band: region-growing seed (Eq. 17)
+seed_band: 0.5                      # [m] width of the xy band for seed_rule band
+max_step: 0.0                       # [m] largest |delta_i - delta_j| of one Eq. 18 link; 0 = no limit
+kappa_noise: 0.25                   # rejected ground above this kappa becomes noise
+search: auto                        # auto | organized | kdtree: neighbours for Eqs. 10-19: image grid (organized) or kd-tree (the exact reference)
