@@ -108,18 +108,34 @@ bool DepthSource::open(const Arguments& arguments, std::string& error) {
   return true;
 }
 
+std::size_t DepthSource::frameCount() const {
+  return bag_ ? static_cast<std::size_t>(bag_->depthStream().frame_count) : 1;
+}
+
 bool DepthSource::next(DepthCloud& frame, std::string& error) {
   error.clear();
+  can_continue_ = false;
   if (bag_) {
-    if (!bag_->next(bag_frame_, error)) return false;
+    char name[32];
+    std::snprintf(name, sizeof(name), "frame_%06zu.pcd", position_);
+    frame.name = name;
+    frame.has_color = false;
+    if (!bag_->next(bag_frame_, error)) {
+      // RealSenseBag names the frame in errors about one message's contents, and has then
+      // moved past it; the reader's damage (a chunk or record) is sticky and names only the
+      // file offset.
+      can_continue_ = !error.empty() && error.rfind(bag_->path() + ": depth frame ", 0) == 0;
+      if (can_continue_) ++position_;
+      return false;
+    }
+    ++position_;
     image_.width = bag_frame_.width;
     image_.height = bag_frame_.height;
     image_.data.swap(bag_frame_.depth);
-    char name[32];
-    std::snprintf(name, sizeof(name), "frame_%06zu.pcd", bag_frame_.index);
-    frame.name = name;
-    frame.has_color = false;
-    return adapter_.convert(image_, *frame.cloud, error);
+    can_continue_ = true;  // a frame the adapter refuses is that frame's problem
+    if (!adapter_.convert(image_, *frame.cloud, error)) return false;
+    can_continue_ = false;
+    return true;
   }
   if (image_done_) return false;
   image_done_ = true;

@@ -46,9 +46,17 @@ class DepthSource {
   }
   /// Intrinsics of the produced clouds (after the stride).
   CameraIntrinsics cloudIntrinsics() const { return adapter_.decimatedIntrinsics(); }
+  /// Frames the input holds: 1 for an image, the bag index's count (0 when unknown).
+  std::size_t frameCount() const;
   /// The next frame; false at the end (`error` empty) or on an error (`error` set; for a
   /// damaged bag after the frames before the damage).
   bool next(DepthCloud& frame, std::string& error);
+  /// After next() failed with an error: true when only that frame was bad (a bag message
+  /// that is not a usable depth image, or a frame that cannot be converted) and next() goes
+  /// on with the following frame; `frame.name` then names the bad one. False when nothing
+  /// more can be read: a damaged chunk or record (the bag reader cannot resynchronise past
+  /// it), or a single image.
+  bool canContinue() const { return can_continue_; }
 
  private:
   RealSenseDepthAdapter adapter_;
@@ -56,6 +64,8 @@ class DepthSource {
   std::string depth_path_;
   std::optional<ColorImage> color_;
   bool image_done_ = false;
+  bool can_continue_ = false;
+  std::size_t position_ = 0;  ///< bag frames read so far, bad ones included: stable names
   DepthImage image_;
   DepthFrame bag_frame_;
 };

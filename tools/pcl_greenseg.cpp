@@ -1,8 +1,12 @@
 // pcl_greenseg: GreenSeg ground segmentation of PCD files (one file, or a folder), of depth
 // images and of RealSense .bag recordings.
 
+#include <algorithm>
+#include <cctype>
 #include <cstdio>
+#include <functional>
 #include <iostream>
+#include <set>
 #include <stdexcept>
 
 #include "depth_source.h"
@@ -32,6 +36,10 @@ std::vector<tools::OptionSpec> options() {
       {"-output_dir", "D", "where batch outputs go: same file names, frame_NNNNNN.pcd for a .bag",
        ""},
       {"-obstacles_dir", "D", "batch: also write <name> obstacle clouds there", ""},
+      {"-resume", "",
+       "batch: skip frames whose outputs are already complete PCD files, remove the "
+       "temporaries of an interrupted run",
+       ""},
       {"-json", "", "print the summary as one JSON object per frame on stdout", ""},
       tools::labelSchemeOption(),
   };
@@ -57,27 +65,32 @@ gs::GreenSegPipeline makePipeline(const Settings& settings) {
   return pipeline;
 }
 
+/// What became of one frame. A bad frame is reported and the batch goes on; an output
+/// that cannot be written stops it (every later frame would meet the same folder).
+enum class Outcome { kWritten, kBadFrame, kNotWritten };
+
 /// Segments one cloud and writes its outputs; `name` heads the summary line. `result` is
 /// reused frame after frame, so a sequence does not reallocate its buffers.
 template <typename PointT>
-bool segmentAndWrite(const Settings& settings, const gs::GreenSegPipeline& pipeline,
-                     const pcl::PointCloud<PointT>& cloud, const std::string& name,
-                     const std::string& output, const std::string& obstacles,
-                     gs::GreenSegResult& result, std::string& error) {
+Outcome segmentAndWrite(const Settings& settings, const gs::GreenSegPipeline& pipeline,
+                        const pcl::PointCloud<PointT>& cloud, const std::string& name,
+                        const std::string& output, const std::string& obstacles,
+                        gs::GreenSegResult& result, std::string& error) {
   try {
     pipeline.compute(cloud, result);
-  } catch (const std::runtime_error& e) {  // a frame the method cannot take: that frame fails
+  } catch (const std::exception& e) {  // a frame the method cannot take: that frame fails
     error = name + ": " + e.what();
-    return false;
+    return Outcome::kBadFrame;
   }
-  if (!tools::saveCloud(output, result.toGreenSegCloud(settings.scheme), error)) return false;
+  if (!tools::saveCloud(output, result.toGreenSegCloud(settings.scheme), error))
+    return Outcome::kNotWritten;
   if (!obstacles.empty()) {
     auto obstacle_cloud = result.obstacleCloud();
     for (auto& point : obstacle_cloud)
       point.label = gs::encodeLabel(gs::labelFromValue(point.label), settings.scheme);
     if (!tools::saveCloud(obstacles, obstacle_cloud, error)) {
       std::remove(output.c_str());  // a frame is written whole or not at all
-      return false;
+      return Outcome::kNotWritten;
     }
   }
   if (settings.json) {
@@ -85,22 +98,108 @@ bool segmentAndWrite(const Settings& settings, const gs::GreenSegPipeline& pipel
   } else {
     std::cout << name << ": " << result.summary() << std::endl;
   }
-  return true;
+  return Outcome::kWritten;
 }
 
-/// One PCD file: load, segment, write. Returns false with a one-line error. A batch passes
-/// the same pipeline and result for every file, so buffers are reused and the times it
-/// reports are those of a running node, not of a first frame.
-bool processFile(const Settings& settings, gs::GreenSegPipeline& pipeline,
-                 gs::GreenSegResult& result, const std::string& input, const std::string& output,
-                 const std::string& obstacles, std::string& error) {
+/// One PCD file: load, segment, write. A batch passes the same pipeline and result for
+/// every file, so buffers are reused and the times it reports are those of a running node,
+/// not of a first frame.
+Outcome processFile(const Settings& settings, gs::GreenSegPipeline& pipeline,
+                    gs::GreenSegResult& result, const std::string& input, const std::string& output,
+                    const std::string& obstacles, std::string& error) {
   tools::Frame frame;
-  if (!tools::loadFrame(input, frame, error)) return false;
+  if (!tools::loadFrame(input, frame, error)) return Outcome::kBadFrame;
   std::optional<gs::Extrinsics> extrinsics;
-  if (!settings.extrinsics.lookup(input, extrinsics, error)) return false;
+  if (!settings.extrinsics.lookup(input, extrinsics, error)) return Outcome::kBadFrame;
   tools::setFramePose(pipeline, frame, extrinsics);
   return segmentAndWrite(settings, pipeline, *frame.cloud, tools::baseName(input), output,
                          obstacles, result, error);
+}
+
+/// The output folders of a batch and what it did so far.
+class Batch {
+ public:
+  Batch(std::string output_dir, std::optional<std::string> obstacles_dir, bool resume)
+      : output_dir_(std::move(output_dir)),
+        obstacles_dir_(std::move(obstacles_dir)),
+        resume_(resume) {}
+
+  /// Creates the folders; with -resume removes the temporaries an interrupted run left.
+  bool prepare(const std::function<bool(const std::string&)>& is_output, std::string& error) {
+    if (!tools::ensureFolder(output_dir_, error) ||
+        (obstacles_dir_ && !tools::ensureFolder(*obstacles_dir_, error)))
+      return false;
+    if (obstacles_dir_ && tools::sameFolder(output_dir_, *obstacles_dir_)) {
+      error = "-obstacles_dir must differ from -output_dir (the file names are the same)";
+      return false;
+    }
+    if (!resume_) return true;
+    std::size_t removed = tools::removeStaleTemporaries(output_dir_, is_output);
+    if (obstacles_dir_) removed += tools::removeStaleTemporaries(*obstacles_dir_, is_output);
+    if (removed > 0)
+      std::cerr << kTool << ": removed " << removed << " temporary files of an interrupted run"
+                << std::endl;
+    return true;
+  }
+
+  std::string output(const std::string& name) const { return tools::joinPath(output_dir_, name); }
+  std::string obstacles(const std::string& name) const {
+    return obstacles_dir_ ? tools::joinPath(*obstacles_dir_, name) : "";
+  }
+  /// With -resume: the frame's outputs are all there and complete (then counted skipped).
+  bool alreadyDone(const std::string& name) {
+    if (!resume_ || !tools::isCompleteOutput(output(name)) ||
+        (obstacles_dir_ && !tools::isCompleteOutput(obstacles(name))))
+      return false;
+    ++skipped_;
+    return true;
+  }
+  /// Counts one frame; false when the batch must stop (an output could not be written).
+  bool record(Outcome outcome, const std::string& error) {
+    if (outcome == Outcome::kWritten) {
+      ++written_;
+      return true;
+    }
+    if (outcome == Outcome::kNotWritten) {
+      stop(error);
+      return false;
+    }
+    tools::fail(kTool, error);  // one bad frame is reported; the batch goes on
+    ++failed_;
+    return true;
+  }
+  /// The batch cannot go on: an output that cannot be written, an input that cannot be read
+  /// further.
+  void stop(const std::string& error) { stop_error_ = error; }
+  std::size_t handled() const { return written_ + skipped_ + failed_; }
+
+  /// The batch's exit status, with one summary line on stderr ("skipped N already done").
+  int finish(std::size_t total) const {
+    std::cerr << kTool << ": " << written_ << " frames written, skipped " << skipped_
+              << " already done, " << failed_ << " failed" << std::endl;
+    if (!stop_error_.empty())
+      return tools::fail(kTool, stop_error_ + " (batch stopped after " + std::to_string(handled()) +
+                                    (total > 0 ? " of " + std::to_string(total) : "") + " frames)");
+    if (tools::interruptSignal() != 0) return tools::interrupted(kTool, handled(), total);
+    if (failed_ > 0)
+      return tools::fail(
+          kTool, std::to_string(failed_) + " of " + std::to_string(handled()) + " frames failed");
+    return 0;
+  }
+
+ private:
+  std::string output_dir_;
+  std::optional<std::string> obstacles_dir_;
+  bool resume_;
+  std::size_t written_ = 0, skipped_ = 0, failed_ = 0;
+  std::string stop_error_;
+};
+
+/// A bag's output names: frame_NNNNNN.pcd.
+bool isFrameName(const std::string& name) {
+  return name.size() == 16 && name.rfind("frame_", 0) == 0 && name.compare(12, 4, ".pcd") == 0 &&
+         std::all_of(name.begin() + 6, name.begin() + 12,
+                     [](char c) { return std::isdigit(static_cast<unsigned char>(c)) != 0; });
 }
 
 /// A depth image or a recording: every frame through the pipeline in the optical frame.
@@ -112,14 +211,14 @@ int processDepth(const Settings& settings, const tools::Arguments& arguments,
   tools::DepthSource source;
   if (!source.open(arguments, error)) return tools::fail(kTool, error);
   const auto output_dir = arguments.value("-output_dir");
-  const auto obstacles_dir = arguments.value("-obstacles_dir");
   if (source.isSequence() ? (!output_dir || !positional.empty())
                           : (output_dir || positional.size() != 1))
     return tools::fail(kTool, source.isSequence() ? "-bag writes into -output_dir D (no file names)"
                                                   : "-depth F writes one output.pcd");
-  if ((output_dir && !tools::ensureFolder(*output_dir, error)) ||
-      (obstacles_dir && !tools::ensureFolder(*obstacles_dir, error)))
-    return tools::fail(kTool, error);
+  if (!source.isSequence() && (arguments.has("-resume") || arguments.has("-obstacles_dir")))
+    return tools::fail(kTool, "-resume and -obstacles_dir go with -bag or -input_dir");
+  if (source.isSequence() && arguments.has("-obstacles"))
+    return tools::fail(kTool, "-bag writes obstacle clouds with -obstacles_dir D");
 
   gs::GreenSegPipeline pipeline = makePipeline(settings);
   if (settings.extrinsics.fixed)
@@ -128,20 +227,76 @@ int processDepth(const Settings& settings, const tools::Arguments& arguments,
     std::fprintf(stderr, "%s: no extrinsics: the camera frame is taken as base_link\n", kTool);
   tools::DepthCloud frame;  // the adapter refills the same cloud every frame
   gs::GreenSegResult result;
-  std::size_t frames = 0;
-  while (source.next(frame, error)) {
-    const std::string output =
-        output_dir ? tools::joinPath(*output_dir, frame.name) : positional[0];
-    const std::string obstacles = obstacles_dir ? tools::joinPath(*obstacles_dir, frame.name)
-                                                : arguments.value("-obstacles").value_or("");
-    if (!segmentAndWrite(settings, pipeline, *frame.cloud, frame.name, output, obstacles, result,
-                         error))
+  if (!source.isSequence()) {
+    if (!source.next(frame, error)) return tools::fail(kTool, error);
+    if (segmentAndWrite(settings, pipeline, *frame.cloud, frame.name, positional[0],
+                        arguments.value("-obstacles").value_or(""), result,
+                        error) != Outcome::kWritten)
       return tools::fail(kTool, error);
-    ++frames;
+    return tools::interruptSignal() != 0 ? tools::interrupted(kTool, 1, 1) : 0;
   }
-  if (!error.empty()) return tools::fail(kTool, error);  // after the frames before the damage
-  if (frames == 0) return tools::fail(kTool, "the input holds no depth frame");
-  return 0;
+
+  Batch batch(*output_dir, arguments.value("-obstacles_dir"), arguments.has("-resume"));
+  if (!batch.prepare(isFrameName, error)) return tools::fail(kTool, error);
+  const std::size_t total = source.frameCount();
+  while (tools::interruptSignal() == 0) {
+    if (!source.next(frame, error)) {
+      if (error.empty()) break;     // the end
+      if (!source.canContinue()) {  // damage: every good frame before it is written
+        batch.stop(error);
+        break;
+      }
+      batch.record(Outcome::kBadFrame, frame.name + ": " + error);
+      continue;
+    }
+    if (batch.alreadyDone(frame.name)) {
+      std::cerr << frame.name << ": already done" << std::endl;
+      continue;
+    }
+    const Outcome outcome =
+        segmentAndWrite(settings, pipeline, *frame.cloud, frame.name, batch.output(frame.name),
+                        batch.obstacles(frame.name), result, error);
+    if (!batch.record(outcome, error)) break;
+  }
+  if (batch.handled() == 0 && tools::interruptSignal() == 0 && error.empty())
+    return tools::fail(kTool, "the input holds no depth frame");
+  return batch.finish(total);
+}
+
+/// -input_dir D -output_dir D: every .pcd of the folder, in name order.
+int processFolder(const Settings& settings, const tools::Arguments& arguments,
+                  const std::string& input_dir, const std::string& output_dir) {
+  std::string error;
+  std::vector<std::string> files;
+  if (!tools::listPCDFiles(input_dir, files, error)) return tools::fail(kTool, error);
+  if (files.empty()) return tools::fail(kTool, input_dir + ": no .pcd files");
+  std::set<std::string> names;
+  for (const auto& file : files) names.insert(tools::baseName(file));
+  const auto obstacles_dir = arguments.value("-obstacles_dir");
+  if (tools::sameFolder(input_dir, output_dir) ||
+      (obstacles_dir && tools::sameFolder(input_dir, *obstacles_dir)))
+    return tools::fail(kTool,
+                       "-output_dir and -obstacles_dir must differ from -input_dir (outputs "
+                       "would replace the inputs)");
+  Batch batch(output_dir, obstacles_dir, arguments.has("-resume"));
+  if (!batch.prepare([&](const std::string& name) { return names.count(name) > 0; }, error))
+    return tools::fail(kTool, error);
+  gs::GreenSegPipeline pipeline = makePipeline(settings);
+  gs::GreenSegResult result;
+  for (std::size_t k = 0; k < files.size() && tools::interruptSignal() == 0; ++k) {
+    const std::string name = tools::baseName(files[k]);
+    const std::string progress =
+        "[" + std::to_string(k + 1) + "/" + std::to_string(files.size()) + "] " + name;
+    if (batch.alreadyDone(name)) {
+      std::cerr << progress << ": already done" << std::endl;
+      continue;
+    }
+    std::cerr << progress << std::endl;
+    const Outcome outcome = processFile(settings, pipeline, result, files[k], batch.output(name),
+                                        batch.obstacles(name), error);
+    if (!batch.record(outcome, error)) break;
+  }
+  return batch.finish(files.size());
 }
 
 int run(int argc, char** argv) {
@@ -180,6 +335,7 @@ int run(int argc, char** argv) {
       !tools::parseExtrinsicsOptions(arguments, settings.extrinsics, error))
     return tools::fail(kTool, error);
 
+  tools::installInterruptHandler();
   if (tools::hasDepthInput(arguments)) return processDepth(settings, arguments, positional);
 
   const auto input_dir = arguments.value("-input_dir");
@@ -187,39 +343,18 @@ int run(int argc, char** argv) {
   if (input_dir || output_dir) {
     if (!input_dir || !output_dir || !positional.empty())
       return tools::fail(kTool, "batch mode takes -input_dir D -output_dir D and no file names");
-    std::vector<std::string> files;
-    if (!tools::listPCDFiles(*input_dir, files, error)) return tools::fail(kTool, error);
-    if (files.empty()) return tools::fail(kTool, *input_dir + ": no .pcd files");
-    const auto obstacles_dir = arguments.value("-obstacles_dir");
-    if (!tools::ensureFolder(*output_dir, error) ||
-        (obstacles_dir && !tools::ensureFolder(*obstacles_dir, error)))
-      return tools::fail(kTool, error);
-    std::size_t failed = 0;
-    gs::GreenSegPipeline pipeline = makePipeline(settings);
-    gs::GreenSegResult result;
-    for (std::size_t k = 0; k < files.size(); ++k) {
-      const std::string name = tools::baseName(files[k]);
-      std::cerr << "[" << (k + 1) << "/" << files.size() << "] " << name << std::endl;
-      const std::string obstacles = obstacles_dir ? tools::joinPath(*obstacles_dir, name) : "";
-      if (!processFile(settings, pipeline, result, files[k], tools::joinPath(*output_dir, name),
-                       obstacles, error)) {
-        tools::fail(kTool, error);  // one bad frame is reported; the batch goes on
-        ++failed;
-      }
-    }
-    if (failed > 0)
-      return tools::fail(
-          kTool, std::to_string(failed) + " of " + std::to_string(files.size()) + " frames failed");
-    return 0;
+    return processFolder(settings, arguments, *input_dir, *output_dir);
   }
+  if (arguments.has("-resume") || arguments.has("-obstacles_dir"))
+    return tools::fail(kTool, "-resume and -obstacles_dir go with -input_dir or -bag");
 
   if (positional.size() != 2) return tools::fail(kTool, "need input.pcd output.pcd (see -h)");
   gs::GreenSegPipeline pipeline = makePipeline(settings);
   gs::GreenSegResult result;
-  if (!processFile(settings, pipeline, result, positional[0], positional[1],
-                   arguments.value("-obstacles").value_or(""), error))
+  if (processFile(settings, pipeline, result, positional[0], positional[1],
+                  arguments.value("-obstacles").value_or(""), error) != Outcome::kWritten)
     return tools::fail(kTool, error);
-  return 0;
+  return tools::interruptSignal() != 0 ? tools::interrupted(kTool, 1, 1) : 0;
 }
 
 }  // namespace

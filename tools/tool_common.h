@@ -44,7 +44,8 @@ void printHelp(std::ostream& out, const std::string& tool, const std::string& sy
 bool checkArguments(int argc, const char* const* argv, const std::vector<OptionSpec>& options,
                     std::vector<std::string>& positional, std::string& error);
 
-/// Writes "<tool>: error: <message>" as one line on stderr; returns the exit status 1.
+/// Writes "<tool>: error: <message>" as one line on stderr, control bytes of the message
+/// escaped as \xNN; returns the exit status 1.
 int fail(const std::string& tool, const std::string& message);
 
 /// Read access to `-name value` options and switches, after checkArguments accepted them.
@@ -114,6 +115,29 @@ std::string joinPath(const std::string& folder, const std::string& name);
 
 /// Creates the folder (and parents) if missing.
 bool ensureFolder(const std::string& folder, std::string& error);
+
+// ---- batches that lose nothing (issue 7) -------------------------------------------------
+
+/// SIGINT and SIGTERM only set a flag, so a batch finishes the frame in hand (its output is
+/// written whole) and stops between frames; a second signal ends the tool at once, as if
+/// no handler were installed.
+void installInterruptHandler();
+/// The signal that asked the tool to stop (SIGINT or SIGTERM), or 0.
+int interruptSignal();
+/// Prints "<tool>: interrupted after <done> of <total> frames (...)" (total 0 = unknown) and
+/// returns the shell's status for that signal, 128 + signal (130 SIGINT, 143 SIGTERM).
+int interrupted(const std::string& tool, std::size_t done, std::size_t total);
+
+/// A batch output that -resume can skip: a regular file that loadPCD reads whole. A
+/// leftover temporary, a truncated file or an empty one is not complete.
+bool isCompleteOutput(const std::string& path);
+/// Removes what an earlier, killed run of a tool left in `folder`: the temporary files
+/// "<name>.tmp.<pid>" of savePCDAtomic, for the output names `is_output` accepts. Returns
+/// how many were removed.
+std::size_t removeStaleTemporaries(const std::string& folder,
+                                   const std::function<bool(const std::string&)>& is_output);
+/// Same folder (both must exist)?
+bool sameFolder(const std::string& a, const std::string& b);
 
 // ---- shared by the stage tools (pcl_greenseg_<stage>) ----------------------------------
 
