@@ -51,6 +51,8 @@ bool probe(const std::string& path, Format& format, std::uint64_t& file_size, st
   };
   if (std::memcmp(signature, kPng, sizeof(kPng)) == 0) {
     format = Format::kPng;
+    // The TIFF and BigTIFF magics hold NUL bytes; starts() compares exactly 4 of them.
+    // NOLINTNEXTLINE(bugprone-string-literal-with-embedded-nul)
   } else if (starts("II*\0") || starts("MM\0*") || starts("II+\0") || starts("MM\0+")) {
     format = Format::kTiff;
   } else {
