@@ -103,15 +103,15 @@ spec() {  # name=dir:times for every method of a trajectory
   done
 } > "$out/tables.md"
 
-# One frame per trajectory at 12:00: truth | column scan | GreenSeg, in the camera's view
-# and from above.
+# One frame per trajectory at 12:00: truth | column scan | GreenSeg in the camera's view.
 for trajectory in $trajectories; do
   run=$out/runs/${trajectory}_12
   frame=frame_$(printf %06d $((frames / 2))).pcd
   "$tools/pcl_greenseg_label_image" "$run/sim/$frame" "$run/labels/column_scan/$frame" \
     "$run/labels/greenseg/$frame" "$out/pictures/${trajectory}_view.png" > /dev/null
+  # From above: GreenSeg | truth | column scan, all on GreenSeg's base_link points.
   "$tools/pcl_greenseg_label_image" "$run/labels/greenseg/$frame" "$run/sim/$frame" \
-    "$run/labels/column_scan/$frame" "$run/labels/greenseg/$frame" \
-    "$out/pictures/${trajectory}_top.png" -top_view 0,6,-3,3,0.02 > /dev/null
+    "$run/labels/column_scan/$frame" "$out/pictures/${trajectory}_top.png" \
+    -top_view 0,6,-3,3,0.02 > /dev/null
 done
 cat "$out/tables.md"
