@@ -110,3 +110,16 @@ target_include_directories(test_batch_resume SYSTEM PRIVATE ${LZ4_INCLUDE_DIR})
 if(TARGET tool_pcl_greenseg)
   add_dependencies(test_batch_resume tool_pcl_greenseg)
 endif()
+# Every hostile input of issue 7 against the tools (scripts/hostile_inputs.sh, docs/hostile_inputs.md).
+set(hostile_tools_built TRUE)
+foreach(tool pcl_greenseg pcl_greenseg_depth2pcd pcl_greenseg_eval pcl_greenseg_calibrate
+        pcl_greenseg_simulate pcl_greenseg_ground_truth)
+  if(NOT TARGET tool_${tool})
+    set(hostile_tools_built FALSE)
+  endif()
+endforeach()
+if(hostile_tools_built)
+  add_test(NAME hostile_inputs
+    COMMAND ${PROJECT_SOURCE_DIR}/scripts/hostile_inputs.sh ${PROJECT_BINARY_DIR})
+  set_tests_properties(hostile_inputs PROPERTIES TIMEOUT 300)
+endif()
