@@ -40,7 +40,9 @@ if [ "${1:-}" = "-seeds" ]; then
   exit 0
 fi
 seconds=${1:-60}
-cmake --build "$build" -j2 --target $(printf 'fuzz_%s ' $targets)
+mkdir -p "$out"
+cmake --build "$build" -j2 --target $(printf 'fuzz_%s ' $targets) >"$out/build.log" 2>&1 ||
+  { tail -20 "$out/build.log" >&2; exit 1; }
 
 printf '%-12s %12s %8s %8s %8s %10s\n' target executions cov ft crashes 'exec/s'
 status=0

@@ -13,6 +13,7 @@
 
 #include "pcl_greenseg/parameters_io.h"
 #include "pcl_greenseg/pcd_io.h"
+#include "yaml_document.h"
 
 namespace pcl_greenseg {
 
@@ -299,12 +300,14 @@ bool parseSmallJson(const std::map<std::string, Entry>& entries, Parsed& parsed,
 }
 
 bool parseYaml(const std::string& text, Parsed& parsed, std::string& error) {
-  const std::vector<YAML::Node> documents = YAML::LoadAll(text);
-  if (documents.size() != 1 || !documents.front().IsMap()) {
+  YAML::Node document;
+  if (!detail::loadYamlDocument(text, document, error)) return false;
+  // Non-const operator[] would add the keys it looks up.
+  const YAML::Node& root = document;
+  if (!root.IsMap()) {
     error = "expected one mapping of intrinsics keys (camera_info YAML or JSON)";
     return false;
   }
-  const YAML::Node& root = documents.front();
   static const std::set<std::string> camera_info_keys = {
       "image_width",          "image_height",      "camera_name",
       "camera_matrix",        "distortion_model",  "distortion_coefficients",

@@ -1,5 +1,6 @@
 #include "pcl_greenseg/parameters_io.h"
 
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -8,13 +9,33 @@
 #include <cstdint>
 #include <exception>
 #include <limits>
+#include <sstream>
 #include <variant>
 
 #include "pcl_greenseg/pcd_io.h"
+#include "yaml_document.h"
 
 namespace pcl_greenseg {
 
 namespace {
+
+/// Only where each document starts: enough to count documents without building them.
+class DocumentStarts : public YAML::EventHandler {
+ public:
+  std::vector<YAML::Mark> marks;
+  void OnDocumentStart(const YAML::Mark& mark) override { marks.push_back(mark); }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+};
 
 std::string yamlError(const YAML::Exception& e) {
   if (e.mark.is_null()) return e.msg;
@@ -211,19 +232,46 @@ std::string YamlEntry::where() const {
   return "'" + printable(key) + "' (line " + std::to_string(line) + ")";
 }
 
+namespace detail {
+
+bool loadYamlDocument(const std::string& text, YAML::Node& root, std::string& error) {
+  std::istringstream stream(text);
+  YAML::Parser parser(stream);
+  DocumentStarts starts;
+  // Three documents at most: a repeated call is what never returns on a stray ','.
+  for (int documents = 0; documents < 3 && parser.HandleNextDocument(starts); ++documents) {
+  }
+  for (std::size_t i = 1; i < starts.marks.size(); ++i) {
+    const YAML::Mark& mark = starts.marks[i];
+    if (mark.pos != starts.marks[i - 1].pos) continue;
+    // A document that consumed nothing: its first token cannot start a YAML node.
+    const std::size_t at = static_cast<std::size_t>(mark.pos);
+    error = "line " + std::to_string(mark.line + 1) + ", column " +
+            std::to_string(mark.column + 1) + ": unexpected '" +
+            printable(at < text.size() ? text.substr(at, 1) : std::string()) +
+            "' (outside [] or {})";
+    return false;
+  }
+  if (starts.marks.size() > 1) {
+    error = "more than one YAML document";
+    return false;
+  }
+  root = YAML::Load(text);
+  return true;
+}
+
+}  // namespace detail
+
 bool parseFlatYaml(const std::string& yaml, std::vector<YamlEntry>& entries, std::string& error) {
   try {
-    const std::vector<YAML::Node> documents = YAML::LoadAll(yaml);
-    if (documents.size() > 1) {
-      error = "more than one YAML document";
-      return false;
-    }
+    YAML::Node document;
+    if (!detail::loadYamlDocument(yaml, document, error)) return false;
+    const YAML::Node& root = document;
     std::vector<YamlEntry> result;
-    if (documents.empty() || documents.front().IsNull()) {
+    if (root.IsNull()) {
       entries = std::move(result);
       return true;
     }
-    const YAML::Node& root = documents.front();
     if (!root.IsMap()) {
       error = "line " + std::to_string(root.Mark().line + 1) + ": expected a mapping of keys to " +
               "values, got a " + (root.IsSequence() ? "list" : "single value");
