@@ -6,7 +6,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <limits>
 #include <map>
 #include <string>
@@ -551,6 +553,49 @@ TEST(OrganizedMultiPlaneGroundSegmentation, SameInputSameLabelsAcrossFramesAndCo
         segmentAndLabel(copy, a.cloud, allIndices(*a.cloud), ground_copy, coefficients_copy, found);
     EXPECT_EQ(labelsOf(first), labelsOf(copied));
     EXPECT_EQ(coefficients_first.values, coefficients_copy.values);
+  }
+}
+
+/// Normals as bits, so NaN compares equal to NaN and nothing else.
+std::vector<std::uint32_t> normalBits(const pcl::PointCloud<pcl::Normal>& normals) {
+  std::vector<std::uint32_t> bits;
+  for (const auto& n : normals)
+    for (const float c : {n.normal_x, n.normal_y, n.normal_z, n.curvature}) {
+      std::uint32_t b = 0;
+      std::memcpy(&b, &c, sizeof b);
+      bits.push_back(b);
+    }
+  return bits;
+}
+
+// Issue 7 (fuzzing): PCL 1.13's IntegralImage2D::setInput grows its buffers but never
+// shrinks its row stride, so a smaller frame after a larger one read out of bounds and got
+// wrong normals. A reused object must give what a fresh one gives, bit for bit.
+TEST(OrganizedMultiPlaneGroundSegmentation, SmallerFrameAfterALargerOneAsAFreshObject) {
+  RayCastScene large;
+  large.box = true;
+  RayCastScene small = large;
+  small.width = 64, small.height = 48, small.f = 52.0F, small.cx = 31.5F, small.cy = 23.5F;
+  const Rendered a = render(large), b = render(small);
+  for (const bool with_pose : {false, true}) {
+    SCOPED_TRACE(frameName(with_pose));
+    Omps reused, fresh;
+    setFrame(reused, large, with_pose);
+    setFrame(fresh, small, with_pose);
+    pcl::PointIndices ground_large, ground_reused, ground_fresh;
+    pcl::ModelCoefficients coefficients_large, coefficients_reused, coefficients_fresh;
+    bool found = false;
+    segmentAndLabel(reused, a.cloud, allIndices(*a.cloud), ground_large, coefficients_large,
+                    found);
+    ASSERT_TRUE(found);
+    const Cloud after_large = segmentAndLabel(reused, b.cloud, allIndices(*b.cloud),
+                                              ground_reused, coefficients_reused, found);
+    const Cloud alone = segmentAndLabel(fresh, b.cloud, allIndices(*b.cloud), ground_fresh,
+                                        coefficients_fresh, found);
+    EXPECT_EQ(normalBits(reused.getNormals()), normalBits(fresh.getNormals()));
+    EXPECT_EQ(labelsOf(after_large), labelsOf(alone));
+    EXPECT_EQ(ground_reused.indices, ground_fresh.indices);
+    EXPECT_EQ(coefficients_reused.values, coefficients_fresh.values);
   }
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include <pcl/ModelCoefficients.h>
@@ -164,7 +165,11 @@ class OrganizedMultiPlaneGroundSegmentation : public pcl::PCLBase<PointT> {
   bool plane_found_ = false;
 
   // Work buffers, reused frame to frame.
-  NormalEstimation normal_estimation_;
+  // Recreated whenever the frame size changes: PCL 1.13's IntegralImage2D::setInput resizes
+  // its integral images only when a frame grows, and a smaller frame after a larger one is
+  // then summed with the old row stride (out-of-bounds reads, wrong normals).
+  std::unique_ptr<NormalEstimation> normal_estimation_;
+  std::uint32_t normal_estimation_width_ = 0, normal_estimation_height_ = 0;
   Segmentation segmentation_;
   pcl::shared_ptr<ConstantThresholdComparator> constant_comparator_;
   pcl::shared_ptr<DepthThresholdComparator> depth_comparator_;

@@ -153,15 +153,22 @@ bool OrganizedMultiPlaneGroundSegmentation<PointT>::segment(pcl::PointIndices& g
   ground.header = coefficients.header = input_->header;
   fillWorkCloud();
 
-  normal_estimation_.setNormalEstimationMethod(normal_method_);
-  normal_estimation_.setMaxDepthChangeFactor(max_depth_change_factor_);
-  normal_estimation_.setNormalSmoothingSize(normal_smoothing_size_);
+  if (!normal_estimation_ || normal_estimation_width_ != work_->width ||
+      normal_estimation_height_ != work_->height) {
+    normal_estimation_ = std::make_unique<NormalEstimation>();
+    normal_estimation_width_ = work_->width;
+    normal_estimation_height_ = work_->height;
+  }
+  NormalEstimation& estimation = *normal_estimation_;
+  estimation.setNormalEstimationMethod(normal_method_);
+  estimation.setMaxDepthChangeFactor(max_depth_change_factor_);
+  estimation.setNormalSmoothingSize(normal_smoothing_size_);
   if (has_camera_pose_)
-    normal_estimation_.setViewPoint(0.0F, 0.0F, 0.0F);  // the camera, PCL's default
+    estimation.setViewPoint(0.0F, 0.0F, 0.0F);  // the camera, PCL's default
   else
-    normal_estimation_.setViewPoint(0.0F, 0.0F, 1000.0F);  // "up", see the class comment
-  normal_estimation_.setInputCloud(work_);
-  normal_estimation_.compute(*normals_);
+    estimation.setViewPoint(0.0F, 0.0F, 1000.0F);  // "up", see the class comment
+  estimation.setInputCloud(work_);
+  estimation.compute(*normals_);
 
   if (has_camera_pose_)
     segmentation_.setComparator(depth_comparator_);  // t * z^2, as OMPS sets it
