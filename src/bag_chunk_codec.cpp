@@ -131,6 +131,12 @@ bool decompressBz2(const std::uint8_t* data, std::size_t size, std::uint32_t exp
 bool decompressChunk(const std::string& compression, const std::uint8_t* data, std::size_t size,
                      std::uint32_t uncompressed_size, std::vector<std::uint8_t>& out,
                      std::string& error) {
+  if (uncompressed_size > kMaxChunkBytes) {
+    error = "chunk claims " + std::to_string(uncompressed_size) +
+            " bytes uncompressed, more than the reader's limit of " +
+            std::to_string(kMaxChunkBytes >> 20) + " MiB";
+    return false;
+  }
   if (compression == "none") {
     if (size != uncompressed_size) {
       error = "uncompressed chunk holds " + std::to_string(size) + " bytes, its header claims " +

@@ -355,8 +355,8 @@ TEST_F(RosBagFiles, HugeLengthsAreErrorsNotAllocations) {
       {"header_len", kFirstChunk, "truncated record at offset 4117 (header of 4294967040"},
       {"data_len", kFirstChunk + 4 + 40, "truncated record at offset 4117 (data of 4294967040"},
       {"size", size_field,
-       "chunk at offset 4117: LZ4 data decompresses to 1578062 bytes, its "
-       "header claims 4294967040"},
+       "chunk at offset 4117: chunk claims 4294967040 bytes uncompressed, more than the "
+       "reader's limit of 256 MiB"},
       {"index header_len", 0x0f38b9, "offset 997561"}};
   for (const Case& c : cases) {
     SCOPED_TRACE(c.name);
@@ -424,6 +424,18 @@ TEST_F(RosBagFiles, ChunkSizeMismatchAndCorruptBz2AreErrors) {
       EXPECT_TRUE(contains(got.error, "chunk at offset 4109: " + name)) << got.error;
       EXPECT_TRUE(contains(got.error, std::to_string(claimed))) << got.error;
     }
+  }
+  // A claim beyond the reader's chunk limit is refused before decoding (a BZ2 bomb of a few
+  // hundred bytes would otherwise fill that much memory).
+  for (const std::string compression : {"bz2", "lz4", "none"}) {
+    SCOPED_TRACE(compression);
+    Bytes huge = smallBag().build(compression);
+    patchU32(huge, find(huge, "size=", kFirstChunk) + 5, (std::uint32_t{256} << 20) + 1);
+    const Delivered got = readAll(write("huge.bag", huge));
+    EXPECT_TRUE(got.messages.empty());
+    EXPECT_TRUE(contains(got.error, "chunk at offset 4109: chunk claims 268435457 bytes "
+                                    "uncompressed, more than the reader's limit of 256 MiB"))
+        << got.error;
   }
   Bytes scrambled = smallBag().build("bz2");
   for (std::size_t i = 0; i < 16; ++i) scrambled[4109 + 100 + i] ^= 0x3c;
