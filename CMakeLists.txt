@@ -63,6 +63,7 @@ add_library(pcl_greenseg
   src/greenseg_result.cpp
   src/evaluation.cpp
   src/evaluation_report.cpp
+  src/depth_band_evaluation.cpp
   src/pcd_io.cpp
   src/extrinsics.cpp
   src/tum_trajectory.cpp

@@ -250,8 +250,13 @@ std::optional<TruthMap> truthMapFromString(const std::string& name) {
   });
 }
 
-bool readLabelField(const pcl::PCLPointCloud2& cloud, const std::string& name,
-                    std::vector<std::uint32_t>& labels, std::string& error) {
+namespace {
+
+/// Reads field `name` (COUNT 1, a scalar datatype) of every point in point order through
+/// `convert` (bytes, datatype -> optional value); `what` names a rejected value.
+template <typename T, typename Convert>
+bool readScalarValues(const pcl::PCLPointCloud2& cloud, const std::string& name, const char* what,
+                      Convert convert, std::vector<T>& out, std::string& error) {
   const pcl::PCLPointField* field = nullptr;
   for (const auto& f : cloud.fields)
     if (f.name == name) field = &f;
@@ -285,23 +290,63 @@ bool readLabelField(const pcl::PCLPointCloud2& cloud, const std::string& name,
             " x " + std::to_string(height) + " points";
     return false;
   }
-  std::vector<std::uint32_t> values;
+  std::vector<T> values;
   values.reserve(width * height);
   for (std::uint64_t r = 0; r < height; ++r) {
     for (std::uint64_t c = 0; c < width; ++c) {
       const std::uint8_t* at =
           cloud.data.data() + r * cloud.row_step + c * cloud.point_step + field->offset;
-      const std::optional<std::uint32_t> value = toLabelValue(at, field->datatype);
+      const std::optional<T> value = convert(at, field->datatype);
       if (!value) {
-        error = "field '" + name + "' of point " + std::to_string(values.size()) +
-                " is no label value (negative, fractional, NaN or too large)";
+        error = "field '" + name + "' of point " + std::to_string(values.size()) + " is " + what;
         return false;
       }
       values.push_back(*value);
     }
   }
-  labels = std::move(values);
+  out = std::move(values);
   return true;
+}
+
+std::optional<double> toDouble(const std::uint8_t* bytes, std::uint8_t datatype) {
+  switch (datatype) {
+    case pcl::PCLPointField::BOOL:
+    case pcl::PCLPointField::UINT8:
+      return loadAs<std::uint8_t>(bytes);
+    case pcl::PCLPointField::INT8:
+      return loadAs<std::int8_t>(bytes);
+    case pcl::PCLPointField::UINT16:
+      return loadAs<std::uint16_t>(bytes);
+    case pcl::PCLPointField::INT16:
+      return loadAs<std::int16_t>(bytes);
+    case pcl::PCLPointField::UINT32:
+      return loadAs<std::uint32_t>(bytes);
+    case pcl::PCLPointField::INT32:
+      return loadAs<std::int32_t>(bytes);
+    case pcl::PCLPointField::UINT64:
+      return static_cast<double>(loadAs<std::uint64_t>(bytes));
+    case pcl::PCLPointField::INT64:
+      return static_cast<double>(loadAs<std::int64_t>(bytes));
+    case pcl::PCLPointField::FLOAT32:
+      return loadAs<float>(bytes);
+    case pcl::PCLPointField::FLOAT64:
+      return loadAs<double>(bytes);
+    default:
+      return std::nullopt;
+  }
+}
+
+}  // namespace
+
+bool readLabelField(const pcl::PCLPointCloud2& cloud, const std::string& name,
+                    std::vector<std::uint32_t>& labels, std::string& error) {
+  return readScalarValues(cloud, name, "no label value (negative, fractional, NaN or too large)",
+                          toLabelValue, labels, error);
+}
+
+bool readScalarField(const pcl::PCLPointCloud2& cloud, const std::string& name,
+                     std::vector<double>& values, std::string& error) {
+  return readScalarValues(cloud, name, "unreadable", toDouble, values, error);
 }
 
 bool evaluateLabels(const std::vector<std::uint32_t>& truth,

@@ -131,6 +131,20 @@ TEST_F(EvalTool, DefaultPrintsTable) {
   EXPECT_NE(r.out.find("missed obstacle rate: 0.2500"), std::string::npos) << r.out;
 }
 
+TEST_F(EvalTool, DepthBandsSplitTheScoresByTruthDepth) {
+  // writeCloud puts every point at depth 1 (z, VIEWPOINT identity): all in [0.5, 2).
+  const Result r = run({writeCloud("pred.pcd", kPred).string(),
+                        writeCloud("truth.pcd", kTruth).string(), "-depth_bands", "0.5,2"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("by depth:"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("| 0.00 - 0.50 | 0 | 0 | - | - | - | - | - | - |"), std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("| 0.50 - 2.00 | 3 | 4 | 1.000 | 0.750 | 0.750 | 0.600 |"),
+            std::string::npos)
+      << r.out;
+  EXPECT_EQ(r.out.find("ground lost"), std::string::npos) << "no verification fields";
+}
+
 TEST_F(EvalTool, SchemesAndFieldNames) {
   // mOSD truth in a field "gt"; prediction in the reference numbering (0 ground, 1 obstacle).
   const Result r = run({writeCloud("pred.pcd", {0, 0, 1, 1, 0}).string(),
@@ -318,7 +332,11 @@ TEST_F(EvalTool, BadArgumentsFail) {
                                                {pred, truth, "-csv"},
                                                {pred, truth, "-truth_map", "bogus"},
                                                {pred, truth, "-label_scheme", "mosd"},
-                                               {"-pred_dir", dir_.string()}}) {
+                                               {"-pred_dir", dir_.string()},
+                                               {pred, truth, "-depth_bands", "1,a"},
+                                               {pred, truth, "-depth_bands", "2,1"},
+                                               {pred, truth, "-depth_bands", "1", "-json"},
+                                               {pred, truth, "-config", truth}}) {
     const Result r = run(args);
     EXPECT_NE(r.status, 0) << ::testing::PrintToString(args);
     EXPECT_EQ(lineCount(r.err), 1U) << r.err;

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <iostream>
 #include <limits>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <system_error>
@@ -15,8 +16,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include "pcl_greenseg/depth_band_evaluation.h"
 #include "pcl_greenseg/evaluation.h"
 #include "pcl_greenseg/evaluation_report.h"
+#include "pcl_greenseg/parameters_io.h"
 #include "pcl_greenseg/pcd_io.h"
 #include "tool_common.h"
 
@@ -45,6 +48,9 @@ const std::vector<OptionSpec> kOptions = {
      "compare methods: each dir against -truth_dir; times = pcl_greenseg -json output", ""},
     {"-base", "name", "-compare: the Base column of the paper's table", "the first method"},
     {"-ours", "name", "-compare: the Ours column of the paper's table", "greenseg, else the last"},
+    {"-depth_bands", "e1,e2,...",
+     "also score by truth depth: bands [0,e1), [e1,e2), ... [en,inf) m", ""},
+    {"-config", "file", "-depth_bands: parameters the prediction was made with", "Table 2"},
 };
 
 constexpr const char* kDescription =
@@ -59,13 +65,17 @@ constexpr const char* kDescription =
     "With -compare (and -truth_dir) several methods' folders are scored the same way and\n"
     "printed as one Markdown row per method plus the paper's Base vs Ours table (Tables\n"
     "3-6: per class P, R, F1, IoU, the Mean and the relative Improvement); -csv then holds\n"
-    "every method's per-frame scores.";
+    "every method's per-frame scores.\n"
+    "-depth_bands adds a table by depth along the truth camera's optical axis (from the\n"
+    "truth cloud's VIEWPOINT) and, for pcl_greenseg outputs, which verification test\n"
+    "(|N_i| < n_neighbors, Eq. 14, Eq. 16, region growing) took each band's lost ground.";
 
 struct Options {
   pg::TruthMap truth_map;
   pg::LabelScheme scheme = pg::LabelScheme::kGreenSeg;
   std::string truth_field = "label";
   std::string pred_field = "label";
+  pg::DepthBandEvaluation* depth_bands = nullptr;  ///< also filled when set
 };
 
 struct FramePaths {
@@ -80,11 +90,17 @@ bool evaluateFrame(const FramePaths& frame, const Options& options, pg::Confusio
   if (!pg::loadPCD(frame.predicted, predicted, error) || !pg::loadPCD(frame.truth, truth, error))
     return false;
   std::string why;
+  pg::ConfusionMatrix frame_matrix;
   if (!pg::evaluateClouds(truth.blob, options.truth_field, options.truth_map, predicted.blob,
-                          options.pred_field, options.scheme, matrix, why)) {
+                          options.pred_field, options.scheme, frame_matrix, why) ||
+      (options.depth_bands != nullptr &&
+       !options.depth_bands->addFrame(truth.blob, truth.sensor_origin, truth.sensor_orientation,
+                                      options.truth_field, options.truth_map, predicted.blob,
+                                      options.pred_field, options.scheme, why))) {
     error = frame.predicted + " vs " + frame.truth + ": " + why;
     return false;
   }
+  matrix = frame_matrix;
   return true;
 }
 
@@ -190,7 +206,7 @@ int runCompare(const std::string& spec, const std::string& truth_dir, const Opti
     std::string dir = item.substr(equals + 1), times;
     if (const auto colon = dir.find(':'); colon != std::string::npos) {
       times = dir.substr(colon + 1);
-      dir = dir.substr(0, colon);
+      dir.resize(colon);
     }
     method.median_ms = std::numeric_limits<double>::quiet_NaN();
     if (!times.empty() && !medianTotalMs(times, method.median_ms, error))
@@ -249,6 +265,33 @@ int run(int argc, char** argv) {
   pcl::console::parse_argument(argc, argv, "-base", base_name);
   pcl::console::parse_argument(argc, argv, "-ours", ours_name);
 
+  std::string depth_bands_text, config;
+  pcl::console::parse_argument(argc, argv, "-depth_bands", depth_bands_text);
+  pcl::console::parse_argument(argc, argv, "-config", config);
+  std::optional<pg::DepthBandEvaluation> depth_bands;
+  if (!depth_bands_text.empty()) {
+    if (!compare.empty() || json)
+      return tools::fail(kTool,
+                         "-depth_bands goes with a file pair or -pred_dir, not -compare or -json");
+    std::vector<double> edges;
+    std::stringstream list(depth_bands_text);
+    for (std::string item; std::getline(list, item, ',');) {
+      double edge = 0.0;
+      if (!pg::parseNumber(item, edge))
+        return tools::fail(kTool, "-depth_bands: '" + item + "' is no number");
+      edges.push_back(edge);
+    }
+    if (!pg::DepthBandEvaluation::validEdges(edges, error))
+      return tools::fail(kTool, "-depth_bands " + depth_bands_text + ": " + error);
+    pg::GreenSegParameters thresholds;
+    if (!config.empty() && !pg::loadParameters(config, thresholds, error))
+      return tools::fail(kTool, error);
+    depth_bands.emplace(edges, thresholds);
+    options.depth_bands = &*depth_bands;
+  } else if (!config.empty()) {
+    return tools::fail(kTool, "-config goes with -depth_bands");
+  }
+
   const auto map = pg::truthMapFromString(truth_map);
   if (!map)
     return tools::fail(
@@ -299,6 +342,7 @@ int run(int argc, char** argv) {
     std::cout << pg::formatJson(total, results.size()) << '\n';
   else
     std::cout << pg::formatTable(total, results.size());
+  if (depth_bands) std::cout << "\nby depth:\n\n" << depth_bands->format();
   return frame_errors.empty() ? 0 : 1;
 }
 

@@ -95,6 +95,11 @@ std::optional<TruthMap> truthMapFromString(const std::string& name);
 bool readLabelField(const pcl::PCLPointCloud2& cloud, const std::string& name,
                     std::vector<std::uint32_t>& labels, std::string& error);
 
+/// The same checks as readLabelField, for any scalar field read as a number (NaN and Inf
+/// pass through as they are): x y z, or the rho / kappa / neighbours of a GreenSeg output.
+bool readScalarField(const pcl::PCLPointCloud2& cloud, const std::string& name,
+                     std::vector<double>& values, std::string& error);
+
 /// Confusion matrix of one frame: truth values go through `truth_map`, predicted values are
 /// decoded from `predicted_scheme`. Fails (matrix untouched) when the sizes differ.
 bool evaluateLabels(const std::vector<std::uint32_t>& truth,
