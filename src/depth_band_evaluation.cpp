@@ -28,7 +28,7 @@ std::string bandName(const DepthBand& band) {
 
 }  // namespace
 
-DepthBandEvaluation::DepthBandEvaluation(std::vector<double> edges,
+DepthBandEvaluation::DepthBandEvaluation(const std::vector<double>& edges,
                                          const GreenSegParameters& thresholds)
     : thresholds_(thresholds) {
   double near = 0.0;

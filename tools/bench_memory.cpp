@@ -14,6 +14,9 @@
 #include <cstddef>
 #include <cstdlib>
 
+// glibc's own allocator entry points, which the replacements below forward to; their names
+// are reserved because they belong to the C library.
+// NOLINTBEGIN(bugprone-reserved-identifier)
 extern "C" {
 void* __libc_malloc(std::size_t size);
 void* __libc_calloc(std::size_t count, std::size_t size);
@@ -21,6 +24,7 @@ void* __libc_realloc(void* pointer, std::size_t size);
 void* __libc_memalign(std::size_t alignment, std::size_t size);
 void __libc_free(void* pointer);
 }
+// NOLINTEND(bugprone-reserved-identifier)
 
 namespace {
 

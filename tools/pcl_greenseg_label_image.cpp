@@ -31,8 +31,12 @@ constexpr std::uint32_t kGap = 8;  // pixels between panels
 /// The ground rectangle of a top view: x (forward) up the image, y (left) to the left.
 struct TopView {
   double x0 = 0.0, x1 = 4.0, y0 = -2.0, y1 = 2.0, resolution = 0.02;
-  std::uint32_t width() const { return static_cast<std::uint32_t>((y1 - y0) / resolution + 0.5); }
-  std::uint32_t height() const { return static_cast<std::uint32_t>((x1 - x0) / resolution + 0.5); }
+  std::uint32_t width() const {
+    return static_cast<std::uint32_t>(std::lround((y1 - y0) / resolution));
+  }
+  std::uint32_t height() const {
+    return static_cast<std::uint32_t>(std::lround((x1 - x0) / resolution));
+  }
 };
 
 bool parseTopView(const std::string& text, TopView& view, std::string& error) {

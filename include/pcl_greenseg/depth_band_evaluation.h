@@ -44,7 +44,7 @@ class DepthBandEvaluation {
   /// `edges`: ascending band limits in metres, all > 0; the bands are [0, e_0), [e_0, e_1),
   /// ..., [e_last, inf). `thresholds` holds the n_neighbors, rho_min and kappa_max the
   /// prediction was made with (for RejectedGround).
-  DepthBandEvaluation(std::vector<double> edges, const GreenSegParameters& thresholds);
+  DepthBandEvaluation(const std::vector<double>& edges, const GreenSegParameters& thresholds);
 
   /// Checks `edges` for the constructor; false with a one-line error.
   static bool validEdges(const std::vector<double>& edges, std::string& error);

@@ -90,7 +90,7 @@ std::vector<Field> fields(SceneDescription& s) {
                  m == 0 ? "materials" : ""});
     f.push_back({n + "_wavelength", &model.wavelength, "[m] height noise lattice", {0.005, 10}});
     f.push_back({n + "_offset", &model.offset, "[m] level against the base plane", {-0.2, 0.2}});
-    f.push_back({n + "_dropout", &model.dropout, "share of invalid pixels", share});
+    f.emplace_back(n + "_dropout", &model.dropout, "share of invalid pixels", share);
   }
   for (int e = 0; e < kNumElementClasses; ++e) {
     const std::string n = kElementNames[e];
@@ -100,7 +100,7 @@ std::vector<Field> fields(SceneDescription& s) {
                  "ground | obstacle | auto (by height)",
                  {},
                  e == 0 ? "element classes" : ""});
-    f.push_back({n + "_dropout", &model.dropout, "share of invalid pixels", share});
+    f.emplace_back(n + "_dropout", &model.dropout, "share of invalid pixels", share);
   }
   const std::vector<Field> rest = {
       {"extra_boxes", &s.extra_boxes, "x0 y0 z0 x1 y1 z1 per box (z above the base plane)"},

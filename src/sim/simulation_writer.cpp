@@ -1,6 +1,7 @@
 #include "pcl_greenseg/sim/simulation_writer.h"
 
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <system_error>
 
@@ -68,13 +69,13 @@ bool SimulationWriter::writeFrame(std::size_t index, double timestamp,
   const std::size_t n = cloud.size();
   const std::size_t bytes = n * 16;
   soa_.resize(bytes);
-  auto* x = reinterpret_cast<float*>(soa_.data());
-  auto* label = reinterpret_cast<std::uint32_t*>(soa_.data() + 12 * n);
+  // memcpy, not a float* into the char buffer: no float object lives there (strict aliasing).
+  char* out = soa_.data();
   for (std::size_t i = 0; i < n; ++i) {  // fields one after the other, as PCL compresses them
-    x[i] = cloud[i].x;
-    x[n + i] = cloud[i].y;
-    x[2 * n + i] = cloud[i].z;
-    label[i] = cloud[i].label;
+    std::memcpy(out + 4 * i, &cloud[i].x, 4);
+    std::memcpy(out + 4 * (n + i), &cloud[i].y, 4);
+    std::memcpy(out + 4 * (2 * n + i), &cloud[i].z, 4);
+    std::memcpy(out + 4 * (3 * n + i), &cloud[i].label, 4);
   }
   compressed_.resize(bytes + bytes / 16 + 64);
   const unsigned int size =

@@ -163,7 +163,7 @@ bool Terrain::intersect(const Eigen::Vector3d& o, const Eigen::Vector3d& d, doub
           const double tm = ta + (tb - ta) * fa / (fa - fb);
           const double fm = f(tm);
           if (std::abs(fm) < 1e-5) {  // 10 um: far below the sensor's noise
-            ta = tb = tm;
+            tb = tm;
             break;
           }
           if (fm > 0.0) {

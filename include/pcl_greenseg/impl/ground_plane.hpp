@@ -21,7 +21,7 @@ bool fitPlaneLeastSquares(const pcl::PointCloud<PointT>& cloud, const pcl::Indic
   covariance /= static_cast<double>(indices.size());
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(covariance);
   if (solver.info() != Eigen::Success) return false;
-  const Eigen::Vector3d eigenvalues = solver.eigenvalues();  // ascending
+  const Eigen::Vector3d& eigenvalues = solver.eigenvalues();  // ascending
   // A unique plane needs two independent in-plane directions.
   if (!(eigenvalues(1) > 1e-12 * std::max(1.0, eigenvalues(2)))) return false;
   Eigen::Vector3d normal = solver.eigenvectors().col(0).normalized();

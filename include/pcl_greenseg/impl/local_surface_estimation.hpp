@@ -76,7 +76,7 @@ void LocalSurfaceEstimation<PointT>::computeFeature(PointCloudOut& output) {
 
     const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(covariance);
     if (solver.info() != Eigen::Success) continue;
-    const Eigen::Vector3d lambda = solver.eigenvalues();  // ascending: lambda_min first
+    const Eigen::Vector3d& lambda = solver.eigenvalues();  // ascending: lambda_min first
     const double trace = lambda.sum();
     if (!(lambda(1) > 1e-12 * std::max(1e-12, lambda(2)) && trace > 0.0)) continue;
     Eigen::Vector3d m = solver.eigenvectors().col(0);  // Eq. 12

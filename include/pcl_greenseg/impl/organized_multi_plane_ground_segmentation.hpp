@@ -47,6 +47,9 @@ OrganizedMultiPlaneGroundSegmentation<PointT>::operator=(
     indices_ = other.indices_;
     this->fake_indices_ = other.fake_indices_;
     copySettings(other);
+    // Work buffers are never shared; the estimator is remade for the next frame.
+    normal_estimation_.reset();
+    normal_estimation_width_ = normal_estimation_height_ = 0;
   }
   return *this;
 }

@@ -29,7 +29,8 @@ bool OrganizedProjection::fit(const pcl::PointCloud<PointT>& cloud, const pcl::I
     const Eigen::Vector3f c = toCamera(cloud[i].getVector3fMap());
     if (!(c.z() > 0.0F)) continue;
     const double a = c.x() / c.z(), b = c.y() / c.z();
-    const double u = static_cast<double>(i % width), v = static_cast<double>(i / width);
+    const auto row = i / width;  // the pixel grid: integer division on purpose
+    const double u = static_cast<double>(i % width), v = static_cast<double>(row);
     su += u, sa += a, saa += a * a, sau += a * u;
     sv += v, sb += b, sbb += b * b, sbv += b * v;
     ++n;
@@ -50,7 +51,8 @@ bool OrganizedProjection::fit(const pcl::PointCloud<PointT>& cloud, const pcl::I
     const Eigen::Vector3f c = toCamera(cloud[i].getVector3fMap());
     if (!(c.z() > 0.0F)) return fail("a valid point lies behind the camera");
     const float du = fx_ * c.x() / c.z() + cx_ - static_cast<float>(i % width);
-    const float dv = fy_ * c.y() / c.z() + cy_ - static_cast<float>(i / width);
+    const auto row = i / width;
+    const float dv = fy_ * c.y() / c.z() + cy_ - static_cast<float>(row);
     worst = std::max(worst, std::max(std::abs(du), std::abs(dv)));
   }
   residual_ = worst;
