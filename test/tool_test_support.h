@@ -15,6 +15,8 @@
 #include <string>
 #include <vector>
 
+#include <pcl/PCLPointCloud2.h>
+#include <pcl/conversions.h>
 #include <pcl/io/pcd_io.h>
 #include <pcl/point_cloud.h>
 
@@ -70,8 +72,12 @@ inline ::testing::AssertionResult failedWithOneErrorLine(const ToolRun& run) {
 
 /// A PointGreenSeg cloud as a tool wrote it.
 inline pcl::PointCloud<PointGreenSeg> readGreenSegCloud(const fs::path& path) {
+  pcl::PCLPointCloud2 blob;
   pcl::PointCloud<PointGreenSeg> cloud;
-  EXPECT_EQ(pcl::io::loadPCDFile(path.string(), cloud), 0) << path;
+  EXPECT_EQ(pcl::io::loadPCDFile(path.string(), blob), 0) << path;
+  // PCL 1.13's fromPCLPointCloud2 takes &cloud[0] of an empty cloud (UBSan: a reference
+  // to null); an empty output has nothing to convert.
+  if (blob.width * blob.height > 0) pcl::fromPCLPointCloud2(blob, cloud);
   return cloud;
 }
 

@@ -122,7 +122,7 @@ int run(int argc, char** argv) {
       return tools::fail(kTool, path + ": size differs from the first cloud");
     width = cloud.blob.width;
     height = cloud.blob.height;
-    if (top_view && panels.empty()) pcl::fromPCLPointCloud2(cloud.blob, first_points);
+    if (top_view && panels.empty()) tools::fromBlob(cloud.blob, first_points);
     panels.push_back(std::move(labels));
   }
   if (top_view) {

@@ -481,7 +481,7 @@ bool loadStageCloud(const std::string& path, const std::vector<std::string>& req
   if (!loadPCD(path, pcd, error) || !checkStageFields(path, pcd.blob, required, present, error))
     return false;
   pcl::PointCloud<PointGreenSeg> cloud;
-  pcl::fromPCLPointCloud2(pcd.blob, cloud);
+  fromBlob(pcd.blob, cloud);
   constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
   const auto absent = [&](const char* name) { return present.count(name) == 0; };
 

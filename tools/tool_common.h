@@ -3,6 +3,7 @@
 // Shared parsing and I/O of the pcl_greenseg command-line tools: each tool is argument
 // parsing and file handling around library calls, and all of it lives here once.
 
+#include <cstdint>
 #include <functional>
 #include <map>
 #include <optional>
@@ -10,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include <pcl/PCLPointCloud2.h>
+#include <pcl/conversions.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 
@@ -169,6 +172,17 @@ std::vector<OptionSpec> stageParameterOptions(const std::vector<std::string>& ke
 /// VIEWPOINT of a cloud already in base_link (as this project's tools write it).
 void setFramePose(GreenSegPipeline& pipeline, const Frame& frame,
                   const std::optional<Extrinsics>& extrinsics);
+
+/// pcl::fromPCLPointCloud2 without its empty-cloud undefined behaviour (PCL 1.13 binds a
+/// reference to &cloud[0] of the empty output; UBSan stops there).
+template <typename PointT>
+void fromBlob(const pcl::PCLPointCloud2& blob, pcl::PointCloud<PointT>& cloud) {
+  if (static_cast<std::uint64_t>(blob.width) * blob.height == 0) {
+    cloud.clear();
+    return;
+  }
+  pcl::fromPCLPointCloud2(blob, cloud);
+}
 
 /// Reads an intermediate PointGreenSeg cloud (what the stage tools write) into the per-point
 /// part of a GreenSegResult: x y z and label in `cloud` (PointXYZL, the pipeline's own point

@@ -1,7 +1,7 @@
 #pragma once
 
 #include <cstdint>
-#include <memory>
+#include <optional>
 #include <vector>
 
 #include <pcl/ModelCoefficients.h>
@@ -167,8 +167,10 @@ class OrganizedMultiPlaneGroundSegmentation : public pcl::PCLBase<PointT> {
   // Work buffers, reused frame to frame.
   // Recreated whenever the frame size changes: PCL 1.13's IntegralImage2D::setInput resizes
   // its integral images only when a frame grows, and a smaller frame after a larger one is
-  // then summed with the old row stride (out-of-bounds reads, wrong normals).
-  std::unique_ptr<NormalEstimation> normal_estimation_;
+  // then summed with the old row stride (out-of-bounds reads, wrong normals). In place, not
+  // on the heap: libpcl_features' deleting destructor (built as C++14, Eigen's aligned
+  // operator delete) would free what this C++17 code allocated with the global new.
+  std::optional<NormalEstimation> normal_estimation_;
   std::uint32_t normal_estimation_width_ = 0, normal_estimation_height_ = 0;
   Segmentation segmentation_;
   pcl::shared_ptr<ConstantThresholdComparator> constant_comparator_;

@@ -158,7 +158,7 @@ bool OrganizedMultiPlaneGroundSegmentation<PointT>::segment(pcl::PointIndices& g
 
   if (!normal_estimation_ || normal_estimation_width_ != work_->width ||
       normal_estimation_height_ != work_->height) {
-    normal_estimation_ = std::make_unique<NormalEstimation>();
+    normal_estimation_.emplace();
     normal_estimation_width_ = work_->width;
     normal_estimation_height_ = work_->height;
   }
