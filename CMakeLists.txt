@@ -39,6 +39,20 @@ set(PCL_GREENSEG_WARNINGS -Wall -Wextra -Wpedantic)
 if(PCL_GREENSEG_WERROR)
   list(APPEND PCL_GREENSEG_WARNINGS -Werror)
 endif()
+# CI's second build (.ci/run): every target of this project (library, tools, tests)
+# instrumented; PCL and the system libraries stay uninstrumented, which ASan allows.
+option(PCL_GREENSEG_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+if(PCL_GREENSEG_SANITIZE)
+  # gcc 12 reports maybe-uninitialized inside libstdc++ (<regex>, std::function) once
+  # ASan's checks are inlined; the plain -Werror build keeps the warning.
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined -Wno-maybe-uninitialized)
+  add_link_options(-fsanitize=address,undefined)
+  # Eigen stops trusting glibc's 16-byte malloc alignment under __SANITIZE_ADDRESS__ and
+  # switches to its offset "handmade" blocks; the uninstrumented PCL libraries allocate the
+  # plain way, so a cloud from libpcl_io freed here would be an invalid free. Keep PCL's ABI.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
+endif()
 
 add_library(pcl_greenseg
   src/labels.cpp
@@ -121,6 +135,12 @@ endif()
 
 if(PCL_GREENSEG_BUILD_TOOLS)
   add_subdirectory(tools)
+endif()
+
+if(PCL_GREENSEG_SANITIZE AND TARGET tool_pcl_greenseg_bench)
+  # It replaces malloc itself (heap per frame), which cannot share ASan's allocator; no test
+  # runs it.
+  set_target_properties(tool_pcl_greenseg_bench PROPERTIES EXCLUDE_FROM_ALL ON)
 endif()
 
 if(PCL_GREENSEG_BUILD_BENCHMARKS)
