@@ -281,6 +281,14 @@ void GreenSegPipeline::runComparator(GreenSegResult& result) const {
       !cloud.isOrganized())
     throw std::runtime_error("method " + toString(method_) +
                              " needs an organized cloud (a depth image or an organized .pcd)");
+  if (method_ == Method::kOrganizedMultiPlane) {
+    const std::uint32_t side = ws.multiplane.minimumImageSide();
+    if (cloud.width < side || cloud.height < side)
+      throw std::runtime_error("method organized_multiplane needs an image of at least " +
+                               std::to_string(side) + " x " + std::to_string(side) +
+                               " pixels, this one is " + std::to_string(cloud.width) + " x " +
+                               std::to_string(cloud.height));
+  }
   switch (method_) {
     case Method::kColumnScan:
       ws.column_scan.setParameters(

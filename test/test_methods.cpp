@@ -148,6 +148,24 @@ TEST(Methods, ImageMethodsRefuseUnorganizedClouds) {
   EXPECT_GT(result.label_counts[toValue(Label::kGround)], 20000U);
 }
 
+TEST(Methods, OrganizedMultiPlaneRefusesImagesSmallerThanItsSmoothingWindow) {
+  Cloud strip = scene();
+  strip.resize(64 * 9);  // the first 9 rows of the scene
+  strip.width = 64;
+  strip.height = 9;
+  GreenSegPipeline pipeline(GreenSegParameters(), Method::kOrganizedMultiPlane);
+  pipeline.setExtrinsics(kMount);
+  GreenSegResult result;
+  try {
+    pipeline.compute(strip, result);
+    ADD_FAILURE() << "a 64 x 9 image went through";
+  } catch (const std::runtime_error& e) {
+    EXPECT_STREQ(e.what(),
+                 "method organized_multiplane needs an image of at least 21 x 21 pixels, this "
+                 "one is 64 x 9");
+  }
+}
+
 TEST(Methods, ColumnScanParametersAreValidatedAndUsed) {
   GreenSegPipeline pipeline(GreenSegParameters(), Method::kColumnScan);
   ColumnScanParameters bad;

@@ -585,11 +585,10 @@ TEST(OrganizedMultiPlaneGroundSegmentation, SmallerFrameAfterALargerOneAsAFreshO
     pcl::PointIndices ground_large, ground_reused, ground_fresh;
     pcl::ModelCoefficients coefficients_large, coefficients_reused, coefficients_fresh;
     bool found = false;
-    segmentAndLabel(reused, a.cloud, allIndices(*a.cloud), ground_large, coefficients_large,
-                    found);
+    segmentAndLabel(reused, a.cloud, allIndices(*a.cloud), ground_large, coefficients_large, found);
     ASSERT_TRUE(found);
-    const Cloud after_large = segmentAndLabel(reused, b.cloud, allIndices(*b.cloud),
-                                              ground_reused, coefficients_reused, found);
+    const Cloud after_large = segmentAndLabel(reused, b.cloud, allIndices(*b.cloud), ground_reused,
+                                              coefficients_reused, found);
     const Cloud alone = segmentAndLabel(fresh, b.cloud, allIndices(*b.cloud), ground_fresh,
                                         coefficients_fresh, found);
     EXPECT_EQ(normalBits(reused.getNormals()), normalBits(fresh.getNormals()));
@@ -684,6 +683,38 @@ TEST(OrganizedMultiPlaneGroundSegmentation, CameraFrameLosesTheGrazingFarFloorTo
   EXPECT_LT(far_normals[1], far / 10);
   EXPECT_GT(near_ground[0], near - near / 100);
   EXPECT_GT(near_ground[1], near - near / 100);
+}
+
+// Issue 7 (fuzzing): PCL 1.13's IntegralImageNormalEstimation skips a border of
+// normal-smoothing-size pixels with unsigned loops; on an image 9 rows high they wrap and
+// write far outside the normals (a SEGV on the pipeline fuzzer's 64 x 9 frame).
+TEST(OrganizedMultiPlaneGroundSegmentation, ImagesSmallerThanTheSmoothingWindowAreRefused) {
+  RayCastScene strip;
+  strip.width = 64, strip.height = 9, strip.f = 52.0F, strip.cx = 31.5F, strip.cy = 4.0F;
+  const Rendered r = render(strip);
+  Omps omps;
+  ASSERT_EQ(omps.minimumImageSide(), 21U);  // smoothing size 10: 10 + 1 + 10
+  pcl::PointIndices ground;
+  pcl::ModelCoefficients coefficients;
+  ground.indices = {1};
+  coefficients.values = {0.0F, 0.0F, 1.0F, 0.0F};
+  omps.setInputCloud(r.cloud);
+  EXPECT_FALSE(omps.segment(ground, coefficients));
+  EXPECT_FALSE(omps.planeFound());
+  EXPECT_TRUE(ground.indices.empty());
+  EXPECT_TRUE(coefficients.values.empty());
+
+  // 21 x 21 is the smallest image it takes; a smaller window takes a smaller one.
+  RayCastScene square;
+  square.width = square.height = 21, square.f = 17.0F, square.cx = square.cy = 10.0F;
+  const Rendered q = render(square);
+  omps.setInputCloud(q.cloud);
+  omps.segment(ground, coefficients);  // runs (a 21 x 21 floor is below min_inliers 1000)
+  omps.setNormalSmoothingSize(3.0F);
+  EXPECT_EQ(omps.minimumImageSide(), 7U);
+  omps.setInputCloud(r.cloud);
+  omps.setMinInliers(50);
+  EXPECT_TRUE(omps.segment(ground, coefficients));
 }
 
 TEST(OrganizedMultiPlaneGroundSegmentation, UnorganizedInputFailsWithClearedOutputs) {

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <optional>
 #include <vector>
@@ -85,8 +86,16 @@ class OrganizedMultiPlaneGroundSegmentation : public pcl::PCLBase<PointT> {
 
   /// `ground` = the region's pixels (ascending), `coefficients` = its PCA plane (n_x, n_y,
   /// n_z, d) with n_z >= 0. Returns false with PCL_ERROR (outputs cleared) when the cloud
-  /// is not organized, false without error when no plane qualifies.
+  /// is not organized or smaller than minimumImageSide() in either direction, false
+  /// without error when no plane qualifies.
   bool segment(pcl::PointIndices& ground, pcl::ModelCoefficients& coefficients);
+
+  /// The smallest width and height PCL 1.13's IntegralImageNormalEstimation can take: it
+  /// skips a border of normal-smoothing-size pixels with unsigned loops that wrap around
+  /// (and write far outside the output) when the image is narrower than twice that.
+  std::uint32_t minimumImageSide() const {
+    return 2 * static_cast<std::uint32_t>(std::max(0.0F, normal_smoothing_size_)) + 1;
+  }
 
   const GroundPlane& getPlane() const { return plane_; }
   bool planeFound() const { return plane_found_; }

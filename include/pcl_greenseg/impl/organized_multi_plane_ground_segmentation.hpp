@@ -153,6 +153,14 @@ bool OrganizedMultiPlaneGroundSegmentation<PointT>::segment(pcl::PointIndices& g
     this->deinitCompute();
     return false;
   }
+  if (input_->width < minimumImageSide() || input_->height < minimumImageSide()) {
+    PCL_ERROR(
+        "[pcl_greenseg::OrganizedMultiPlaneGroundSegmentation::segment] The image is %u x %u "
+        "pixels, IntegralImageNormalEstimation needs at least %u x %u.\n",
+        input_->width, input_->height, minimumImageSide(), minimumImageSide());
+    this->deinitCompute();
+    return false;
+  }
   ground.header = coefficients.header = input_->header;
   fillWorkCloud();
 
