@@ -218,6 +218,12 @@ bool RealSenseBag::readStreamInfo(const RealSenseStream& stream, std::string& er
                                : read_error;
     return false;
   }
+  // Whatever camera_info holds must make usable intrinsics: a size of 16 x 4160749580
+  // would otherwise reach the depth decoder and every caller's allocation.
+  if (const std::string problem = intrinsics.validate(); !problem.empty()) {
+    error = reader_.path() + ": depth stream " + stream.name + ": camera_info: " + problem;
+    return false;
+  }
   warnings_.clear();
   if (!warning.empty()) warnings_.push_back(warning);
   has_depth_units_ = have_units;

@@ -11,6 +11,7 @@
 #include "pcl_greenseg/extrinsics.h"
 #include "pcl_greenseg/intrinsics_io.h"
 #include "pcl_greenseg/parameters_io.h"
+#include "pcl_greenseg/realsense_bag.h"
 
 namespace fs = std::filesystem;
 
@@ -75,6 +76,21 @@ TEST(FuzzRegressions, IntrinsicsWithTrailingItemsAreAnErrorNotAHang) {
   EXPECT_EQ(error, file.string() + ": more than one YAML document");
   EXPECT_FALSE(pcl_greenseg::loadIntrinsics(file.string(), 640, 480, intrinsics, error));
   EXPECT_EQ(error, file.string() + ": more than one YAML document");
+}
+
+// The bag target's finding: a camera_info whose height reads 4160749580 was accepted, so
+// RealSenseBag::intrinsics() failed CameraIntrinsics::validate() after a successful open.
+TEST(FuzzRegressions, BagWhoseCameraInfoIsNoUsableIntrinsicsFailsToOpen) {
+  const fs::path bag = kFuzzData / "bag_camera_info_height_4160749580.bag";
+  ASSERT_TRUE(fs::exists(bag));
+  pcl_greenseg::RealSenseBag reader;
+  std::string error;
+  EXPECT_FALSE(reader.open(bag.string(), error));
+  EXPECT_NE(
+      error.find(": camera_info: image size 16x4160749580 must be 1 to 65535 pixels per side"),
+      std::string::npos)
+      << error;
+  EXPECT_EQ(error.find('\n'), std::string::npos) << "one line";
 }
 
 }  // namespace
