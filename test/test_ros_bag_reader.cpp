@@ -433,8 +433,9 @@ TEST_F(RosBagFiles, ChunkSizeMismatchAndCorruptBz2AreErrors) {
     patchU32(huge, find(huge, "size=", kFirstChunk) + 5, (std::uint32_t{256} << 20) + 1);
     const Delivered got = readAll(write("huge.bag", huge));
     EXPECT_TRUE(got.messages.empty());
-    EXPECT_TRUE(contains(got.error, "chunk at offset 4109: chunk claims 268435457 bytes "
-                                    "uncompressed, more than the reader's limit of 256 MiB"))
+    EXPECT_TRUE(contains(got.error,
+                         "chunk at offset 4109: chunk claims 268435457 bytes "
+                         "uncompressed, more than the reader's limit of 256 MiB"))
         << got.error;
   }
   Bytes scrambled = smallBag().build("bz2");
