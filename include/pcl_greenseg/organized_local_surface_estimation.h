@@ -1,12 +1,14 @@
 #pragma once
 
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include <pcl/features/feature.h>
 #include <pcl/point_types.h>
 
 #include "pcl_greenseg/ground_plane.h"
+#include "pcl_greenseg/neighbourhood_bracket.h"
 #include "pcl_greenseg/organized_projection.h"
 
 namespace pcl_greenseg {
@@ -31,8 +33,11 @@ namespace pcl_greenseg {
 ///    and kappa_noise by the margins. A candidate must also pass a bound: the sphere lies
 ///    in the conservative window of OrganizedProjection::window, so its energy off the box
 ///    plane is at most the window's, which bounds kappa_i (another surface anywhere within
-///    r shows). When the whole window fails, the tiles of it not wholly outside the sphere
-///    (a tighter superset) get a second chance.
+///    r shows).
+/// 2b. Bracket, for what the box leaves open (mostly points within r of another surface):
+///    the 4 x 4 pixel tiles wholly inside the sphere and those not wholly outside bracket
+///    it, and NeighbourhoodBracket proves the label from the two (rigorous bounds, no
+///    margins to tune) without testing a single point.
 /// 3. Exact pass for the rest: the sphere exactly, over the conservative window: 4 x 4
 ///    pixel tiles wholly inside it add their moments (kept in double, as the reference
 ///    forms them), tiles wholly outside are skipped, and the pixels of tiles on the
@@ -101,19 +106,24 @@ class OrganizedLocalSurfaceEstimation : public pcl::Feature<PointT, pcl::Normal>
 
   void buildMomentTables();
   void buildTiles();
-  /// Moments (n, sum d, sum d d^T with d = q - p, metres) of the valid points of the
-  /// tiles that overlap the pixel box and are not wholly outside the sphere (p, r2): a
-  /// superset of the sphere. With `exact`, tiles that straddle the sphere's surface are
-  /// tested point by point, so the moments are the sphere's exactly.
-  void sphereMoments(const Eigen::Vector3f& p, float r2, int u0, int v0, int u1, int v1, bool exact,
-                     double* sums) const;
+  /// Moments (n, sum d, sum d d^T with d = q - p, metres) about p of the tiles of the
+  /// pixel box that bracket the sphere (p, r2): `inner` gets the tiles wholly inside it,
+  /// `outer` those and the tiles that straddle its surface, whose corners are kept in
+  /// straddling_ for straddlingPoints().
+  void sphereTiles(const Eigen::Vector3f& p, float r2, int u0, int v0, int u1, int v1,
+                   double* inner, double* outer);
+  /// Adds the moments of the straddling tiles' points inside the sphere, tested one by one
+  /// as FLANN tests them: after sphereTiles, `inner` then holds the sphere exactly.
+  void straddlingPoints(const Eigen::Vector3f& p, float r2, double* inner) const;
   /// Channel sums over the pixel box [u0, u1] x [v0, v1] (inclusive).
   void boxSums(int u0, int v0, int u1, int v1, std::int64_t* sums) const;
   /// n^2 times the covariance of the points behind `sums`, in fixed-point units squared.
   static Eigen::Matrix3d scaledCovariance(const std::int64_t* sums);
   /// Box estimate of point i; false when it is not certified.
   bool estimateBox(pcl::index_t i, pcl::Normal& out, int& count) const;
-  void estimateExact(pcl::index_t i, pcl::Normal& out, int& count);
+  /// Point i from its sphere: decided by the tile bracket when that settles the label,
+  /// else exactly (the exact pass).
+  void estimateSphere(pcl::index_t i, pcl::Normal& out, int& count);
   void estimate(pcl::index_t i, pcl::Normal& out, int& count);
 
   Decisions decisions_;
@@ -126,21 +136,23 @@ class OrganizedLocalSurfaceEstimation : public pcl::Feature<PointT, pcl::Normal>
   // Per-frame state, reused across frames.
   std::vector<std::uint8_t> valid_;    ///< P_valid mask, one byte per pixel
   std::vector<std::int64_t> moments_;  ///< (W+1) x (H+1) x kChannels summed-area table
-  /// Bounding box and moments (two passes in double, as the reference forms them) of the
-  /// valid points of every kTile x kTile pixel tile: a tile wholly inside or outside a
-  /// sphere costs O(1).
-  struct Tile {
-    Eigen::Vector3f lo, hi;
-    int count = 0;
-    Eigen::Vector3d mean = Eigen::Vector3d::Zero();     ///< of the valid points, in double
-    Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();  ///< sum (q - mean)(q - mean)^T
+  /// Bounding boxes (float, structure of arrays: four tiles are tested at once) and raw
+  /// moments (n, sum q, sum q q^T about origin_, in double) of the valid points of every
+  /// kTile x kTile pixel tile and every kSuper x kSuper block of tiles: a tile wholly
+  /// inside or outside a sphere costs O(1). Rows are padded to a multiple of kSuper tiles
+  /// with empty boxes (lo = +inf, hi = -inf: outside every sphere).
+  struct TileGrid {
+    std::vector<float> lo_x, lo_y, lo_z, hi_x, hi_y, hi_z;
+    std::vector<double> raw;  ///< kChannels per tile
+    int across = 0, down = 0;
+    void reset(int tiles_across, int tiles_down);
   };
   static constexpr int kTile = 4;
   static constexpr int kSuper = 4;  ///< tiles per super-tile side
-  std::vector<Tile> tiles_;
-  std::vector<Tile> supers_;
-  int tiles_across_ = 0;
-  int supers_across_ = 0;
+  TileGrid tiles_;
+  TileGrid supers_;
+  std::vector<std::pair<int, int>> straddling_;  ///< pixel corners (u, v) of straddling tiles
+  NeighbourhoodBracket bracket_{NeighbourhoodBracket::Thresholds()};
   std::vector<float> xs_, ys_, zs_;  ///< P_valid coordinates, planar, for the exact pass
   Eigen::Vector3f origin_ = Eigen::Vector3f::Zero();
   double scale_ = 1e4;  ///< fixed-point units per metre

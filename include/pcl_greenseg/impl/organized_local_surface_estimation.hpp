@@ -156,6 +156,12 @@ bool OrganizedLocalSurfaceEstimation<PointT>::initCompute() {
   }
   buildMomentTables();
   buildTiles();
+  NeighbourhoodBracket::Thresholds thresholds;
+  thresholds.n_neighbors = decisions_.n_neighbors;
+  thresholds.rho_min = decisions_.rho_min;
+  thresholds.kappa_max = decisions_.kappa_max;
+  thresholds.kappa_noise = decisions_.kappa_noise;
+  bracket_ = NeighbourhoodBracket(thresholds);
   return true;
 }
 
@@ -202,138 +208,196 @@ void OrganizedLocalSurfaceEstimation<PointT>::buildMomentTables() {
 }
 
 template <typename PointT>
+void OrganizedLocalSurfaceEstimation<PointT>::TileGrid::reset(int tiles_across, int tiles_down) {
+  across = (tiles_across + kSuper - 1) / kSuper * kSuper;
+  down = tiles_down;
+  const std::size_t n = static_cast<std::size_t>(across) * down;
+  constexpr float kInf = std::numeric_limits<float>::infinity();
+  for (auto* lo : {&lo_x, &lo_y, &lo_z}) lo->assign(n, kInf);
+  for (auto* hi : {&hi_x, &hi_y, &hi_z}) hi->assign(n, -kInf);
+  raw.assign(n * kChannels, 0.0);
+}
+
+namespace organized_detail {
+
+/// Adds q (about the origin, double) to raw moments n, sum q, sum q q^T.
+inline void addRawPoint(const Eigen::Vector3d& q, double* raw) {
+  raw[0] += 1.0, raw[1] += q.x(), raw[2] += q.y(), raw[3] += q.z();
+  raw[4] += q.x() * q.x(), raw[5] += q.x() * q.y(), raw[6] += q.x() * q.z();
+  raw[7] += q.y() * q.y(), raw[8] += q.y() * q.z(), raw[9] += q.z() * q.z();
+}
+
+/// Raw moments about the origin to moments about e (origin coordinates): sum d = S1 - n e,
+/// sum d d^T = S2 - e S1^T - S1 e^T + n e e^T. Added into `to`.
+inline void addRawAbout(const double* raw, const Eigen::Vector3d& e, double* to) {
+  const double n = raw[0], sx = raw[1], sy = raw[2], sz = raw[3];
+  to[0] += n;
+  to[1] += sx - n * e.x(), to[2] += sy - n * e.y(), to[3] += sz - n * e.z();
+  to[4] += raw[4] - 2.0 * e.x() * sx + n * e.x() * e.x();
+  to[5] += raw[5] - e.x() * sy - e.y() * sx + n * e.x() * e.y();
+  to[6] += raw[6] - e.x() * sz - e.z() * sx + n * e.x() * e.z();
+  to[7] += raw[7] - 2.0 * e.y() * sy + n * e.y() * e.y();
+  to[8] += raw[8] - e.y() * sz - e.z() * sy + n * e.y() * e.z();
+  to[9] += raw[9] - 2.0 * e.z() * sz + n * e.z() * e.z();
+}
+
+}  // namespace organized_detail
+
+template <typename PointT>
 void OrganizedLocalSurfaceEstimation<PointT>::buildTiles() {
   const auto& cloud = *this->input_;
   const int width = static_cast<int>(cloud.width), height = static_cast<int>(cloud.height);
-  tiles_across_ = (width + kTile - 1) / kTile;
+  const int tiles_across = (width + kTile - 1) / kTile;
   const int tiles_down = (height + kTile - 1) / kTile;
-  Tile empty;
-  empty.lo.setConstant(std::numeric_limits<float>::infinity());
-  empty.hi.setConstant(-std::numeric_limits<float>::infinity());
-  tiles_.assign(static_cast<std::size_t>(tiles_across_) * tiles_down, empty);
+  tiles_.reset(tiles_across, tiles_down);
+  const Eigen::Vector3d origin = origin_.cast<double>();
   for (int v = 0; v < height; ++v) {
-    Tile* row = tiles_.data() + static_cast<std::size_t>(v / kTile) * tiles_across_;
+    const std::size_t row = static_cast<std::size_t>(v / kTile) * tiles_.across;
     for (int u = 0; u < width; ++u) {
       const std::size_t i = static_cast<std::size_t>(v) * width + u;
       if (!valid_[i]) continue;
-      Tile& tile = row[u / kTile];
+      const std::size_t k = row + u / kTile;
       const Eigen::Vector3f q = cloud[i].getVector3fMap();
-      tile.lo = tile.lo.cwiseMin(q);
-      tile.hi = tile.hi.cwiseMax(q);
-      tile.mean += q.cast<double>();
-      ++tile.count;
+      tiles_.lo_x[k] = std::min(tiles_.lo_x[k], q.x()),
+      tiles_.hi_x[k] = std::max(tiles_.hi_x[k], q.x());
+      tiles_.lo_y[k] = std::min(tiles_.lo_y[k], q.y()),
+      tiles_.hi_y[k] = std::max(tiles_.hi_y[k], q.y());
+      tiles_.lo_z[k] = std::min(tiles_.lo_z[k], q.z()),
+      tiles_.hi_z[k] = std::max(tiles_.hi_z[k], q.z());
+      organized_detail::addRawPoint(q.cast<double>() - origin, tiles_.raw.data() + k * kChannels);
     }
   }
-  for (auto& tile : tiles_)
-    if (tile.count > 0) tile.mean /= static_cast<double>(tile.count);
-  for (int v = 0; v < height; ++v) {
-    Tile* row = tiles_.data() + static_cast<std::size_t>(v / kTile) * tiles_across_;
-    for (int u = 0; u < width; ++u) {
-      const std::size_t i = static_cast<std::size_t>(v) * width + u;
-      if (!valid_[i]) continue;
-      Tile& tile = row[u / kTile];
-      const Eigen::Vector3d d = cloud[i].getVector3fMap().template cast<double>() - tile.mean;
-      tile.scatter.noalias() += d * d.transpose();
-    }
-  }
-
-  // Super-tiles of kSuper x kSuper tiles, merged exactly (parallel axes), so that most of a
-  // large sphere is decided kSuper^2 tiles at a time.
-  supers_across_ = (tiles_across_ + kSuper - 1) / kSuper;
-  const int supers_down = (tiles_down + kSuper - 1) / kSuper;
-  supers_.assign(static_cast<std::size_t>(supers_across_) * supers_down, empty);
+  // Super-tiles of kSuper x kSuper tiles, so that most of a large sphere is decided
+  // kSuper^2 tiles at a time.
+  supers_.reset((tiles_across + kSuper - 1) / kSuper, (tiles_down + kSuper - 1) / kSuper);
   for (int ty = 0; ty < tiles_down; ++ty) {
-    for (int tx = 0; tx < tiles_across_; ++tx) {
-      const Tile& tile = tiles_[static_cast<std::size_t>(ty) * tiles_across_ + tx];
-      if (tile.count == 0) continue;
-      Tile& super = supers_[static_cast<std::size_t>(ty / kSuper) * supers_across_ + tx / kSuper];
-      super.lo = super.lo.cwiseMin(tile.lo);
-      super.hi = super.hi.cwiseMax(tile.hi);
-      super.mean += tile.count * tile.mean;
-      super.count += tile.count;
-    }
-  }
-  for (auto& super : supers_)
-    if (super.count > 0) super.mean /= static_cast<double>(super.count);
-  for (int ty = 0; ty < tiles_down; ++ty) {
-    for (int tx = 0; tx < tiles_across_; ++tx) {
-      const Tile& tile = tiles_[static_cast<std::size_t>(ty) * tiles_across_ + tx];
-      if (tile.count == 0) continue;
-      Tile& super = supers_[static_cast<std::size_t>(ty / kSuper) * supers_across_ + tx / kSuper];
-      const Eigen::Vector3d e = tile.mean - super.mean;
-      super.scatter += tile.scatter + tile.count * e * e.transpose();
+    for (int tx = 0; tx < tiles_across; ++tx) {
+      const std::size_t k = static_cast<std::size_t>(ty) * tiles_.across + tx;
+      if (tiles_.raw[k * kChannels] == 0.0) continue;
+      const std::size_t j = static_cast<std::size_t>(ty / kSuper) * supers_.across + tx / kSuper;
+      supers_.lo_x[j] = std::min(supers_.lo_x[j], tiles_.lo_x[k]);
+      supers_.lo_y[j] = std::min(supers_.lo_y[j], tiles_.lo_y[k]);
+      supers_.lo_z[j] = std::min(supers_.lo_z[j], tiles_.lo_z[k]);
+      supers_.hi_x[j] = std::max(supers_.hi_x[j], tiles_.hi_x[k]);
+      supers_.hi_y[j] = std::max(supers_.hi_y[j], tiles_.hi_y[k]);
+      supers_.hi_z[j] = std::max(supers_.hi_z[j], tiles_.hi_z[k]);
+      for (int c = 0; c < kChannels; ++c)
+        supers_.raw[j * kChannels + c] += tiles_.raw[k * kChannels + c];
     }
   }
 }
 
 template <typename PointT>
-void OrganizedLocalSurfaceEstimation<PointT>::sphereMoments(const Eigen::Vector3f& p, float r2,
-                                                            int u0, int v0, int u1, int v1,
-                                                            bool exact, double* sums) const {
-  const int width = static_cast<int>(this->input_->width);
-  const int height = static_cast<int>(this->input_->height);
-  // Whole-tile decisions keep a relative margin of 1e-5 on r^2: far more than float
-  // rounding of FLANN's d^2, so a tile called inside has every point inside by FLANN's test.
-  const double inside2 = static_cast<double>(r2) * (1.0 - 1e-5);
-  const double outside2 = static_cast<double>(r2) * (1.0 + 1e-5);
-  const Eigen::Vector3d pd = p.cast<double>();
-  double whole[10] = {};  // whole tiles, about p
-  enum class Side { kOutside, kInside, kStraddles };
-  const auto side = [&](const Tile& tile) {
-    if (tile.count == 0) return Side::kOutside;
-    const Eigen::Vector3d lo = tile.lo.template cast<double>();
-    const Eigen::Vector3d hi = tile.hi.template cast<double>();
-    if ((lo - pd).cwiseMax(pd - hi).cwiseMax(0.0).squaredNorm() > outside2) return Side::kOutside;
-    const Eigen::Vector3d farthest = (pd - lo).cwiseAbs().cwiseMax((hi - pd).cwiseAbs());
-    return farthest.squaredNorm() < inside2 ? Side::kInside : Side::kStraddles;
+void OrganizedLocalSurfaceEstimation<PointT>::sphereTiles(const Eigen::Vector3f& p, float r2,
+                                                          int u0, int v0, int u1, int v1,
+                                                          double* inner, double* outer) {
+  using organized_detail::Float4;
+  using organized_detail::Int4;
+  // Whole-tile decisions keep a relative margin of 1e-4 on r^2: far more than the float
+  // rounding of the box distances or of FLANN's d^2, so a tile called inside has every
+  // point inside by FLANN's test, and one called outside none.
+  const float in2 = r2 * (1.0F - 1e-4F), out2 = r2 * (1.0F + 1e-4F);
+  const Float4 px = {p.x(), p.x(), p.x(), p.x()}, py = {p.y(), p.y(), p.y(), p.y()},
+               pz = {p.z(), p.z(), p.z(), p.z()}, zero = {0.0F, 0.0F, 0.0F, 0.0F},
+               inside2 = {in2, in2, in2, in2}, outside2 = {out2, out2, out2, out2};
+  // Four boxes of a grid at once: lane l says inside (all points within the sphere),
+  // outside (none), or neither.
+  const auto classify = [&](const TileGrid& g, std::size_t k, Int4& inside, Int4& outside) {
+    Float4 lx, ly, lz, hx, hy, hz;
+    std::memcpy(&lx, g.lo_x.data() + k, sizeof(lx));
+    std::memcpy(&ly, g.lo_y.data() + k, sizeof(ly));
+    std::memcpy(&lz, g.lo_z.data() + k, sizeof(lz));
+    std::memcpy(&hx, g.hi_x.data() + k, sizeof(hx));
+    std::memcpy(&hy, g.hi_y.data() + k, sizeof(hy));
+    std::memcpy(&hz, g.hi_z.data() + k, sizeof(hz));
+    const auto gap = [&zero](Float4 lo, Float4 hi, Float4 c) {
+      const Float4 a = lo - c, b = c - hi;
+      const Float4 m = a > b ? a : b;
+      return m > zero ? m : zero;
+    };
+    const auto reach = [](Float4 lo, Float4 hi, Float4 c) {
+      const Float4 a = c - lo, b = hi - c;  // both >= 0 when c is inside [lo, hi]
+      const Float4 abs_a = a < 0 ? -a : a, abs_b = b < 0 ? -b : b;
+      return abs_a > abs_b ? abs_a : abs_b;
+    };
+    const Float4 gx = gap(lx, hx, px), gy = gap(ly, hy, py), gz = gap(lz, hz, pz);
+    const Float4 fx = reach(lx, hx, px), fy = reach(ly, hy, py), fz = reach(lz, hz, pz);
+    const Float4 near2 = gx * gx + gy * gy + gz * gz, far2 = fx * fx + fy * fy + fz * fz;
+    outside = near2 > outside2;  // empty boxes: +inf
+    inside = far2 < inside2;
   };
-  const auto addWhole = [&](const Tile& tile) {
-    // Parallel axes: sum (q - p) = n (mean - p), sum (q - p)(q - p)^T = S + n e e^T.
-    const double n = tile.count;
-    const Eigen::Vector3d e = tile.mean - pd;
-    const Eigen::Matrix3d d2 = tile.scatter + n * e * e.transpose();
-    whole[0] += n, whole[1] += n * e.x(), whole[2] += n * e.y(), whole[3] += n * e.z();
-    whole[4] += d2(0, 0), whole[5] += d2(0, 1), whole[6] += d2(0, 2);
-    whole[7] += d2(1, 1), whole[8] += d2(1, 2), whole[9] += d2(2, 2);
+  straddling_.clear();
+  double whole[kChannels] = {};     // raw moments of the tiles wholly inside
+  double straddle[kChannels] = {};  // raw moments of the straddling tiles, whole
+  const auto addRaw = [](const double* raw, double* to) {
+    for (int c = 0; c < kChannels; ++c) to[c] += raw[c];
   };
-  // Tiles beyond the window but inside a visited super-tile change nothing: the sphere
-  // lies in the window, and in the bound they only widen the superset.
-  const int tiles_down = static_cast<int>(tiles_.size()) / tiles_across_;
+  // Lane masks as bits: a loop over the set bits mispredicts once, a branch per lane often.
+  const auto bits = [](const Int4& lanes) {
+    return static_cast<unsigned>((lanes[0] & 1) | (lanes[1] & 2) | (lanes[2] & 4) | (lanes[3] & 8));
+  };
+  const auto lowest = [](unsigned& mask) {
+    const int lane = __builtin_ctz(mask);
+    mask &= mask - 1;
+    return lane;
+  };
   constexpr int kSpan = kTile * kSuper;
+  const int tiles_down = tiles_.down;
+  const int sx_first = u0 / kSpan, sx_last = u1 / kSpan;
   for (int sy = v0 / kSpan; sy <= v1 / kSpan; ++sy) {
-    for (int sx = u0 / kSpan; sx <= u1 / kSpan; ++sx) {
-      const Tile& super = supers_[static_cast<std::size_t>(sy) * supers_across_ + sx];
-      const Side super_side = side(super);
-      if (super_side == Side::kOutside) continue;
-      if (super_side == Side::kInside) {
-        addWhole(super);
-        continue;
-      }
-      const int ty1 = std::min(tiles_down, (sy + 1) * kSuper) - 1;
-      const int tx1 = std::min(tiles_across_, (sx + 1) * kSuper) - 1;
-      for (int ty = sy * kSuper; ty <= ty1; ++ty) {
-        for (int tx = sx * kSuper; tx <= tx1; ++tx) {
-          const Tile& tile = tiles_[static_cast<std::size_t>(ty) * tiles_across_ + tx];
-          const Side tile_side = side(tile);
-          if (tile_side == Side::kOutside) continue;
-          if (tile_side == Side::kInside || !exact) {
-            addWhole(tile);
-            continue;
+    const int ty1 = std::min(tiles_down, (sy + 1) * kSuper) - 1;
+    for (int group = sx_first / 4 * 4; group <= sx_last; group += 4) {
+      Int4 super_inside, super_outside;
+      const std::size_t super_k0 = static_cast<std::size_t>(sy) * supers_.across + group;
+      classify(supers_, super_k0, super_inside, super_outside);
+      // Lanes of the group outside the window's super-tile columns are skipped.
+      const unsigned in_window = (0xFu << std::max(0, sx_first - group)) &
+                                 (0xFu >> std::max(0, group + 3 - sx_last)) & 0xFu;
+      unsigned inside = bits(super_inside) & in_window;
+      unsigned open = ~(bits(super_outside) | bits(super_inside)) & in_window;
+      while (inside) addRaw(supers_.raw.data() + (super_k0 + lowest(inside)) * kChannels, whole);
+      while (open) {
+        const int sx = group + lowest(open);
+        for (int ty = sy * kSuper; ty <= ty1; ++ty) {
+          const std::size_t k0 = static_cast<std::size_t>(ty) * tiles_.across + sx * kSuper;
+          Int4 tile_inside, tile_outside;
+          classify(tiles_, k0, tile_inside, tile_outside);
+          unsigned tiles_in = bits(tile_inside);
+          unsigned tiles_open = ~(bits(tile_outside) | tiles_in) & 0xFu;
+          while (tiles_in) addRaw(tiles_.raw.data() + (k0 + lowest(tiles_in)) * kChannels, whole);
+          while (tiles_open) {
+            const int t = lowest(tiles_open);
+            addRaw(tiles_.raw.data() + (k0 + t) * kChannels, straddle);
+            straddling_.push_back({(sx * kSuper + t) * kTile, ty * kTile});
           }
-          const int x0 = tx * kTile, x1 = std::min(width, x0 + kTile) - 1;
-          const int y1 = std::min(height, (ty + 1) * kTile) - 1;
-          organized_detail::RowMoments moments;
-          for (int y = ty * kTile; y <= y1; ++y) {
-            const std::size_t at = static_cast<std::size_t>(y) * width + x0;
-            organized_detail::accumulateRow(xs_.data() + at, ys_.data() + at, zs_.data() + at,
-                                            x1 - x0 + 1, p, r2, moments);
-          }
-          organized_detail::reduceMoments(moments, sums);
         }
       }
     }
   }
-  for (int c = 0; c < 10; ++c) sums[c] += whole[c];
+  const Eigen::Vector3d e = (p - origin_).cast<double>();
+  organized_detail::addRawAbout(whole, e, inner);
+  addRaw(whole, straddle);
+  organized_detail::addRawAbout(straddle, e, outer);
+}
+
+template <typename PointT>
+void OrganizedLocalSurfaceEstimation<PointT>::straddlingPoints(const Eigen::Vector3f& p, float r2,
+                                                               double* sums) const {
+  const int width = static_cast<int>(this->input_->width);
+  const int height = static_cast<int>(this->input_->height);
+  // In float lanes about p: a few hundred points per lane at most and d d^T below r^2, so
+  // the lanes keep ~1e-6 relative, far below any margin of a label.
+  organized_detail::RowMoments moments;
+  for (const auto& corner : straddling_) {
+    const int x0 = corner.first, x1 = std::min(width, x0 + kTile) - 1;
+    const int y1 = std::min(height, corner.second + kTile) - 1;
+    for (int y = corner.second; y <= y1; ++y) {
+      const std::size_t at = static_cast<std::size_t>(y) * width + x0;
+      organized_detail::accumulateRow(xs_.data() + at, ys_.data() + at, zs_.data() + at,
+                                      x1 - x0 + 1, p, r2, moments);
+    }
+  }
+  organized_detail::reduceMoments(moments, sums);
 }
 
 template <typename PointT>
@@ -459,24 +523,8 @@ bool OrganizedLocalSurfaceEstimation<PointT>::estimateBox(pcl::index_t i, pcl::N
     const double off_plane =
         (m.dot(scaledCovariance(w) * m) / nw + nw * m_offset * m_offset) / (scale_ * scale_);
     const double kappa_limit = decisions_.kappa_max * margins_.kappa_bound;
-    if (!(off_plane / count_estimate / box_trace <= kappa_limit)) {
-      // Second chance on a tighter superset: the window's tiles minus those wholly outside
-      // the sphere (the far side of an edge, an object behind).
-      double t[10] = {};
-      sphereMoments(p, r * r, std::max(0, u - half_u), std::max(0, v - half_v),
-                    std::min(width - 1, u + half_u), std::min(height - 1, v + half_v), false, t);
-      if (!(t[0] > 0.0)) return false;
-      // sum (m^T (q - c))^2 about the box centroid c = p + e: sum (m^T d)^2 - 2 (m^T e) sum m^T d
-      // + n (m^T e)^2, with d = q - p.
-      const Eigen::Vector3d e =
-          box_mean / (static_cast<double>(box_n) * scale_) - (p - origin_).cast<double>();
-      const double me = m.dot(e);
-      Eigen::Matrix3d dd;
-      dd << t[4], t[5], t[6], t[5], t[7], t[8], t[6], t[8], t[9];
-      const double md = m.dot(Eigen::Vector3d(t[1], t[2], t[3]));
-      const double tile_off_plane = m.dot(dd * m) - 2.0 * me * md + t[0] * me * me;
-      if (!(tile_off_plane / count_estimate / box_trace <= kappa_limit)) return false;
-    }
+    // Another surface may lie within r: the bracket of the tiles decides.
+    if (!(off_plane / count_estimate / box_trace <= kappa_limit)) return false;
   } else {
     // A rejection must not come from points outside the sphere: their spread gives them away.
     if (!(rho <= decisions_.rho_min - margins_.rho_reject) ||
@@ -489,8 +537,8 @@ bool OrganizedLocalSurfaceEstimation<PointT>::estimateBox(pcl::index_t i, pcl::N
 }
 
 template <typename PointT>
-void OrganizedLocalSurfaceEstimation<PointT>::estimateExact(pcl::index_t i, pcl::Normal& out,
-                                                            int& count) {
+void OrganizedLocalSurfaceEstimation<PointT>::estimateSphere(pcl::index_t i, pcl::Normal& out,
+                                                             int& count) {
   const auto& cloud = *this->input_;
   const int width = static_cast<int>(cloud.width), height = static_cast<int>(cloud.height);
   const int u = i % width, v = i / width;
@@ -502,9 +550,18 @@ void OrganizedLocalSurfaceEstimation<PointT>::estimateExact(pcl::index_t i, pcl:
   const int u0 = std::max(0, u - std::min(half_u, width)), u1 = std::min(width - 1, u + half_u);
   const int v0 = std::max(0, v - std::min(half_v, height)), v1 = std::min(height - 1, v + half_v);
 
-  // Eq. 10: the kd-tree's sphere, exactly, inside the conservative window.
-  double sums[10] = {};
-  sphereMoments(p, r2, u0, v0, u1, v1, true, sums);
+  // The tiles bracket the sphere; often that settles the label (NeighbourhoodBracket).
+  double sums[10] = {}, outer[10] = {};
+  sphereTiles(p, r2, u0, v0, u1, v1, sums, outer);
+  if (!exact_only_ && bracket_.decide(sums, outer, plane_.normal.template cast<double>(), out,
+                                      count) != NeighbourhoodBracket::Verdict::kUncertain)
+    return;
+
+  // Eq. 10: the kd-tree's sphere, exactly: the straddling tiles point by point.
+  ++exact_count_;
+  straddlingPoints(p, r2, sums);
+  constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+  out.normal_x = out.normal_y = out.normal_z = out.curvature = kNaN;
   count = static_cast<int>(std::lround(sums[0]));
   if (count < decisions_.n_neighbors || count < 3) return;
 
@@ -514,7 +571,7 @@ void OrganizedLocalSurfaceEstimation<PointT>::estimateExact(pcl::index_t i, pcl:
   Eigen::Matrix3d covariance;
   covariance << sums[4], sums[5], sums[6], sums[5], sums[7], sums[8], sums[6], sums[8], sums[9];
   covariance = covariance * inv_n - mean * mean.transpose();
-  organized_detail::surfaceFromCovariance(covariance, out);
+  organized_detail::surfaceFromCovariance(covariance, out, true);
 }
 
 template <typename PointT>
@@ -526,8 +583,7 @@ void OrganizedLocalSurfaceEstimation<PointT>::estimate(pcl::index_t i, pcl::Norm
   if (!(*this->input_)[i].getVector3fMap().allFinite()) return;
   if (!exact_only_ && estimateBox(i, out, count)) return;
   out.normal_x = out.normal_y = out.normal_z = out.curvature = kNaN;
-  ++exact_count_;
-  estimateExact(i, out, count);
+  estimateSphere(i, out, count);
 }
 
 template <typename PointT>
