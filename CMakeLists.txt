@@ -71,6 +71,7 @@ add_library(pcl_greenseg
   src/seeded_region_growing.cpp
   src/organized_projection.cpp
   src/neighbourhood_bracket.cpp
+  src/sphere_tile_grid.cpp
   src/organized_local_surface_estimation.cpp
   src/organized_seeded_region_growing.cpp
   src/label_fuser.cpp

@@ -10,6 +10,7 @@
 #include "pcl_greenseg/ground_plane.h"
 #include "pcl_greenseg/neighbourhood_bracket.h"
 #include "pcl_greenseg/organized_projection.h"
+#include "pcl_greenseg/sphere_tile_grid.h"
 
 namespace pcl_greenseg {
 
@@ -105,26 +106,19 @@ class OrganizedLocalSurfaceEstimation : public pcl::Feature<PointT, pcl::Normal>
   static constexpr int kChannels = 10;  // n, x, y, z, xx, xy, xz, yy, yz, zz
 
   void buildMomentTables();
-  void buildTiles();
-  /// Moments (n, sum d, sum d d^T with d = q - p, metres) about p of the tiles of the
-  /// pixel box that bracket the sphere (p, r2): `inner` gets the tiles wholly inside it,
-  /// `outer` those and the tiles that straddle its surface, whose corners are kept in
-  /// straddling_ for straddlingPoints().
-  void sphereTiles(const Eigen::Vector3f& p, float r2, int u0, int v0, int u1, int v1,
-                   double* inner, double* outer);
-  /// Adds the moments of the straddling tiles' points inside the sphere, tested one by one
-  /// as FLANN tests them: after sphereTiles, `inner` then holds the sphere exactly.
-  void straddlingPoints(const Eigen::Vector3f& p, float r2, double* inner) const;
   /// Channel sums over the pixel box [u0, u1] x [v0, v1] (inclusive).
   void boxSums(int u0, int v0, int u1, int v1, std::int64_t* sums) const;
   /// n^2 times the covariance of the points behind `sums`, in fixed-point units squared.
   static Eigen::Matrix3d scaledCovariance(const std::int64_t* sums);
   /// Box estimate of point i; false when it is not certified.
   bool estimateBox(pcl::index_t i, pcl::Normal& out, int& count) const;
-  /// Point i from its sphere: decided by the tile bracket when that settles the label,
-  /// else exactly (the exact pass).
-  void estimateSphere(pcl::index_t i, pcl::Normal& out, int& count);
-  void estimate(pcl::index_t i, pcl::Normal& out, int& count);
+  /// Normal, kappa and |N_i| from the sphere's exact moments (Eqs. 11-12, 15).
+  void exactSurface(const double* sums, pcl::Normal& out, int& count);
+  /// Every index: the box estimate, else its sphere in its image tile's group — settled by
+  /// the group's or the point's tile bracket when that proves the label, else exactly.
+  /// write(slot, point index, normal, |N_i|).
+  template <typename Write>
+  void estimateAll(Write write);
 
   Decisions decisions_;
   Margins margins_;
@@ -136,24 +130,10 @@ class OrganizedLocalSurfaceEstimation : public pcl::Feature<PointT, pcl::Normal>
   // Per-frame state, reused across frames.
   std::vector<std::uint8_t> valid_;    ///< P_valid mask, one byte per pixel
   std::vector<std::int64_t> moments_;  ///< (W+1) x (H+1) x kChannels summed-area table
-  /// Bounding boxes (float, structure of arrays: four tiles are tested at once) and raw
-  /// moments (n, sum q, sum q q^T about origin_, in double) of the valid points of every
-  /// kTile x kTile pixel tile and every kSuper x kSuper block of tiles: a tile wholly
-  /// inside or outside a sphere costs O(1). Rows are padded to a multiple of kSuper tiles
-  /// with empty boxes (lo = +inf, hi = -inf: outside every sphere).
-  struct TileGrid {
-    std::vector<float> lo_x, lo_y, lo_z, hi_x, hi_y, hi_z;
-    std::vector<double> raw;  ///< kChannels per tile
-    int across = 0, down = 0;
-    void reset(int tiles_across, int tiles_down);
-  };
-  static constexpr int kTile = 4;
-  static constexpr int kSuper = 4;  ///< tiles per super-tile side
-  TileGrid tiles_;
-  TileGrid supers_;
-  std::vector<std::pair<int, int>> straddling_;  ///< pixel corners (u, v) of straddling tiles
+  SphereTileGrid grid_;
+  std::vector<std::pair<pcl::index_t, std::size_t>> pending_, grouped_;  ///< (point, slot)
+  std::vector<std::size_t> tile_starts_, tile_fill_;
   NeighbourhoodBracket bracket_{NeighbourhoodBracket::Thresholds()};
-  std::vector<float> xs_, ys_, zs_;  ///< P_valid coordinates, planar, for the exact pass
   Eigen::Vector3f origin_ = Eigen::Vector3f::Zero();
   double scale_ = 1e4;  ///< fixed-point units per metre
   std::vector<int> neighbour_counts_;

@@ -8,6 +8,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "pcl_greenseg/organized_local_surface_estimation.h"
+#include "pcl_greenseg/sphere_tile_grid.h"
 
 namespace pcl_greenseg {
 
@@ -25,66 +26,6 @@ inline float squaredDistance(const Eigen::Vector3f& a, const Eigen::Vector3f& b)
   result += dy * dy;
   result += dz * dz;
   return result;
-}
-
-// Four lanes of GCC/Clang vector extensions: SSE2 on x86-64, NEON on ARM, no intrinsics.
-typedef float Float4 __attribute__((vector_size(16)));
-typedef int Int4 __attribute__((vector_size(16)));
-
-/// Moments about p of the pixels of one image row inside the sphere: the sphere test as
-/// FLANN draws it (d^2 < r^2, summed left to right in float), weight 0 or 1 without a
-/// branch, four independent lanes (no float sum is reassociated). Adds into `acc` (lanes)
-/// and `tail` (the row's last count % 4 pixels); reduceMoments() empties them into doubles.
-struct RowMoments {
-  Float4 acc[10] = {};
-  float tail[10] = {};
-};
-
-inline void accumulateRow(const float* xs, const float* ys, const float* zs, int count,
-                          const Eigen::Vector3f& p, float r2, RowMoments& m) {
-  const Float4 px = {p.x(), p.x(), p.x(), p.x()}, py = {p.y(), p.y(), p.y(), p.y()},
-               pz = {p.z(), p.z(), p.z(), p.z()}, radius2 = {r2, r2, r2, r2};
-  const Int4 one_bits = {0x3f800000, 0x3f800000, 0x3f800000, 0x3f800000};  // 1.0F
-  Float4* acc = m.acc;
-  int x = 0;
-  for (; x + 4 <= count; x += 4) {
-    Float4 qx, qy, qz;
-    std::memcpy(&qx, xs + x, sizeof(qx));
-    std::memcpy(&qy, ys + x, sizeof(qy));
-    std::memcpy(&qz, zs + x, sizeof(qz));
-    const Float4 dx = qx - px, dy = qy - py, dz = qz - pz;
-    Float4 d2 = dx * dx;
-    d2 = d2 + dy * dy;
-    d2 = d2 + dz * dz;
-    const Int4 inside = d2 < radius2;
-    const Int4 w_bits = inside & one_bits;
-    Float4 w;
-    std::memcpy(&w, &w_bits, sizeof(w));
-    const Float4 wx = w * dx, wy = w * dy, wz = w * dz;
-    acc[0] += w, acc[1] += wx, acc[2] += wy, acc[3] += wz;
-    acc[4] += wx * dx, acc[5] += wx * dy, acc[6] += wx * dz;
-    acc[7] += wy * dy, acc[8] += wy * dz, acc[9] += wz * dz;
-  }
-  float* tail = m.tail;
-  for (; x < count; ++x) {
-    const float dx = xs[x] - p.x(), dy = ys[x] - p.y(), dz = zs[x] - p.z();
-    float d2 = dx * dx;
-    d2 += dy * dy;
-    d2 += dz * dz;
-    if (!(d2 < r2)) continue;
-    tail[0] += 1.0F, tail[1] += dx, tail[2] += dy, tail[3] += dz;
-    tail[4] += dx * dx, tail[5] += dx * dy, tail[6] += dx * dz;
-    tail[7] += dy * dy, tail[8] += dy * dz, tail[9] += dz * dz;
-  }
-}
-
-/// Adds the lanes to `sums` in double and clears them (a tile's worth at a time: float
-/// sums stay short).
-inline void reduceMoments(RowMoments& m, double* sums) {
-  for (int c = 0; c < 10; ++c)
-    sums[c] +=
-        static_cast<double>(m.acc[c][0]) + m.acc[c][1] + m.acc[c][2] + m.acc[c][3] + m.tail[c];
-  m = RowMoments();
 }
 
 /// Normal and kappa from a covariance, with LocalSurfaceEstimation's acceptance rule.
@@ -137,12 +78,6 @@ bool OrganizedLocalSurfaceEstimation<PointT>::initCompute() {
   if (!(this->search_radius_ > 0.0)) return fail("the search radius r must be positive.");
 
   valid_.assign(cloud.size(), 0);
-  // Planar coordinates for the exact pass; pixels outside P_valid sit far away, so the
-  // sphere test drops them without a branch (finite: 0 * far stays 0).
-  constexpr float kFar = 1e15F;
-  xs_.assign(cloud.size(), kFar);
-  ys_.assign(cloud.size(), kFar);
-  zs_.assign(cloud.size(), kFar);
   if (surface_indices_) {
     for (const auto i : *surface_indices_)
       if (i >= 0 && static_cast<std::size_t>(i) < cloud.size()) valid_[i] = 1;
@@ -150,12 +85,11 @@ bool OrganizedLocalSurfaceEstimation<PointT>::initCompute() {
     for (std::size_t i = 0; i < cloud.size(); ++i)
       valid_[i] = cloud[i].getVector3fMap().allFinite() ? 1 : 0;
   }
-  for (std::size_t i = 0; i < cloud.size(); ++i) {
-    if (!valid_[i]) continue;
-    xs_[i] = cloud[i].x, ys_[i] = cloud[i].y, zs_[i] = cloud[i].z;
-  }
   buildMomentTables();
-  buildTiles();
+  grid_.reset(static_cast<int>(cloud.width), static_cast<int>(cloud.height), origin_);
+  for (std::size_t i = 0; i < cloud.size(); ++i)
+    if (valid_[i]) grid_.setPoint(i, cloud[i].getVector3fMap());
+  grid_.build();
   NeighbourhoodBracket::Thresholds thresholds;
   thresholds.n_neighbors = decisions_.n_neighbors;
   thresholds.rho_min = decisions_.rho_min;
@@ -205,199 +139,6 @@ void OrganizedLocalSurfaceEstimation<PointT>::buildMomentTables() {
       for (int c = 0; c < kChannels; ++c) here[at + c] = above[at + c] + row[c];
     }
   }
-}
-
-template <typename PointT>
-void OrganizedLocalSurfaceEstimation<PointT>::TileGrid::reset(int tiles_across, int tiles_down) {
-  across = (tiles_across + kSuper - 1) / kSuper * kSuper;
-  down = tiles_down;
-  const std::size_t n = static_cast<std::size_t>(across) * down;
-  constexpr float kInf = std::numeric_limits<float>::infinity();
-  for (auto* lo : {&lo_x, &lo_y, &lo_z}) lo->assign(n, kInf);
-  for (auto* hi : {&hi_x, &hi_y, &hi_z}) hi->assign(n, -kInf);
-  raw.assign(n * kChannels, 0.0);
-}
-
-namespace organized_detail {
-
-/// Adds q (about the origin, double) to raw moments n, sum q, sum q q^T.
-inline void addRawPoint(const Eigen::Vector3d& q, double* raw) {
-  raw[0] += 1.0, raw[1] += q.x(), raw[2] += q.y(), raw[3] += q.z();
-  raw[4] += q.x() * q.x(), raw[5] += q.x() * q.y(), raw[6] += q.x() * q.z();
-  raw[7] += q.y() * q.y(), raw[8] += q.y() * q.z(), raw[9] += q.z() * q.z();
-}
-
-/// Raw moments about the origin to moments about e (origin coordinates): sum d = S1 - n e,
-/// sum d d^T = S2 - e S1^T - S1 e^T + n e e^T. Added into `to`.
-inline void addRawAbout(const double* raw, const Eigen::Vector3d& e, double* to) {
-  const double n = raw[0], sx = raw[1], sy = raw[2], sz = raw[3];
-  to[0] += n;
-  to[1] += sx - n * e.x(), to[2] += sy - n * e.y(), to[3] += sz - n * e.z();
-  to[4] += raw[4] - 2.0 * e.x() * sx + n * e.x() * e.x();
-  to[5] += raw[5] - e.x() * sy - e.y() * sx + n * e.x() * e.y();
-  to[6] += raw[6] - e.x() * sz - e.z() * sx + n * e.x() * e.z();
-  to[7] += raw[7] - 2.0 * e.y() * sy + n * e.y() * e.y();
-  to[8] += raw[8] - e.y() * sz - e.z() * sy + n * e.y() * e.z();
-  to[9] += raw[9] - 2.0 * e.z() * sz + n * e.z() * e.z();
-}
-
-}  // namespace organized_detail
-
-template <typename PointT>
-void OrganizedLocalSurfaceEstimation<PointT>::buildTiles() {
-  const auto& cloud = *this->input_;
-  const int width = static_cast<int>(cloud.width), height = static_cast<int>(cloud.height);
-  const int tiles_across = (width + kTile - 1) / kTile;
-  const int tiles_down = (height + kTile - 1) / kTile;
-  tiles_.reset(tiles_across, tiles_down);
-  const Eigen::Vector3d origin = origin_.cast<double>();
-  for (int v = 0; v < height; ++v) {
-    const std::size_t row = static_cast<std::size_t>(v / kTile) * tiles_.across;
-    for (int u = 0; u < width; ++u) {
-      const std::size_t i = static_cast<std::size_t>(v) * width + u;
-      if (!valid_[i]) continue;
-      const std::size_t k = row + u / kTile;
-      const Eigen::Vector3f q = cloud[i].getVector3fMap();
-      tiles_.lo_x[k] = std::min(tiles_.lo_x[k], q.x()),
-      tiles_.hi_x[k] = std::max(tiles_.hi_x[k], q.x());
-      tiles_.lo_y[k] = std::min(tiles_.lo_y[k], q.y()),
-      tiles_.hi_y[k] = std::max(tiles_.hi_y[k], q.y());
-      tiles_.lo_z[k] = std::min(tiles_.lo_z[k], q.z()),
-      tiles_.hi_z[k] = std::max(tiles_.hi_z[k], q.z());
-      organized_detail::addRawPoint(q.cast<double>() - origin, tiles_.raw.data() + k * kChannels);
-    }
-  }
-  // Super-tiles of kSuper x kSuper tiles, so that most of a large sphere is decided
-  // kSuper^2 tiles at a time.
-  supers_.reset((tiles_across + kSuper - 1) / kSuper, (tiles_down + kSuper - 1) / kSuper);
-  for (int ty = 0; ty < tiles_down; ++ty) {
-    for (int tx = 0; tx < tiles_across; ++tx) {
-      const std::size_t k = static_cast<std::size_t>(ty) * tiles_.across + tx;
-      if (tiles_.raw[k * kChannels] == 0.0) continue;
-      const std::size_t j = static_cast<std::size_t>(ty / kSuper) * supers_.across + tx / kSuper;
-      supers_.lo_x[j] = std::min(supers_.lo_x[j], tiles_.lo_x[k]);
-      supers_.lo_y[j] = std::min(supers_.lo_y[j], tiles_.lo_y[k]);
-      supers_.lo_z[j] = std::min(supers_.lo_z[j], tiles_.lo_z[k]);
-      supers_.hi_x[j] = std::max(supers_.hi_x[j], tiles_.hi_x[k]);
-      supers_.hi_y[j] = std::max(supers_.hi_y[j], tiles_.hi_y[k]);
-      supers_.hi_z[j] = std::max(supers_.hi_z[j], tiles_.hi_z[k]);
-      for (int c = 0; c < kChannels; ++c)
-        supers_.raw[j * kChannels + c] += tiles_.raw[k * kChannels + c];
-    }
-  }
-}
-
-template <typename PointT>
-void OrganizedLocalSurfaceEstimation<PointT>::sphereTiles(const Eigen::Vector3f& p, float r2,
-                                                          int u0, int v0, int u1, int v1,
-                                                          double* inner, double* outer) {
-  using organized_detail::Float4;
-  using organized_detail::Int4;
-  // Whole-tile decisions keep a relative margin of 1e-4 on r^2: far more than the float
-  // rounding of the box distances or of FLANN's d^2, so a tile called inside has every
-  // point inside by FLANN's test, and one called outside none.
-  const float in2 = r2 * (1.0F - 1e-4F), out2 = r2 * (1.0F + 1e-4F);
-  const Float4 px = {p.x(), p.x(), p.x(), p.x()}, py = {p.y(), p.y(), p.y(), p.y()},
-               pz = {p.z(), p.z(), p.z(), p.z()}, zero = {0.0F, 0.0F, 0.0F, 0.0F},
-               inside2 = {in2, in2, in2, in2}, outside2 = {out2, out2, out2, out2};
-  // Four boxes of a grid at once: lane l says inside (all points within the sphere),
-  // outside (none), or neither.
-  const auto classify = [&](const TileGrid& g, std::size_t k, Int4& inside, Int4& outside) {
-    Float4 lx, ly, lz, hx, hy, hz;
-    std::memcpy(&lx, g.lo_x.data() + k, sizeof(lx));
-    std::memcpy(&ly, g.lo_y.data() + k, sizeof(ly));
-    std::memcpy(&lz, g.lo_z.data() + k, sizeof(lz));
-    std::memcpy(&hx, g.hi_x.data() + k, sizeof(hx));
-    std::memcpy(&hy, g.hi_y.data() + k, sizeof(hy));
-    std::memcpy(&hz, g.hi_z.data() + k, sizeof(hz));
-    const auto gap = [&zero](Float4 lo, Float4 hi, Float4 c) {
-      const Float4 a = lo - c, b = c - hi;
-      const Float4 m = a > b ? a : b;
-      return m > zero ? m : zero;
-    };
-    const auto reach = [](Float4 lo, Float4 hi, Float4 c) {
-      const Float4 a = c - lo, b = hi - c;  // both >= 0 when c is inside [lo, hi]
-      const Float4 abs_a = a < 0 ? -a : a, abs_b = b < 0 ? -b : b;
-      return abs_a > abs_b ? abs_a : abs_b;
-    };
-    const Float4 gx = gap(lx, hx, px), gy = gap(ly, hy, py), gz = gap(lz, hz, pz);
-    const Float4 fx = reach(lx, hx, px), fy = reach(ly, hy, py), fz = reach(lz, hz, pz);
-    const Float4 near2 = gx * gx + gy * gy + gz * gz, far2 = fx * fx + fy * fy + fz * fz;
-    outside = near2 > outside2;  // empty boxes: +inf
-    inside = far2 < inside2;
-  };
-  straddling_.clear();
-  double whole[kChannels] = {};     // raw moments of the tiles wholly inside
-  double straddle[kChannels] = {};  // raw moments of the straddling tiles, whole
-  const auto addRaw = [](const double* raw, double* to) {
-    for (int c = 0; c < kChannels; ++c) to[c] += raw[c];
-  };
-  // Lane masks as bits: a loop over the set bits mispredicts once, a branch per lane often.
-  const auto bits = [](const Int4& lanes) {
-    return static_cast<unsigned>((lanes[0] & 1) | (lanes[1] & 2) | (lanes[2] & 4) | (lanes[3] & 8));
-  };
-  const auto lowest = [](unsigned& mask) {
-    const int lane = __builtin_ctz(mask);
-    mask &= mask - 1;
-    return lane;
-  };
-  constexpr int kSpan = kTile * kSuper;
-  const int tiles_down = tiles_.down;
-  const int sx_first = u0 / kSpan, sx_last = u1 / kSpan;
-  for (int sy = v0 / kSpan; sy <= v1 / kSpan; ++sy) {
-    const int ty1 = std::min(tiles_down, (sy + 1) * kSuper) - 1;
-    for (int group = sx_first / 4 * 4; group <= sx_last; group += 4) {
-      Int4 super_inside, super_outside;
-      const std::size_t super_k0 = static_cast<std::size_t>(sy) * supers_.across + group;
-      classify(supers_, super_k0, super_inside, super_outside);
-      // Lanes of the group outside the window's super-tile columns are skipped.
-      const unsigned in_window = (0xFu << std::max(0, sx_first - group)) &
-                                 (0xFu >> std::max(0, group + 3 - sx_last)) & 0xFu;
-      unsigned inside = bits(super_inside) & in_window;
-      unsigned open = ~(bits(super_outside) | bits(super_inside)) & in_window;
-      while (inside) addRaw(supers_.raw.data() + (super_k0 + lowest(inside)) * kChannels, whole);
-      while (open) {
-        const int sx = group + lowest(open);
-        for (int ty = sy * kSuper; ty <= ty1; ++ty) {
-          const std::size_t k0 = static_cast<std::size_t>(ty) * tiles_.across + sx * kSuper;
-          Int4 tile_inside, tile_outside;
-          classify(tiles_, k0, tile_inside, tile_outside);
-          unsigned tiles_in = bits(tile_inside);
-          unsigned tiles_open = ~(bits(tile_outside) | tiles_in) & 0xFu;
-          while (tiles_in) addRaw(tiles_.raw.data() + (k0 + lowest(tiles_in)) * kChannels, whole);
-          while (tiles_open) {
-            const int t = lowest(tiles_open);
-            addRaw(tiles_.raw.data() + (k0 + t) * kChannels, straddle);
-            straddling_.push_back({(sx * kSuper + t) * kTile, ty * kTile});
-          }
-        }
-      }
-    }
-  }
-  const Eigen::Vector3d e = (p - origin_).cast<double>();
-  organized_detail::addRawAbout(whole, e, inner);
-  addRaw(whole, straddle);
-  organized_detail::addRawAbout(straddle, e, outer);
-}
-
-template <typename PointT>
-void OrganizedLocalSurfaceEstimation<PointT>::straddlingPoints(const Eigen::Vector3f& p, float r2,
-                                                               double* sums) const {
-  const int width = static_cast<int>(this->input_->width);
-  const int height = static_cast<int>(this->input_->height);
-  // In float lanes about p: a few hundred points per lane at most and d d^T below r^2, so
-  // the lanes keep ~1e-6 relative, far below any margin of a label.
-  organized_detail::RowMoments moments;
-  for (const auto& corner : straddling_) {
-    const int x0 = corner.first, x1 = std::min(width, x0 + kTile) - 1;
-    const int y1 = std::min(height, corner.second + kTile) - 1;
-    for (int y = corner.second; y <= y1; ++y) {
-      const std::size_t at = static_cast<std::size_t>(y) * width + x0;
-      organized_detail::accumulateRow(xs_.data() + at, ys_.data() + at, zs_.data() + at,
-                                      x1 - x0 + 1, p, r2, moments);
-    }
-  }
-  organized_detail::reduceMoments(moments, sums);
 }
 
 template <typename PointT>
@@ -537,34 +278,13 @@ bool OrganizedLocalSurfaceEstimation<PointT>::estimateBox(pcl::index_t i, pcl::N
 }
 
 template <typename PointT>
-void OrganizedLocalSurfaceEstimation<PointT>::estimateSphere(pcl::index_t i, pcl::Normal& out,
-                                                             int& count) {
-  const auto& cloud = *this->input_;
-  const int width = static_cast<int>(cloud.width), height = static_cast<int>(cloud.height);
-  const int u = i % width, v = i / width;
-  const float r = static_cast<float>(this->search_radius_);
-  const float r2 = r * r;
-  const Eigen::Vector3f p = cloud[i].getVector3fMap();
-  int half_u = 0, half_v = 0;
-  projection_.window(p, r, half_u, half_v);
-  const int u0 = std::max(0, u - std::min(half_u, width)), u1 = std::min(width - 1, u + half_u);
-  const int v0 = std::max(0, v - std::min(half_v, height)), v1 = std::min(height - 1, v + half_v);
-
-  // The tiles bracket the sphere; often that settles the label (NeighbourhoodBracket).
-  double sums[10] = {}, outer[10] = {};
-  sphereTiles(p, r2, u0, v0, u1, v1, sums, outer);
-  if (!exact_only_ && bracket_.decide(sums, outer, plane_.normal.template cast<double>(), out,
-                                      count) != NeighbourhoodBracket::Verdict::kUncertain)
-    return;
-
-  // Eq. 10: the kd-tree's sphere, exactly: the straddling tiles point by point.
+void OrganizedLocalSurfaceEstimation<PointT>::exactSurface(const double* sums, pcl::Normal& out,
+                                                           int& count) {
   ++exact_count_;
-  straddlingPoints(p, r2, sums);
   constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
   out.normal_x = out.normal_y = out.normal_z = out.curvature = kNaN;
   count = static_cast<int>(std::lround(sums[0]));
   if (count < decisions_.n_neighbors || count < 3) return;
-
   // Eq. 11: C = E[d d^T] - E[d] E[d]^T about p.
   const double inv_n = 1.0 / sums[0];
   const Eigen::Vector3d mean(sums[1] * inv_n, sums[2] * inv_n, sums[3] * inv_n);
@@ -575,23 +295,100 @@ void OrganizedLocalSurfaceEstimation<PointT>::estimateSphere(pcl::index_t i, pcl
 }
 
 template <typename PointT>
-void OrganizedLocalSurfaceEstimation<PointT>::estimate(pcl::index_t i, pcl::Normal& out,
-                                                       int& count) {
+template <typename Write>
+void OrganizedLocalSurfaceEstimation<PointT>::estimateAll(Write write) {
   constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
-  out.normal_x = out.normal_y = out.normal_z = out.curvature = kNaN;
-  count = 0;
-  if (!(*this->input_)[i].getVector3fMap().allFinite()) return;
-  if (!exact_only_ && estimateBox(i, out, count)) return;
-  out.normal_x = out.normal_y = out.normal_z = out.curvature = kNaN;
-  estimateSphere(i, out, count);
+  const auto& cloud = *this->input_;
+  const auto& indices = *this->indices_;
+  const int width = static_cast<int>(cloud.width), height = static_cast<int>(cloud.height);
+  exact_count_ = 0;
+
+  // The box estimate first; what it leaves open waits for its image tile's group.
+  const int tiles_across = (width + SphereTileGrid::kTile - 1) / SphereTileGrid::kTile;
+  const int tiles_down = (height + SphereTileGrid::kTile - 1) / SphereTileGrid::kTile;
+  const auto tileOf = [&](pcl::index_t i) {
+    return (i / width) / SphereTileGrid::kTile * tiles_across + (i % width) / SphereTileGrid::kTile;
+  };
+  pending_.clear();
+  tile_starts_.assign(static_cast<std::size_t>(tiles_across) * tiles_down + 1, 0);
+  for (std::size_t k = 0; k < indices.size(); ++k) {
+    const pcl::index_t i = indices[k];
+    pcl::Normal out;
+    out.normal_x = out.normal_y = out.normal_z = out.curvature = kNaN;
+    int count = 0;
+    if (!cloud[i].getVector3fMap().allFinite() || (!exact_only_ && estimateBox(i, out, count))) {
+      write(k, i, out, count);
+      continue;
+    }
+    pending_.push_back({i, k});
+    ++tile_starts_[tileOf(i) + 1];
+  }
+  // Counting sort by tile: O(n), no comparisons, stable (raster order inside a tile).
+  for (std::size_t t = 1; t < tile_starts_.size(); ++t) tile_starts_[t] += tile_starts_[t - 1];
+  grouped_.resize(pending_.size());
+  tile_fill_.assign(tile_starts_.begin(), tile_starts_.end() - 1);
+  for (const auto& entry : pending_) grouped_[tile_fill_[tileOf(entry.first)]++] = entry;
+
+  const float r = static_cast<float>(this->search_radius_), r2 = r * r;
+  const Eigen::Vector3d n = plane_.normal.template cast<double>();
+  for (std::size_t t = 0; t + 1 < tile_starts_.size(); ++t) {
+    const std::size_t begin = tile_starts_[t], end = tile_starts_[t + 1];
+    if (begin == end) continue;
+    // The group's box and the union of its points' conservative windows.
+    Eigen::Vector3f lo = cloud[grouped_[begin].first].getVector3fMap(), hi = lo;
+    int u0 = width, v0 = height, u1 = -1, v1 = -1;
+    for (std::size_t g = begin; g < end; ++g) {
+      const pcl::index_t i = grouped_[g].first;
+      const Eigen::Vector3f p = cloud[i].getVector3fMap();
+      lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+      int half_u = 0, half_v = 0;
+      projection_.window(p, r, half_u, half_v);
+      const int u = i % width, v = i / width;
+      u0 = std::min(u0, std::max(0, u - std::min(half_u, width)));
+      u1 = std::max(u1, std::min(width - 1, u + half_u));
+      v0 = std::min(v0, std::max(0, v - std::min(half_v, height)));
+      v1 = std::max(v1, std::min(height - 1, v + half_v));
+    }
+    grid_.classifyGroup(lo, hi, r2, u0, v0, u1, v1);
+
+    // One verdict for the whole group when its bracket settles every point's label.
+    if (!exact_only_ && end - begin > 1) {
+      double inner[SphereTileGrid::kChannels] = {}, outer[SphereTileGrid::kChannels] = {};
+      grid_.groupBracket(lo, inner, outer);
+      pcl::Normal out;
+      int count = 0;
+      if (bracket_.decide(inner, outer, n, out, count) !=
+          NeighbourhoodBracket::Verdict::kUncertain) {
+        for (std::size_t g = begin; g < end; ++g)
+          write(grouped_[g].second, grouped_[g].first, out, count);
+        continue;
+      }
+    }
+    for (std::size_t g = begin; g < end; ++g) {
+      const pcl::index_t i = grouped_[g].first;
+      const Eigen::Vector3f p = cloud[i].getVector3fMap();
+      double sums[SphereTileGrid::kChannels] = {}, outer[SphereTileGrid::kChannels] = {};
+      grid_.pointBracket(p, r2, sums, outer);
+      pcl::Normal out;
+      int count = 0;
+      if (exact_only_ || bracket_.decide(sums, outer, n, out, count) ==
+                             NeighbourhoodBracket::Verdict::kUncertain) {
+        // Eq. 10: the kd-tree's sphere, exactly: the straddling tiles point by point.
+        grid_.addStraddlingPoints(p, r2, sums);
+        exactSurface(sums, out, count);
+      }
+      write(grouped_[g].second, i, out, count);
+    }
+  }
 }
 
 template <typename PointT>
 void OrganizedLocalSurfaceEstimation<PointT>::computeFeature(PointCloudOut& output) {
-  exact_count_ = 0;
   neighbour_counts_.resize(this->indices_->size());
-  for (std::size_t k = 0; k < this->indices_->size(); ++k)
-    estimate((*this->indices_)[k], output[k], neighbour_counts_[k]);
+  estimateAll([&](std::size_t k, pcl::index_t, const pcl::Normal& normal, int count) {
+    output[k] = normal;
+    neighbour_counts_[k] = count;
+  });
 }
 
 template <typename PointT>
@@ -613,11 +410,10 @@ void OrganizedLocalSurfaceEstimation<PointT>::computeAligned(pcl::PointCloud<pcl
   neighbour_counts_.clear();
   if (!initCompute()) return;
   // Written in place: no per-index output cloud to allocate and scatter.
-  for (const auto i : *this->indices_) {
-    int count = 0;
-    estimate(i, normals[i], count);
+  estimateAll([&](std::size_t, pcl::index_t i, const pcl::Normal& normal, int count) {
+    normals[i] = normal;
     if (counts) (*counts)[i] = static_cast<std::uint32_t>(count);
-  }
+  });
   this->deinitCompute();
 }
 

@@ -1,0 +1,86 @@
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace pcl_greenseg {
+
+/// The points of an organized cloud in 4 x 4 pixel tiles and 16 x 16 super-tiles, each
+/// with its bounding box and raw moments, to gather the moments of the sphere of Eq. 10
+/// around a point without visiting most of its points: a tile wholly inside or wholly
+/// outside the sphere costs O(1), only the tiles on the sphere's surface are tested pixel
+/// by pixel (with FLANN's arithmetic, so the sphere is the kd-tree's).
+///
+/// Queries come in groups: the tiles of a window are classified once against the box of a
+/// group of nearby points (wholly inside every point's sphere, wholly outside every one's,
+/// or open), and each point of the group then classifies only the open tiles. Points of
+/// one image tile lie within millimetres of each other on a surface, so the open tiles are
+/// little more than one point's straddling tiles.
+///
+/// Moments are n, sum d, sum d d^T (d = q - p) in the order n, x, y, z, xx, xy, xz, yy, yz,
+/// zz. Buffers persist: frames of one size allocate nothing.
+class SphereTileGrid {
+ public:
+  static constexpr int kTile = 4;   ///< pixels per tile side
+  static constexpr int kSuper = 4;  ///< tiles per super-tile side
+  static constexpr int kChannels = 10;
+
+  /// Starts a frame: every pixel invalid. `origin` (near the points: the camera) anchors
+  /// the raw moments, which are kept in double.
+  void reset(int width, int height, const Eigen::Vector3f& origin);
+  /// Pixel i holds a point of P_valid.
+  void setPoint(std::size_t i, const Eigen::Vector3f& q) {
+    xs_[i] = q.x(), ys_[i] = q.y(), zs_[i] = q.z();
+  }
+  /// Builds the tiles from the points set since reset().
+  void build();
+
+  /// Classifies the tiles of the pixel box [u0, u1] x [v0, v1] against the spheres of
+  /// radius^2 r2 around every point of the box [lo, hi]. The box of pixels must hold each
+  /// of those spheres' points (a union of conservative windows).
+  void classifyGroup(const Eigen::Vector3f& lo, const Eigen::Vector3f& hi, float r2, int u0, int v0,
+                     int u1, int v1);
+  /// Moments about `at` of the group's tiles wholly inside every sphere (added to `inner`)
+  /// and of those not wholly outside every sphere (`outer`): a bracket of each sphere.
+  void groupBracket(const Eigen::Vector3f& at, double* inner, double* outer) const;
+  /// For p in the group's box: moments about p of the tiles wholly inside p's sphere
+  /// (`inner`) and of those and the tiles straddling its surface (`outer`).
+  void pointBracket(const Eigen::Vector3f& p, float r2, double* inner, double* outer);
+  /// After pointBracket(p): adds the points of the straddling tiles inside the sphere,
+  /// tested one by one; `inner` then holds p's sphere exactly.
+  void addStraddlingPoints(const Eigen::Vector3f& p, float r2, double* inner) const;
+
+ private:
+  /// Boxes in float, structure of arrays: four are classified at once.
+  struct Boxes {
+    std::vector<float> lo_x, lo_y, lo_z, hi_x, hi_y, hi_z;
+    void assignEmpty(std::size_t n);  ///< lo = +inf, hi = -inf: outside every sphere
+    void copy(std::size_t to, const Boxes& from, std::size_t at);
+  };
+  struct Grid {
+    Boxes boxes;
+    std::vector<double> raw;   ///< kChannels per tile: n, sum q, sum q q^T about origin_
+    int across = 0, down = 0;  ///< across padded to a multiple of 4
+  };
+  static void resetGrid(Grid& grid, int across, int down);
+
+  int width_ = 0, height_ = 0;
+  Eigen::Vector3f origin_ = Eigen::Vector3f::Zero();
+  std::vector<float> xs_, ys_, zs_;  ///< planar; invalid pixels far away (1e15)
+  Grid tiles_, supers_;
+
+  // The last group: its inside tiles summed, its open tiles' boxes, moments and corners.
+  double group_inside_[kChannels] = {};
+  double group_open_[kChannels] = {};
+  Boxes open_;
+  std::vector<const double*> open_raw_;
+  std::vector<std::pair<int, int>> open_corner_;
+  std::size_t open_count_ = 0;
+  std::vector<std::pair<int, int>> straddling_;  ///< pixel corners of p's straddling tiles
+};
+
+}  // namespace pcl_greenseg

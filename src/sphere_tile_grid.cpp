@@ -1,0 +1,325 @@
+#include "pcl_greenseg/sphere_tile_grid.h"
+
+#include <algorithm>
+#include <cstring>
+#include <limits>
+
+namespace pcl_greenseg {
+
+namespace {
+
+// Four lanes of GCC/Clang vector extensions: SSE2 on x86-64, NEON on ARM, no intrinsics.
+typedef float Float4 __attribute__((vector_size(16)));
+typedef int Int4 __attribute__((vector_size(16)));
+
+constexpr float kFar = 1e15F;  // invalid pixels: the sphere test drops them, 0 * far is 0
+constexpr int kChannels = SphereTileGrid::kChannels;
+
+Float4 broadcast(float x) { return Float4{x, x, x, x}; }
+
+unsigned laneBits(const Int4& lanes) {
+  return static_cast<unsigned>((lanes[0] & 1) | (lanes[1] & 2) | (lanes[2] & 4) | (lanes[3] & 8));
+}
+
+/// The lowest set bit's lane, cleared: a loop over set bits mispredicts once per loop.
+int takeLowest(unsigned& bits) {
+  const int lane = __builtin_ctz(bits);
+  bits &= bits - 1;
+  return lane;
+}
+
+/// A query box [lo, hi] (a point when lo = hi) in lanes, with the sphere's radius^2 and a
+/// relative margin of 1e-4 on it: far more than the float rounding of the box distances
+/// or of FLANN's d^2, so a box called inside has every point inside by FLANN's test for
+/// every query point, and one called outside none.
+struct Query {
+  Float4 lx, ly, lz, hx, hy, hz, inside2, outside2;
+  Query(const Eigen::Vector3f& lo, const Eigen::Vector3f& hi, float r2)
+      : lx(broadcast(lo.x())),
+        ly(broadcast(lo.y())),
+        lz(broadcast(lo.z())),
+        hx(broadcast(hi.x())),
+        hy(broadcast(hi.y())),
+        hz(broadcast(hi.z())),
+        inside2(broadcast(r2 * (1.0F - 1e-4F))),
+        outside2(broadcast(r2 * (1.0F + 1e-4F))) {}
+};
+
+Float4 load4(const std::vector<float>& values, std::size_t k) {
+  Float4 lanes;
+  std::memcpy(&lanes, values.data() + k, sizeof(lanes));
+  return lanes;
+}
+
+/// Four boxes at once against the query: bit l of `inside` when every point of box l is
+/// within r of every query point, of `outside` when none is within r of any. Empty boxes
+/// (lo = +inf, hi = -inf) are outside.
+template <typename Boxes>
+void classify4(const Boxes& boxes, std::size_t k, const Query& q, unsigned& inside,
+               unsigned& outside) {
+  const Float4 zero = broadcast(0.0F);
+  const auto gap = [&zero](Float4 lo, Float4 hi, Float4 qlo, Float4 qhi) {
+    const Float4 a = lo - qhi, b = qlo - hi;
+    const Float4 m = a > b ? a : b;
+    return m > zero ? m : zero;
+  };
+  const auto reach = [](Float4 lo, Float4 hi, Float4 qlo, Float4 qhi) {
+    const Float4 a = hi - qlo, b = qhi - lo;
+    return a > b ? a : b;
+  };
+  const Float4 lx = load4(boxes.lo_x, k), ly = load4(boxes.lo_y, k), lz = load4(boxes.lo_z, k);
+  const Float4 hx = load4(boxes.hi_x, k), hy = load4(boxes.hi_y, k), hz = load4(boxes.hi_z, k);
+  const Float4 gx = gap(lx, hx, q.lx, q.hx), gy = gap(ly, hy, q.ly, q.hy),
+               gz = gap(lz, hz, q.lz, q.hz);
+  const Float4 fx = reach(lx, hx, q.lx, q.hx), fy = reach(ly, hy, q.ly, q.hy),
+               fz = reach(lz, hz, q.lz, q.hz);
+  const Float4 near2 = gx * gx + gy * gy + gz * gz, far2 = fx * fx + fy * fy + fz * fz;
+  outside = laneBits(near2 > q.outside2);
+  inside = laneBits(far2 < q.inside2);
+}
+
+void addRaw(const double* raw, double* to) {
+  for (int c = 0; c < kChannels; ++c) to[c] += raw[c];
+}
+
+/// Raw moments about the origin to moments about e (origin coordinates): sum d = S1 - n e,
+/// sum d d^T = S2 - e S1^T - S1 e^T + n e e^T. Added into `to`.
+void addRawAbout(const double* raw, const Eigen::Vector3d& e, double* to) {
+  const double n = raw[0], sx = raw[1], sy = raw[2], sz = raw[3];
+  to[0] += n;
+  to[1] += sx - n * e.x(), to[2] += sy - n * e.y(), to[3] += sz - n * e.z();
+  to[4] += raw[4] - 2.0 * e.x() * sx + n * e.x() * e.x();
+  to[5] += raw[5] - e.x() * sy - e.y() * sx + n * e.x() * e.y();
+  to[6] += raw[6] - e.x() * sz - e.z() * sx + n * e.x() * e.z();
+  to[7] += raw[7] - 2.0 * e.y() * sy + n * e.y() * e.y();
+  to[8] += raw[8] - e.y() * sz - e.z() * sy + n * e.y() * e.z();
+  to[9] += raw[9] - 2.0 * e.z() * sz + n * e.z() * e.z();
+}
+
+/// Moments about p of pixels inside the sphere, in float lanes: the sphere test as FLANN
+/// draws it (d^2 < r^2, summed left to right in float), weight 0 or 1 without a branch.
+/// A few hundred points per lane at most and d d^T below r^2, so the lanes keep ~1e-6
+/// relative, far below any margin of a label.
+struct LaneMoments {
+  Float4 acc[kChannels] = {};
+  float tail[kChannels] = {};
+};
+
+void accumulateRow(const float* xs, const float* ys, const float* zs, int count,
+                   const Eigen::Vector3f& p, float r2, LaneMoments& m) {
+  const Float4 px = broadcast(p.x()), py = broadcast(p.y()), pz = broadcast(p.z()),
+               radius2 = broadcast(r2);
+  const Int4 one_bits = {0x3f800000, 0x3f800000, 0x3f800000, 0x3f800000};  // 1.0F
+  Float4* acc = m.acc;
+  int x = 0;
+  for (; x + 4 <= count; x += 4) {
+    Float4 qx, qy, qz;
+    std::memcpy(&qx, xs + x, sizeof(qx));
+    std::memcpy(&qy, ys + x, sizeof(qy));
+    std::memcpy(&qz, zs + x, sizeof(qz));
+    const Float4 dx = qx - px, dy = qy - py, dz = qz - pz;
+    Float4 d2 = dx * dx;
+    d2 = d2 + dy * dy;
+    d2 = d2 + dz * dz;
+    const Int4 w_bits = (d2 < radius2) & one_bits;
+    Float4 w;
+    std::memcpy(&w, &w_bits, sizeof(w));
+    const Float4 wx = w * dx, wy = w * dy, wz = w * dz;
+    acc[0] += w, acc[1] += wx, acc[2] += wy, acc[3] += wz;
+    acc[4] += wx * dx, acc[5] += wx * dy, acc[6] += wx * dz;
+    acc[7] += wy * dy, acc[8] += wy * dz, acc[9] += wz * dz;
+  }
+  float* tail = m.tail;
+  for (; x < count; ++x) {
+    const float dx = xs[x] - p.x(), dy = ys[x] - p.y(), dz = zs[x] - p.z();
+    float d2 = dx * dx;
+    d2 += dy * dy;
+    d2 += dz * dz;
+    if (!(d2 < r2)) continue;
+    tail[0] += 1.0F, tail[1] += dx, tail[2] += dy, tail[3] += dz;
+    tail[4] += dx * dx, tail[5] += dx * dy, tail[6] += dx * dz;
+    tail[7] += dy * dy, tail[8] += dy * dz, tail[9] += dz * dz;
+  }
+}
+
+}  // namespace
+
+void SphereTileGrid::Boxes::assignEmpty(std::size_t n) {
+  constexpr float kInf = std::numeric_limits<float>::infinity();
+  for (auto* lo : {&lo_x, &lo_y, &lo_z}) lo->assign(n, kInf);
+  for (auto* hi : {&hi_x, &hi_y, &hi_z}) hi->assign(n, -kInf);
+}
+
+void SphereTileGrid::Boxes::copy(std::size_t to, const Boxes& from, std::size_t at) {
+  lo_x[to] = from.lo_x[at], lo_y[to] = from.lo_y[at], lo_z[to] = from.lo_z[at];
+  hi_x[to] = from.hi_x[at], hi_y[to] = from.hi_y[at], hi_z[to] = from.hi_z[at];
+}
+
+void SphereTileGrid::resetGrid(Grid& grid, int across, int down) {
+  grid.across = (across + 3) / 4 * 4;
+  grid.down = down;
+  const std::size_t n = static_cast<std::size_t>(grid.across) * down;
+  grid.boxes.assignEmpty(n);
+  grid.raw.assign(n * kChannels, 0.0);
+}
+
+void SphereTileGrid::reset(int width, int height, const Eigen::Vector3f& origin) {
+  width_ = width;
+  height_ = height;
+  origin_ = origin;
+  const std::size_t n = static_cast<std::size_t>(width) * height;
+  xs_.assign(n, kFar);
+  ys_.assign(n, kFar);
+  zs_.assign(n, kFar);
+}
+
+void SphereTileGrid::build() {
+  const int tiles_across = (width_ + kTile - 1) / kTile;
+  const int tiles_down = (height_ + kTile - 1) / kTile;
+  resetGrid(tiles_, tiles_across, tiles_down);
+  Boxes& box = tiles_.boxes;
+  const Eigen::Vector3d origin = origin_.cast<double>();
+  for (int v = 0; v < height_; ++v) {
+    const std::size_t row = static_cast<std::size_t>(v / kTile) * tiles_.across;
+    for (int u = 0; u < width_; ++u) {
+      const std::size_t i = static_cast<std::size_t>(v) * width_ + u;
+      if (xs_[i] == kFar) continue;
+      const std::size_t k = row + u / kTile;
+      const float x = xs_[i], y = ys_[i], z = zs_[i];
+      box.lo_x[k] = std::min(box.lo_x[k], x), box.hi_x[k] = std::max(box.hi_x[k], x);
+      box.lo_y[k] = std::min(box.lo_y[k], y), box.hi_y[k] = std::max(box.hi_y[k], y);
+      box.lo_z[k] = std::min(box.lo_z[k], z), box.hi_z[k] = std::max(box.hi_z[k], z);
+      const Eigen::Vector3d q = Eigen::Vector3d(x, y, z) - origin;
+      double* raw = tiles_.raw.data() + k * kChannels;
+      raw[0] += 1.0, raw[1] += q.x(), raw[2] += q.y(), raw[3] += q.z();
+      raw[4] += q.x() * q.x(), raw[5] += q.x() * q.y(), raw[6] += q.x() * q.z();
+      raw[7] += q.y() * q.y(), raw[8] += q.y() * q.z(), raw[9] += q.z() * q.z();
+    }
+  }
+  resetGrid(supers_, (tiles_across + kSuper - 1) / kSuper, (tiles_down + kSuper - 1) / kSuper);
+  Boxes& super = supers_.boxes;
+  for (int ty = 0; ty < tiles_down; ++ty) {
+    for (int tx = 0; tx < tiles_across; ++tx) {
+      const std::size_t k = static_cast<std::size_t>(ty) * tiles_.across + tx;
+      if (tiles_.raw[k * kChannels] == 0.0) continue;
+      const std::size_t j = static_cast<std::size_t>(ty / kSuper) * supers_.across + tx / kSuper;
+      super.lo_x[j] = std::min(super.lo_x[j], box.lo_x[k]);
+      super.lo_y[j] = std::min(super.lo_y[j], box.lo_y[k]);
+      super.lo_z[j] = std::min(super.lo_z[j], box.lo_z[k]);
+      super.hi_x[j] = std::max(super.hi_x[j], box.hi_x[k]);
+      super.hi_y[j] = std::max(super.hi_y[j], box.hi_y[k]);
+      super.hi_z[j] = std::max(super.hi_z[j], box.hi_z[k]);
+      addRaw(tiles_.raw.data() + k * kChannels, supers_.raw.data() + j * kChannels);
+    }
+  }
+}
+
+void SphereTileGrid::classifyGroup(const Eigen::Vector3f& lo, const Eigen::Vector3f& hi, float r2,
+                                   int u0, int v0, int u1, int v1) {
+  std::fill(group_inside_, group_inside_ + kChannels, 0.0);
+  std::fill(group_open_, group_open_ + kChannels, 0.0);
+  for (auto* values :
+       {&open_.lo_x, &open_.lo_y, &open_.lo_z, &open_.hi_x, &open_.hi_y, &open_.hi_z})
+    values->clear();
+  open_raw_.clear();
+  open_corner_.clear();
+  const Query query(lo, hi, r2);
+  const auto open = [this](std::size_t k, int tx, int ty) {
+    const Boxes& box = tiles_.boxes;
+    open_.lo_x.push_back(box.lo_x[k]), open_.lo_y.push_back(box.lo_y[k]);
+    open_.lo_z.push_back(box.lo_z[k]), open_.hi_x.push_back(box.hi_x[k]);
+    open_.hi_y.push_back(box.hi_y[k]), open_.hi_z.push_back(box.hi_z[k]);
+    const double* raw = tiles_.raw.data() + k * kChannels;
+    open_raw_.push_back(raw);
+    open_corner_.emplace_back(tx * kTile, ty * kTile);
+    addRaw(raw, group_open_);
+  };
+  // Tiles beyond the window but inside a visited super-tile change nothing: every sphere
+  // lies in the window, and the classification of any tile is right on its own.
+  constexpr int kSpan = kTile * kSuper;
+  const int sx_first = u0 / kSpan, sx_last = u1 / kSpan;
+  for (int sy = v0 / kSpan; sy <= v1 / kSpan; ++sy) {
+    const int ty1 = std::min(tiles_.down, (sy + 1) * kSuper) - 1;
+    for (int group = sx_first / 4 * 4; group <= sx_last; group += 4) {
+      const std::size_t super_k0 = static_cast<std::size_t>(sy) * supers_.across + group;
+      unsigned inside = 0, outside = 0;
+      classify4(supers_.boxes, super_k0, query, inside, outside);
+      const unsigned in_window = (0xFu << std::max(0, sx_first - group)) &
+                                 (0xFu >> std::max(0, group + 3 - sx_last)) & 0xFu;
+      inside &= in_window;
+      unsigned descend = ~(outside | inside) & in_window;
+      while (inside)
+        addRaw(supers_.raw.data() + (super_k0 + takeLowest(inside)) * kChannels, group_inside_);
+      while (descend) {
+        const int sx = group + takeLowest(descend);
+        for (int ty = sy * kSuper; ty <= ty1; ++ty) {
+          const std::size_t k0 = static_cast<std::size_t>(ty) * tiles_.across + sx * kSuper;
+          unsigned tiles_in = 0, tiles_out = 0;
+          classify4(tiles_.boxes, k0, query, tiles_in, tiles_out);
+          unsigned tiles_open = ~(tiles_out | tiles_in) & 0xFu;
+          while (tiles_in)
+            addRaw(tiles_.raw.data() + (k0 + takeLowest(tiles_in)) * kChannels, group_inside_);
+          while (tiles_open) {
+            const int t = takeLowest(tiles_open);
+            open(k0 + t, sx * kSuper + t, ty);
+          }
+        }
+      }
+    }
+  }
+  open_count_ = open_raw_.size();
+  // Pad to whole lanes with empty boxes, outside every sphere.
+  constexpr float kInf = std::numeric_limits<float>::infinity();
+  while (open_.lo_x.size() % 4 != 0) {
+    for (auto* values : {&open_.lo_x, &open_.lo_y, &open_.lo_z}) values->push_back(kInf);
+    for (auto* values : {&open_.hi_x, &open_.hi_y, &open_.hi_z}) values->push_back(-kInf);
+  }
+}
+
+void SphereTileGrid::groupBracket(const Eigen::Vector3f& at, double* inner, double* outer) const {
+  const Eigen::Vector3d e = (at - origin_).cast<double>();
+  double all[kChannels];
+  for (int c = 0; c < kChannels; ++c) all[c] = group_inside_[c] + group_open_[c];
+  addRawAbout(group_inside_, e, inner);
+  addRawAbout(all, e, outer);
+}
+
+void SphereTileGrid::pointBracket(const Eigen::Vector3f& p, float r2, double* inner,
+                                  double* outer) {
+  straddling_.clear();
+  double whole[kChannels], straddle[kChannels] = {};
+  std::copy(group_inside_, group_inside_ + kChannels, whole);
+  const Query query(p, p, r2);
+  for (std::size_t k = 0; k < open_count_; k += 4) {
+    unsigned inside = 0, outside = 0;
+    classify4(open_, k, query, inside, outside);
+    unsigned straddling = ~(inside | outside) & 0xFu;  // padded lanes are outside
+    while (inside) addRaw(open_raw_[k + takeLowest(inside)], whole);
+    while (straddling) {
+      const std::size_t j = k + takeLowest(straddling);
+      addRaw(open_raw_[j], straddle);
+      straddling_.push_back(open_corner_[j]);
+    }
+  }
+  const Eigen::Vector3d e = (p - origin_).cast<double>();
+  addRawAbout(whole, e, inner);
+  addRaw(whole, straddle);
+  addRawAbout(straddle, e, outer);
+}
+
+void SphereTileGrid::addStraddlingPoints(const Eigen::Vector3f& p, float r2, double* inner) const {
+  LaneMoments moments;
+  for (const auto& corner : straddling_) {
+    const int x0 = corner.first, x1 = std::min(width_, x0 + kTile) - 1;
+    const int y1 = std::min(height_, corner.second + kTile) - 1;
+    for (int y = corner.second; y <= y1; ++y) {
+      const std::size_t at = static_cast<std::size_t>(y) * width_ + x0;
+      accumulateRow(xs_.data() + at, ys_.data() + at, zs_.data() + at, x1 - x0 + 1, p, r2, moments);
+    }
+  }
+  for (int c = 0; c < kChannels; ++c)
+    inner[c] += static_cast<double>(moments.acc[c][0]) + moments.acc[c][1] + moments.acc[c][2] +
+                moments.acc[c][3] + moments.tail[c];
+}
+
+}  // namespace pcl_greenseg
