@@ -110,6 +110,9 @@ class OrganizedLocalSurfaceEstimation : public pcl::Feature<PointT, pcl::Normal>
   void boxSums(int u0, int v0, int u1, int v1, std::int64_t* sums) const;
   /// n^2 times the covariance of the points behind `sums`, in fixed-point units squared.
   static Eigen::Matrix3d scaledCovariance(const std::int64_t* sums);
+  /// Normal (z up) and kappa of a unit-trace covariance without an eigen solver, when they
+  /// make a clear candidate of rho_min and kappa_max; false otherwise.
+  bool floorSurface(const Eigen::Matrix3d& unit_trace, pcl::Normal& out) const;
   /// Box estimate of point i; false when it is not certified.
   bool estimateBox(pcl::index_t i, pcl::Normal& out, int& count) const;
   /// Normal, kappa and |N_i| from the sphere's exact moments (Eqs. 11-12, 15).

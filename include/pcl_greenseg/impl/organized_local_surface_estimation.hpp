@@ -167,6 +167,41 @@ Eigen::Matrix3d OrganizedLocalSurfaceEstimation<PointT>::scaledCovariance(const 
 }
 
 template <typename PointT>
+bool OrganizedLocalSurfaceEstimation<PointT>::floorSurface(const Eigen::Matrix3d& unit_trace,
+                                                           pcl::Normal& out) const {
+  // adj(C) n = det(C) C^-1 n: the plane normal with C's smallest eigen direction amplified
+  // by lambda_1 lambda_2 / (lambda_0 lambda_k), so on a floor (lambda_0 << lambda_1) one
+  // step leaves an angle error of lambda_0 / lambda_1 times the plane's tilt. The adjugate
+  // stays defined when lambda_0 = 0.
+  const Eigen::Vector3d n = plane_.normal.template cast<double>();
+  const Eigen::Matrix3d& a = unit_trace;
+  Eigen::Matrix3d adjugate;
+  adjugate(0, 0) = a(1, 1) * a(2, 2) - a(1, 2) * a(2, 1);
+  adjugate(0, 1) = a(0, 2) * a(2, 1) - a(0, 1) * a(2, 2);
+  adjugate(0, 2) = a(0, 1) * a(1, 2) - a(0, 2) * a(1, 1);
+  adjugate(1, 1) = a(0, 0) * a(2, 2) - a(0, 2) * a(2, 0);
+  adjugate(1, 2) = a(0, 2) * a(1, 0) - a(0, 0) * a(1, 2);
+  adjugate(2, 2) = a(0, 0) * a(1, 1) - a(0, 1) * a(1, 0);
+  adjugate(1, 0) = adjugate(0, 1), adjugate(2, 0) = adjugate(0, 2), adjugate(2, 1) = adjugate(1, 2);
+  Eigen::Vector3d m = adjugate * n;
+  const double length = m.norm();
+  if (!(length > 1e-9)) return false;  // a line or a wall: the eigen solver decides
+  m /= length;
+  if (m.z() < 0.0) m = -m;
+  const double kappa = std::max(0.0, m.dot(a * m));  // Rayleigh quotient: lambda_0 to O(angle^2)
+  const double rho = std::abs(m.dot(n));
+  // Only a clear candidate is taken; anything else goes to the eigen solver and the margins.
+  if (!(rho >= decisions_.rho_min + margins_.rho &&
+        kappa <= decisions_.kappa_max * (1.0 - margins_.kappa)))
+    return false;
+  out.normal_x = static_cast<float>(m.x());
+  out.normal_y = static_cast<float>(m.y());
+  out.normal_z = static_cast<float>(m.z());
+  out.curvature = static_cast<float>(kappa);
+  return true;
+}
+
+template <typename PointT>
 bool OrganizedLocalSurfaceEstimation<PointT>::estimateBox(pcl::index_t i, pcl::Normal& out,
                                                           int& count) const {
   using organized_detail::Int128;
@@ -217,9 +252,12 @@ bool OrganizedLocalSurfaceEstimation<PointT>::estimateBox(pcl::index_t i, pcl::N
   const Eigen::Matrix3d c = scaledCovariance(s);  // n^2 C, Eq. 11
   const double trace = c.trace();
   if (!(trace > 0.0)) return false;
-  const Eigen::Matrix3f unit_trace = (c / trace).cast<float>();
-  // Closed-form eigen decomposition: the box answer is an estimate with margins anyway.
-  if (!organized_detail::surfaceFromCovariance(unit_trace, out, true)) return false;
+  const Eigen::Matrix3d unit_trace = c / trace;
+  // A clear floor needs no eigen solver: one inverse iteration from the plane normal.
+  // Closed-form eigen decomposition otherwise: the box answer is an estimate with margins.
+  if (!floorSurface(unit_trace, out) && !organized_detail::surfaceFromCovariance(
+                                            Eigen::Matrix3f(unit_trace.cast<float>()), out, true))
+    return false;
 
   // Points of the box far outside the sphere (a depth discontinuity: a table edge over the
   // floor) raise the in-plane spread about p above the disk's; the box moments on the plane
