@@ -55,7 +55,7 @@ Float4 load4(const std::vector<float>& values, std::size_t k) {
 /// within r of every query point, of `outside` when none is within r of any. Empty boxes
 /// (lo = +inf, hi = -inf) are outside.
 template <typename Boxes>
-void classify4(const Boxes& boxes, std::size_t k, const Query& q, unsigned& inside,
+inline __attribute__((always_inline)) void classify4(const Boxes& boxes, std::size_t k, const Query& q, unsigned& inside,
                unsigned& outside) {
   const Float4 zero = broadcast(0.0F);
   const auto gap = [&zero](Float4 lo, Float4 hi, Float4 qlo, Float4 qhi) {
@@ -96,51 +96,11 @@ void addRawAbout(const double* raw, const Eigen::Vector3d& e, double* to) {
   to[9] += raw[9] - 2.0 * e.z() * sz + n * e.z() * e.z();
 }
 
-/// Moments about p of pixels inside the sphere, in float lanes: the sphere test as FLANN
-/// draws it (d^2 < r^2, summed left to right in float), weight 0 or 1 without a branch.
-/// A few hundred points per lane at most and d d^T below r^2, so the lanes keep ~1e-6
-/// relative, far below any margin of a label.
+/// Moments about p in float lanes. A few hundred points per lane at most and d d^T below
+/// r^2, so the lanes keep ~1e-6 relative, far below any margin of a label.
 struct LaneMoments {
   Float4 acc[kChannels] = {};
-  float tail[kChannels] = {};
 };
-
-void accumulateRow(const float* xs, const float* ys, const float* zs, int count,
-                   const Eigen::Vector3f& p, float r2, LaneMoments& m) {
-  const Float4 px = broadcast(p.x()), py = broadcast(p.y()), pz = broadcast(p.z()),
-               radius2 = broadcast(r2);
-  const Int4 one_bits = {0x3f800000, 0x3f800000, 0x3f800000, 0x3f800000};  // 1.0F
-  Float4* acc = m.acc;
-  int x = 0;
-  for (; x + 4 <= count; x += 4) {
-    Float4 qx, qy, qz;
-    std::memcpy(&qx, xs + x, sizeof(qx));
-    std::memcpy(&qy, ys + x, sizeof(qy));
-    std::memcpy(&qz, zs + x, sizeof(qz));
-    const Float4 dx = qx - px, dy = qy - py, dz = qz - pz;
-    Float4 d2 = dx * dx;
-    d2 = d2 + dy * dy;
-    d2 = d2 + dz * dz;
-    const Int4 w_bits = (d2 < radius2) & one_bits;
-    Float4 w;
-    std::memcpy(&w, &w_bits, sizeof(w));
-    const Float4 wx = w * dx, wy = w * dy, wz = w * dz;
-    acc[0] += w, acc[1] += wx, acc[2] += wy, acc[3] += wz;
-    acc[4] += wx * dx, acc[5] += wx * dy, acc[6] += wx * dz;
-    acc[7] += wy * dy, acc[8] += wy * dz, acc[9] += wz * dz;
-  }
-  float* tail = m.tail;
-  for (; x < count; ++x) {
-    const float dx = xs[x] - p.x(), dy = ys[x] - p.y(), dz = zs[x] - p.z();
-    float d2 = dx * dx;
-    d2 += dy * dy;
-    d2 += dz * dz;
-    if (!(d2 < r2)) continue;
-    tail[0] += 1.0F, tail[1] += dx, tail[2] += dy, tail[3] += dz;
-    tail[4] += dx * dx, tail[5] += dx * dy, tail[6] += dx * dz;
-    tail[7] += dy * dy, tail[8] += dy * dz, tail[9] += dz * dz;
-  }
-}
 
 }  // namespace
 
@@ -167,7 +127,10 @@ void SphereTileGrid::reset(int width, int height, const Eigen::Vector3f& origin)
   width_ = width;
   height_ = height;
   origin_ = origin;
-  const std::size_t n = static_cast<std::size_t>(width) * height;
+  // Padded to whole tiles: every 2 x 2 quad of a tile can be read without a bounds check.
+  padded_width_ = (width + kTile - 1) / kTile * kTile;
+  const std::size_t n =
+      static_cast<std::size_t>(padded_width_) * ((height + kTile - 1) / kTile * kTile);
   xs_.assign(n, kFar);
   ys_.assign(n, kFar);
   zs_.assign(n, kFar);
@@ -177,40 +140,55 @@ void SphereTileGrid::build() {
   const int tiles_across = (width_ + kTile - 1) / kTile;
   const int tiles_down = (height_ + kTile - 1) / kTile;
   resetGrid(tiles_, tiles_across, tiles_down);
-  Boxes& box = tiles_.boxes;
+  // Quads: the 2 x 2 pixel quarters of every tile, four per tile in a row (top-left,
+  // top-right, bottom-left, bottom-right) so a tile's quads are classified at once.
+  const std::size_t quads = tiles_.raw.size() / kChannels * 4;
+  quads_.boxes.assignEmpty(quads);
+  quads_.raw.assign(quads * kChannels, 0.0);
+  Boxes& quad = quads_.boxes;
   const Eigen::Vector3d origin = origin_.cast<double>();
   for (int v = 0; v < height_; ++v) {
     const std::size_t row = static_cast<std::size_t>(v / kTile) * tiles_.across;
+    const int quad_row = (v % kTile) / 2 * 2;
     for (int u = 0; u < width_; ++u) {
-      const std::size_t i = static_cast<std::size_t>(v) * width_ + u;
+      const std::size_t i = static_cast<std::size_t>(v) * padded_width_ + u;
       if (xs_[i] == kFar) continue;
-      const std::size_t k = row + u / kTile;
+      const std::size_t k = (row + u / kTile) * 4 + quad_row + (u % kTile) / 2;
       const float x = xs_[i], y = ys_[i], z = zs_[i];
-      box.lo_x[k] = std::min(box.lo_x[k], x), box.hi_x[k] = std::max(box.hi_x[k], x);
-      box.lo_y[k] = std::min(box.lo_y[k], y), box.hi_y[k] = std::max(box.hi_y[k], y);
-      box.lo_z[k] = std::min(box.lo_z[k], z), box.hi_z[k] = std::max(box.hi_z[k], z);
+      quad.lo_x[k] = std::min(quad.lo_x[k], x), quad.hi_x[k] = std::max(quad.hi_x[k], x);
+      quad.lo_y[k] = std::min(quad.lo_y[k], y), quad.hi_y[k] = std::max(quad.hi_y[k], y);
+      quad.lo_z[k] = std::min(quad.lo_z[k], z), quad.hi_z[k] = std::max(quad.hi_z[k], z);
       const Eigen::Vector3d q = Eigen::Vector3d(x, y, z) - origin;
-      double* raw = tiles_.raw.data() + k * kChannels;
+      double* raw = quads_.raw.data() + k * kChannels;
       raw[0] += 1.0, raw[1] += q.x(), raw[2] += q.y(), raw[3] += q.z();
       raw[4] += q.x() * q.x(), raw[5] += q.x() * q.y(), raw[6] += q.x() * q.z();
       raw[7] += q.y() * q.y(), raw[8] += q.y() * q.z(), raw[9] += q.z() * q.z();
     }
   }
+  mergeInto(quads_, tiles_, [](std::size_t k) { return k / 4; });
   resetGrid(supers_, (tiles_across + kSuper - 1) / kSuper, (tiles_down + kSuper - 1) / kSuper);
-  Boxes& super = supers_.boxes;
-  for (int ty = 0; ty < tiles_down; ++ty) {
-    for (int tx = 0; tx < tiles_across; ++tx) {
-      const std::size_t k = static_cast<std::size_t>(ty) * tiles_.across + tx;
-      if (tiles_.raw[k * kChannels] == 0.0) continue;
-      const std::size_t j = static_cast<std::size_t>(ty / kSuper) * supers_.across + tx / kSuper;
-      super.lo_x[j] = std::min(super.lo_x[j], box.lo_x[k]);
-      super.lo_y[j] = std::min(super.lo_y[j], box.lo_y[k]);
-      super.lo_z[j] = std::min(super.lo_z[j], box.lo_z[k]);
-      super.hi_x[j] = std::max(super.hi_x[j], box.hi_x[k]);
-      super.hi_y[j] = std::max(super.hi_y[j], box.hi_y[k]);
-      super.hi_z[j] = std::max(super.hi_z[j], box.hi_z[k]);
-      addRaw(tiles_.raw.data() + k * kChannels, supers_.raw.data() + j * kChannels);
-    }
+  const int across = tiles_.across, supers_across = supers_.across;
+  mergeInto(tiles_, supers_, [across, supers_across](std::size_t k) {
+    const std::size_t ty = k / across, tx = k % across;
+    return ty / kSuper * supers_across + tx / kSuper;
+  });
+}
+
+template <typename Parent>
+void SphereTileGrid::mergeInto(const Grid& children, Grid& parents, Parent parent) {
+  const Boxes& from = children.boxes;
+  Boxes& to = parents.boxes;
+  const std::size_t n = children.raw.size() / kChannels;
+  for (std::size_t k = 0; k < n; ++k) {
+    if (children.raw[k * kChannels] == 0.0) continue;
+    const std::size_t j = parent(k);
+    to.lo_x[j] = std::min(to.lo_x[j], from.lo_x[k]),
+    to.hi_x[j] = std::max(to.hi_x[j], from.hi_x[k]);
+    to.lo_y[j] = std::min(to.lo_y[j], from.lo_y[k]),
+    to.hi_y[j] = std::max(to.hi_y[j], from.hi_y[k]);
+    to.lo_z[j] = std::min(to.lo_z[j], from.lo_z[k]),
+    to.hi_z[j] = std::max(to.hi_z[j], from.hi_z[k]);
+    addRaw(children.raw.data() + k * kChannels, parents.raw.data() + j * kChannels);
   }
 }
 
@@ -221,7 +199,7 @@ void SphereTileGrid::classifyGroup(const Eigen::Vector3f& lo, const Eigen::Vecto
   for (auto* values :
        {&open_.lo_x, &open_.lo_y, &open_.lo_z, &open_.hi_x, &open_.hi_y, &open_.hi_z})
     values->clear();
-  open_raw_.clear();
+  open_tile_.clear();
   open_corner_.clear();
   const Query query(lo, hi, r2);
   const auto open = [this](std::size_t k, int tx, int ty) {
@@ -229,10 +207,9 @@ void SphereTileGrid::classifyGroup(const Eigen::Vector3f& lo, const Eigen::Vecto
     open_.lo_x.push_back(box.lo_x[k]), open_.lo_y.push_back(box.lo_y[k]);
     open_.lo_z.push_back(box.lo_z[k]), open_.hi_x.push_back(box.hi_x[k]);
     open_.hi_y.push_back(box.hi_y[k]), open_.hi_z.push_back(box.hi_z[k]);
-    const double* raw = tiles_.raw.data() + k * kChannels;
-    open_raw_.push_back(raw);
+    open_tile_.push_back(k);
     open_corner_.emplace_back(tx * kTile, ty * kTile);
-    addRaw(raw, group_open_);
+    addRaw(tiles_.raw.data() + k * kChannels, group_open_);
   };
   // Tiles beyond the window but inside a visited super-tile change nothing: every sphere
   // lies in the window, and the classification of any tile is right on its own.
@@ -267,7 +244,7 @@ void SphereTileGrid::classifyGroup(const Eigen::Vector3f& lo, const Eigen::Vecto
       }
     }
   }
-  open_count_ = open_raw_.size();
+  open_count_ = open_tile_.size();
   // Pad to whole lanes with empty boxes, outside every sphere.
   constexpr float kInf = std::numeric_limits<float>::infinity();
   while (open_.lo_x.size() % 4 != 0) {
@@ -286,40 +263,82 @@ void SphereTileGrid::groupBracket(const Eigen::Vector3f& at, double* inner, doub
 
 void SphereTileGrid::pointBracket(const Eigen::Vector3f& p, float r2, double* inner,
                                   double* outer) {
+  straddling_tiles_.clear();
   straddling_.clear();
-  double whole[kChannels], straddle[kChannels] = {};
-  std::copy(group_inside_, group_inside_ + kChannels, whole);
+  std::copy(group_inside_, group_inside_ + kChannels, point_inside_);
+  double straddle[kChannels] = {};
   const Query query(p, p, r2);
   for (std::size_t k = 0; k < open_count_; k += 4) {
     unsigned inside = 0, outside = 0;
     classify4(open_, k, query, inside, outside);
     unsigned straddling = ~(inside | outside) & 0xFu;  // padded lanes are outside
-    while (inside) addRaw(open_raw_[k + takeLowest(inside)], whole);
+    while (inside)
+      addRaw(tiles_.raw.data() + open_tile_[k + takeLowest(inside)] * kChannels, point_inside_);
     while (straddling) {
       const std::size_t j = k + takeLowest(straddling);
-      addRaw(open_raw_[j], straddle);
-      straddling_.push_back(open_corner_[j]);
+      addRaw(tiles_.raw.data() + open_tile_[j] * kChannels, straddle);
+      straddling_tiles_.push_back(j);
     }
   }
   const Eigen::Vector3d e = (p - origin_).cast<double>();
-  addRawAbout(whole, e, inner);
-  addRaw(whole, straddle);
+  addRawAbout(point_inside_, e, inner);
+  addRaw(point_inside_, straddle);
+  addRawAbout(straddle, e, outer);
+}
+
+void SphereTileGrid::refineBracket(const Eigen::Vector3f& p, float r2, double* inner,
+                                   double* outer) {
+  straddling_.clear();
+  double straddle[kChannels] = {};
+  const Query query(p, p, r2);
+  for (const std::size_t j : straddling_tiles_) {
+    // A straddling tile's four quads, classified at once.
+    const std::size_t q0 = open_tile_[j] * 4;
+    unsigned inside = 0, outside = 0;
+    classify4(quads_.boxes, q0, query, inside, outside);
+    unsigned open = ~(inside | outside) & 0xFu;
+    while (inside) addRaw(quads_.raw.data() + (q0 + takeLowest(inside)) * kChannels, point_inside_);
+    while (open) {
+      const int quad = takeLowest(open);
+      addRaw(quads_.raw.data() + (q0 + quad) * kChannels, straddle);
+      straddling_.emplace_back(open_corner_[j].first + (quad & 1) * 2,
+                               open_corner_[j].second + (quad >> 1) * 2);
+    }
+  }
+  const Eigen::Vector3d e = (p - origin_).cast<double>();
+  addRawAbout(point_inside_, e, inner);
+  addRaw(point_inside_, straddle);
   addRawAbout(straddle, e, outer);
 }
 
 void SphereTileGrid::addStraddlingPoints(const Eigen::Vector3f& p, float r2, double* inner) const {
   LaneMoments moments;
+  const Float4 px = broadcast(p.x()), py = broadcast(p.y()), pz = broadcast(p.z()),
+               radius2 = broadcast(r2);
+  const Int4 one_bits = {0x3f800000, 0x3f800000, 0x3f800000, 0x3f800000};  // 1.0F
+  Float4* acc = moments.acc;
   for (const auto& corner : straddling_) {
-    const int x0 = corner.first, x1 = std::min(width_, x0 + kTile) - 1;
-    const int y1 = std::min(height_, corner.second + kTile) - 1;
-    for (int y = corner.second; y <= y1; ++y) {
-      const std::size_t at = static_cast<std::size_t>(y) * width_ + x0;
-      accumulateRow(xs_.data() + at, ys_.data() + at, zs_.data() + at, x1 - x0 + 1, p, r2, moments);
-    }
+    // The quad's four pixels in four lanes; the planar arrays are padded to whole tiles.
+    const std::size_t a = static_cast<std::size_t>(corner.second) * padded_width_ + corner.first;
+    const std::size_t b = a + padded_width_;
+    const Float4 qx = {xs_[a], xs_[a + 1], xs_[b], xs_[b + 1]};
+    const Float4 qy = {ys_[a], ys_[a + 1], ys_[b], ys_[b + 1]};
+    const Float4 qz = {zs_[a], zs_[a + 1], zs_[b], zs_[b + 1]};
+    // The sphere test as FLANN draws it: d^2 < r^2, summed left to right in float.
+    const Float4 dx = qx - px, dy = qy - py, dz = qz - pz;
+    Float4 d2 = dx * dx;
+    d2 = d2 + dy * dy;
+    d2 = d2 + dz * dz;
+    const Int4 w_bits = (d2 < radius2) & one_bits;
+    Float4 w;
+    std::memcpy(&w, &w_bits, sizeof(w));
+    const Float4 wx = w * dx, wy = w * dy, wz = w * dz;
+    acc[0] += w, acc[1] += wx, acc[2] += wy, acc[3] += wz;
+    acc[4] += wx * dx, acc[5] += wx * dy, acc[6] += wx * dz;
+    acc[7] += wy * dy, acc[8] += wy * dz, acc[9] += wz * dz;
   }
   for (int c = 0; c < kChannels; ++c)
-    inner[c] += static_cast<double>(moments.acc[c][0]) + moments.acc[c][1] + moments.acc[c][2] +
-                moments.acc[c][3] + moments.tail[c];
+    inner[c] += static_cast<double>(acc[c][0]) + acc[c][1] + acc[c][2] + acc[c][3];
 }
 
 }  // namespace pcl_greenseg

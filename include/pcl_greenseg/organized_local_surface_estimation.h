@@ -20,8 +20,8 @@ namespace pcl_greenseg {
 ///
 /// How, and why it stays exact where it matters:
 /// 1. Box estimate, O(1) per point. Summed-area tables of the moments (count, sum p,
-///    sum p p^T) over P_valid, in 64-bit fixed point (exact sums; the covariance is formed
-///    in 128-bit integers, so no cancellation). The sphere of Eq. 10 meets a locally planar
+///    sum p p^T) over P_valid, in 64-bit fixed point (a box's sums are exact integers; its
+///    covariance is formed from them in double, 1e-8 relative at worst). The sphere of Eq. 10 meets a locally planar
 ///    surface in a disk of radius r; its image is an ellipse whose shape follows from the
 ///    depth and the viewing angle (the surface taken parallel to the ground plane). The box
 ///    has the ellipse's second moments (a uniform box of half width A has variance

@@ -13,7 +13,8 @@ namespace pcl_greenseg {
 /// with its bounding box and raw moments, to gather the moments of the sphere of Eq. 10
 /// around a point without visiting most of its points: a tile wholly inside or wholly
 /// outside the sphere costs O(1), only the tiles on the sphere's surface are tested pixel
-/// by pixel (with FLANN's arithmetic, so the sphere is the kd-tree's).
+/// by pixel, a 2 x 2 quad at a time where the quad itself straddles (with FLANN's arithmetic, so
+/// the sphere is the kd-tree's).
 ///
 /// Queries come in groups: the tiles of a window are classified once against the box of a
 /// group of nearby points (wholly inside every point's sphere, wholly outside every one's,
@@ -34,7 +35,8 @@ class SphereTileGrid {
   void reset(int width, int height, const Eigen::Vector3f& origin);
   /// Pixel i holds a point of P_valid.
   void setPoint(std::size_t i, const Eigen::Vector3f& q) {
-    xs_[i] = q.x(), ys_[i] = q.y(), zs_[i] = q.z();
+    const std::size_t at = i / width_ * padded_width_ + i % width_;
+    xs_[at] = q.x(), ys_[at] = q.y(), zs_[at] = q.z();
   }
   /// Builds the tiles from the points set since reset().
   void build();
@@ -48,9 +50,12 @@ class SphereTileGrid {
   /// and of those not wholly outside every sphere (`outer`): a bracket of each sphere.
   void groupBracket(const Eigen::Vector3f& at, double* inner, double* outer) const;
   /// For p in the group's box: moments about p of the tiles wholly inside p's sphere
-  /// (`inner`) and of those and the tiles straddling its surface (`outer`).
+  /// (added to `inner`) and of those and the tiles straddling its surface (`outer`).
   void pointBracket(const Eigen::Vector3f& p, float r2, double* inner, double* outer);
-  /// After pointBracket(p): adds the points of the straddling tiles inside the sphere,
+  /// After pointBracket(p): the same bracket with the straddling tiles split into their
+  /// 2 x 2 pixel quads (`inner`, `outer` to be given zeroed).
+  void refineBracket(const Eigen::Vector3f& p, float r2, double* inner, double* outer);
+  /// After refineBracket(p): adds the points of the straddling quads inside the sphere,
   /// tested one by one; `inner` then holds p's sphere exactly.
   void addStraddlingPoints(const Eigen::Vector3f& p, float r2, double* inner) const;
 
@@ -67,20 +72,27 @@ class SphereTileGrid {
     int across = 0, down = 0;  ///< across padded to a multiple of 4
   };
   static void resetGrid(Grid& grid, int across, int down);
+  /// Adds every child's box and moments into its parent's, parent(k) the index.
+  template <typename Parent>
+  static void mergeInto(const Grid& children, Grid& parents, Parent parent);
 
   int width_ = 0, height_ = 0;
   Eigen::Vector3f origin_ = Eigen::Vector3f::Zero();
-  std::vector<float> xs_, ys_, zs_;  ///< planar; invalid pixels far away (1e15)
-  Grid tiles_, supers_;
+  int padded_width_ = 0;
+  std::vector<float> xs_, ys_, zs_;  ///< planar, padded to whole tiles; invalid far (1e15)
+  Grid quads_, tiles_, supers_;      ///< 2 x 2 pixels (four per tile, in a row), tiles, supers
 
   // The last group: its inside tiles summed, its open tiles' boxes, moments and corners.
   double group_inside_[kChannels] = {};
   double group_open_[kChannels] = {};
   Boxes open_;
-  std::vector<const double*> open_raw_;
+  std::vector<std::size_t> open_tile_;
   std::vector<std::pair<int, int>> open_corner_;
   std::size_t open_count_ = 0;
-  std::vector<std::pair<int, int>> straddling_;  ///< pixel corners of p's straddling tiles
+  // The last point: its inside tiles and quads summed, its straddling tiles and quads.
+  double point_inside_[kChannels] = {};
+  std::vector<std::size_t> straddling_tiles_;    ///< indices into the open tiles
+  std::vector<std::pair<int, int>> straddling_;  ///< pixel corners of p's straddling quads
 };
 
 }  // namespace pcl_greenseg

@@ -14,8 +14,11 @@ namespace pcl_greenseg {
 
 namespace organized_detail {
 
-// Exact n S_ab - S_a S_b of 64-bit sums (GCC and Clang; __extension__ keeps -Wpedantic quiet).
-__extension__ typedef __int128 Int128;
+/// Round half away from zero, as std::llround, inline (libm's call costs more than the
+/// rest of a fixed-point conversion).
+inline std::int64_t roundToInteger(double x) {
+  return x >= 0.0 ? static_cast<std::int64_t>(x + 0.5) : -static_cast<std::int64_t>(0.5 - x);
+}
 
 /// Squared distance exactly as FLANN's L2 accumulates it for 3-D points (left to right,
 /// in float): the exact pass must draw the kd-tree's sphere boundary bit for bit.
@@ -129,8 +132,9 @@ void OrganizedLocalSurfaceEstimation<PointT>::buildMomentTables() {
       const std::size_t i = v * width + u;
       if (valid_[i]) {
         const Eigen::Vector3f q = cloud[i].getVector3fMap() - origin_;
-        const std::int64_t x = std::llround(q.x() * scale_), y = std::llround(q.y() * scale_),
-                           z = std::llround(q.z() * scale_);
+        const std::int64_t x = organized_detail::roundToInteger(q.x() * scale_),
+                           y = organized_detail::roundToInteger(q.y() * scale_),
+                           z = organized_detail::roundToInteger(q.z() * scale_);
         row[0] += 1, row[1] += x, row[2] += y, row[3] += z;
         row[4] += x * x, row[5] += x * y, row[6] += x * z;
         row[7] += y * y, row[8] += y * z, row[9] += z * z;
@@ -154,14 +158,19 @@ void OrganizedLocalSurfaceEstimation<PointT>::boxSums(int u0, int v0, int u1, in
 
 template <typename PointT>
 Eigen::Matrix3d OrganizedLocalSurfaceEstimation<PointT>::scaledCovariance(const std::int64_t* s) {
-  // n^2 C = n S_ab - S_a S_b, exactly in 128-bit integers, then rounded once to double.
-  using organized_detail::Int128;
-  const auto centred = [s](int ab, int a, int b) {
-    return static_cast<double>(Int128(s[0]) * s[ab] - Int128(s[a]) * s[b]);
-  };
+  // n^2 C = n S_ab - S_a S_b in double. A box's sums are exact integers below 2^53, and the
+  // products' rounding (1e-16 of n^2 |q|^2) stays below 1e-8 of n^2 C even for a 1 mm
+  // noise floor at 3 m: far inside the margins of the box estimate.
+  const double n = static_cast<double>(s[0]);
+  const double x = static_cast<double>(s[1]), y = static_cast<double>(s[2]),
+               z = static_cast<double>(s[3]);
   Eigen::Matrix3d c;
-  c(0, 0) = centred(4, 1, 1), c(0, 1) = centred(5, 1, 2), c(0, 2) = centred(6, 1, 3);
-  c(1, 1) = centred(7, 2, 2), c(1, 2) = centred(8, 2, 3), c(2, 2) = centred(9, 3, 3);
+  c(0, 0) = n * static_cast<double>(s[4]) - x * x;
+  c(0, 1) = n * static_cast<double>(s[5]) - x * y;
+  c(0, 2) = n * static_cast<double>(s[6]) - x * z;
+  c(1, 1) = n * static_cast<double>(s[7]) - y * y;
+  c(1, 2) = n * static_cast<double>(s[8]) - y * z;
+  c(2, 2) = n * static_cast<double>(s[9]) - z * z;
   c(1, 0) = c(0, 1), c(2, 0) = c(0, 2), c(2, 1) = c(1, 2);
   return c;
 }
@@ -204,7 +213,6 @@ bool OrganizedLocalSurfaceEstimation<PointT>::floorSurface(const Eigen::Matrix3d
 template <typename PointT>
 bool OrganizedLocalSurfaceEstimation<PointT>::estimateBox(pcl::index_t i, pcl::Normal& out,
                                                           int& count) const {
-  using organized_detail::Int128;
   const auto& cloud = *this->input_;
   const int width = static_cast<int>(cloud.width), height = static_cast<int>(cloud.height);
   const int u = i % width, v = i / width;
@@ -231,8 +239,7 @@ bool OrganizedLocalSurfaceEstimation<PointT>::estimateBox(pcl::index_t i, pcl::N
   // Image covariance of the ellipse: (r^2 / 4) (J^T J)^-1; a box of half width A has A(A+1)/3.
   const double quarter_r2 = 0.25 * static_cast<double>(r) * r;
   const auto halfWidth = [](double variance) {
-    return std::max(1,
-                    static_cast<int>(std::lround((-1.0 + std::sqrt(1.0 + 12.0 * variance)) / 2)));
+    return std::max(1, static_cast<int>((-1.0 + std::sqrt(1.0 + 12.0 * variance)) / 2 + 0.5));
   };
   const int a = halfWidth(quarter_r2 * g22 / det), b = halfWidth(quarter_r2 * g11 / det);
   const int u0 = std::max(0, u - a), u1 = std::min(width - 1, u + a);
@@ -263,13 +270,14 @@ bool OrganizedLocalSurfaceEstimation<PointT>::estimateBox(pcl::index_t i, pcl::N
   // floor) raise the in-plane spread about p above the disk's; the box moments on the plane
   // give A(A+1)/3 |J_u|^2 + B(B+1)/3 |J_v|^2. Off-plane noise (far Kinect depth terraces)
   // is taken out: it is kappa's business, bounded below.
-  const Eigen::Vector3f pq = (p - origin_) * static_cast<float>(scale_);
-  const std::int64_t px = std::llround(pq.x()), py = std::llround(pq.y()),
-                     pz = std::llround(pq.z());
-  const Int128 sum_sq = Int128(s[4]) + s[7] + s[9] -
-                        2 * (Int128(px) * s[1] + Int128(py) * s[2] + Int128(pz) * s[3]) +
-                        Int128(box_n) * (Int128(px) * px + Int128(py) * py + Int128(pz) * pz);
-  const double msd = static_cast<double>(sum_sq) / static_cast<double>(box_n) / (scale_ * scale_);
+  // sum |q - p|^2 in fixed-point units, p unrounded: the terms are ~1e12, the result ~1e8.
+  const Eigen::Vector3d pq = (p - origin_).template cast<double>() * scale_;
+  const double sum_sq =
+      static_cast<double>(s[4]) + static_cast<double>(s[7]) + static_cast<double>(s[9]) -
+      2.0 * (pq.x() * static_cast<double>(s[1]) + pq.y() * static_cast<double>(s[2]) +
+             pq.z() * static_cast<double>(s[3])) +
+      static_cast<double>(box_n) * pq.squaredNorm();
+  const double msd = sum_sq / static_cast<double>(box_n) / (scale_ * scale_);
   const double box_trace = trace / (static_cast<double>(box_n) * box_n) / (scale_ * scale_);
   const double in_plane = msd - box_trace * out.curvature;
   const double disk_msd = a * (a + 1) / 3.0 * g11 + b * (b + 1) / 3.0 * g22;
@@ -311,7 +319,7 @@ bool OrganizedLocalSurfaceEstimation<PointT>::estimateBox(pcl::index_t i, pcl::N
         std::abs(kappa - decisions_.kappa_noise) < dk * decisions_.kappa_noise)
       return false;
   }
-  count = static_cast<int>(std::lround(count_estimate));
+  count = static_cast<int>(count_estimate + 0.5);
   return true;
 }
 
@@ -405,15 +413,25 @@ void OrganizedLocalSurfaceEstimation<PointT>::estimateAll(Write write) {
     for (std::size_t g = begin; g < end; ++g) {
       const pcl::index_t i = grouped_[g].first;
       const Eigen::Vector3f p = cloud[i].getVector3fMap();
-      double sums[SphereTileGrid::kChannels] = {}, outer[SphereTileGrid::kChannels] = {};
-      grid_.pointBracket(p, r2, sums, outer);
       pcl::Normal out;
       int count = 0;
-      if (exact_only_ || bracket_.decide(sums, outer, n, out, count) ==
-                             NeighbourhoodBracket::Verdict::kUncertain) {
-        // Eq. 10: the kd-tree's sphere, exactly: the straddling tiles point by point.
-        grid_.addStraddlingPoints(p, r2, sums);
-        exactSurface(sums, out, count);
+      // Ever finer brackets of the sphere (tiles, then 2 x 2 quads), then the sphere exactly.
+      using Moments = NeighbourhoodBracket::Moments;
+      const auto settled = [&](const Moments& inner, const Moments& outer) -> bool {
+        return !exact_only_ && bracket_.decide(inner, outer, n, out, count) !=
+                                   NeighbourhoodBracket::Verdict::kUncertain;
+      };
+      double inner[SphereTileGrid::kChannels] = {}, outer[SphereTileGrid::kChannels] = {};
+      grid_.pointBracket(p, r2, inner, outer);
+      if (!settled(inner, outer)) {
+        double sums[SphereTileGrid::kChannels] = {};
+        std::fill(outer, outer + SphereTileGrid::kChannels, 0.0);
+        grid_.refineBracket(p, r2, sums, outer);
+        if (!settled(sums, outer)) {
+          // Eq. 10: the kd-tree's sphere, exactly: the straddling quads point by point.
+          grid_.addStraddlingPoints(p, r2, sums);
+          exactSurface(sums, out, count);
+        }
       }
       write(grouped_[g].second, i, out, count);
     }
