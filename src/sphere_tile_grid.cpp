@@ -55,8 +55,9 @@ Float4 load4(const std::vector<float>& values, std::size_t k) {
 /// within r of every query point, of `outside` when none is within r of any. Empty boxes
 /// (lo = +inf, hi = -inf) are outside.
 template <typename Boxes>
-inline __attribute__((always_inline)) void classify4(const Boxes& boxes, std::size_t k, const Query& q, unsigned& inside,
-               unsigned& outside) {
+inline __attribute__((always_inline)) void classify4(const Boxes& boxes, std::size_t k,
+                                                     const Query& q, unsigned& inside,
+                                                     unsigned& outside) {
   const Float4 zero = broadcast(0.0F);
   const auto gap = [&zero](Float4 lo, Float4 hi, Float4 qlo, Float4 qhi) {
     const Float4 a = lo - qhi, b = qlo - hi;
@@ -199,17 +200,27 @@ void SphereTileGrid::classifyGroup(const Eigen::Vector3f& lo, const Eigen::Vecto
   for (auto* values :
        {&open_.lo_x, &open_.lo_y, &open_.lo_z, &open_.hi_x, &open_.hi_y, &open_.hi_z})
     values->clear();
-  open_tile_.clear();
+  open_quad_.clear();
   open_corner_.clear();
   const Query query(lo, hi, r2);
-  const auto open = [this](std::size_t k, int tx, int ty) {
-    const Boxes& box = tiles_.boxes;
-    open_.lo_x.push_back(box.lo_x[k]), open_.lo_y.push_back(box.lo_y[k]);
-    open_.lo_z.push_back(box.lo_z[k]), open_.hi_x.push_back(box.hi_x[k]);
-    open_.hi_y.push_back(box.hi_y[k]), open_.hi_z.push_back(box.hi_z[k]);
-    open_tile_.push_back(k);
-    open_corner_.emplace_back(tx * kTile, ty * kTile);
-    addRaw(tiles_.raw.data() + k * kChannels, group_open_);
+  // An open tile: its four quads against the group, the open ones kept for the points.
+  const auto open = [this, &query](std::size_t k, int tx, int ty) {
+    const std::size_t q0 = k * 4;
+    unsigned inside = 0, outside = 0;
+    classify4(quads_.boxes, q0, query, inside, outside);
+    unsigned undecided = ~(inside | outside) & 0xFu;
+    while (inside) addRaw(quads_.raw.data() + (q0 + takeLowest(inside)) * kChannels, group_inside_);
+    const Boxes& box = quads_.boxes;
+    while (undecided) {
+      const int quad = takeLowest(undecided);
+      const std::size_t j = q0 + quad;
+      open_.lo_x.push_back(box.lo_x[j]), open_.lo_y.push_back(box.lo_y[j]);
+      open_.lo_z.push_back(box.lo_z[j]), open_.hi_x.push_back(box.hi_x[j]);
+      open_.hi_y.push_back(box.hi_y[j]), open_.hi_z.push_back(box.hi_z[j]);
+      open_quad_.push_back(j);
+      open_corner_.emplace_back(tx * kTile + (quad & 1) * 2, ty * kTile + (quad >> 1) * 2);
+      addRaw(quads_.raw.data() + j * kChannels, group_open_);
+    }
   };
   // Tiles beyond the window but inside a visited super-tile change nothing: every sphere
   // lies in the window, and the classification of any tile is right on its own.
@@ -244,7 +255,7 @@ void SphereTileGrid::classifyGroup(const Eigen::Vector3f& lo, const Eigen::Vecto
       }
     }
   }
-  open_count_ = open_tile_.size();
+  open_count_ = open_quad_.size();
   // Pad to whole lanes with empty boxes, outside every sphere.
   constexpr float kInf = std::numeric_limits<float>::infinity();
   while (open_.lo_x.size() % 4 != 0) {
@@ -263,51 +274,25 @@ void SphereTileGrid::groupBracket(const Eigen::Vector3f& at, double* inner, doub
 
 void SphereTileGrid::pointBracket(const Eigen::Vector3f& p, float r2, double* inner,
                                   double* outer) {
-  straddling_tiles_.clear();
   straddling_.clear();
-  std::copy(group_inside_, group_inside_ + kChannels, point_inside_);
-  double straddle[kChannels] = {};
+  double whole[kChannels], straddle[kChannels] = {};
+  std::copy(group_inside_, group_inside_ + kChannels, whole);
   const Query query(p, p, r2);
   for (std::size_t k = 0; k < open_count_; k += 4) {
     unsigned inside = 0, outside = 0;
     classify4(open_, k, query, inside, outside);
     unsigned straddling = ~(inside | outside) & 0xFu;  // padded lanes are outside
     while (inside)
-      addRaw(tiles_.raw.data() + open_tile_[k + takeLowest(inside)] * kChannels, point_inside_);
+      addRaw(quads_.raw.data() + open_quad_[k + takeLowest(inside)] * kChannels, whole);
     while (straddling) {
       const std::size_t j = k + takeLowest(straddling);
-      addRaw(tiles_.raw.data() + open_tile_[j] * kChannels, straddle);
-      straddling_tiles_.push_back(j);
+      addRaw(quads_.raw.data() + open_quad_[j] * kChannels, straddle);
+      straddling_.push_back(open_corner_[j]);
     }
   }
   const Eigen::Vector3d e = (p - origin_).cast<double>();
-  addRawAbout(point_inside_, e, inner);
-  addRaw(point_inside_, straddle);
-  addRawAbout(straddle, e, outer);
-}
-
-void SphereTileGrid::refineBracket(const Eigen::Vector3f& p, float r2, double* inner,
-                                   double* outer) {
-  straddling_.clear();
-  double straddle[kChannels] = {};
-  const Query query(p, p, r2);
-  for (const std::size_t j : straddling_tiles_) {
-    // A straddling tile's four quads, classified at once.
-    const std::size_t q0 = open_tile_[j] * 4;
-    unsigned inside = 0, outside = 0;
-    classify4(quads_.boxes, q0, query, inside, outside);
-    unsigned open = ~(inside | outside) & 0xFu;
-    while (inside) addRaw(quads_.raw.data() + (q0 + takeLowest(inside)) * kChannels, point_inside_);
-    while (open) {
-      const int quad = takeLowest(open);
-      addRaw(quads_.raw.data() + (q0 + quad) * kChannels, straddle);
-      straddling_.emplace_back(open_corner_[j].first + (quad & 1) * 2,
-                               open_corner_[j].second + (quad >> 1) * 2);
-    }
-  }
-  const Eigen::Vector3d e = (p - origin_).cast<double>();
-  addRawAbout(point_inside_, e, inner);
-  addRaw(point_inside_, straddle);
+  addRawAbout(whole, e, inner);
+  addRaw(whole, straddle);
   addRawAbout(straddle, e, outer);
 }
 

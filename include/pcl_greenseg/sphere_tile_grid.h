@@ -16,11 +16,12 @@ namespace pcl_greenseg {
 /// by pixel, a 2 x 2 quad at a time where the quad itself straddles (with FLANN's arithmetic, so
 /// the sphere is the kd-tree's).
 ///
-/// Queries come in groups: the tiles of a window are classified once against the box of a
-/// group of nearby points (wholly inside every point's sphere, wholly outside every one's,
-/// or open), and each point of the group then classifies only the open tiles. Points of
-/// one image tile lie within millimetres of each other on a surface, so the open tiles are
-/// little more than one point's straddling tiles.
+/// Queries come in groups: the tiles of a window, then the 2 x 2 quads of the tiles left
+/// open, are classified once against the box of a group of nearby points (wholly inside
+/// every point's sphere, wholly outside every one's, or open), and each point of the group
+/// then classifies only the open quads. Points of one image tile lie within millimetres of
+/// each other on a surface, so the open quads are little more than one point's
+/// straddling ones.
 ///
 /// Moments are n, sum d, sum d d^T (d = q - p) in the order n, x, y, z, xx, xy, xz, yy, yz,
 /// zz. Buffers persist: frames of one size allocate nothing.
@@ -49,13 +50,11 @@ class SphereTileGrid {
   /// Moments about `at` of the group's tiles wholly inside every sphere (added to `inner`)
   /// and of those not wholly outside every sphere (`outer`): a bracket of each sphere.
   void groupBracket(const Eigen::Vector3f& at, double* inner, double* outer) const;
-  /// For p in the group's box: moments about p of the tiles wholly inside p's sphere
-  /// (added to `inner`) and of those and the tiles straddling its surface (`outer`).
+  /// For p in the group's box: moments about p of the points wholly inside p's sphere by
+  /// their tile or quad (added to `inner`), and of those and the quads straddling its
+  /// surface (`outer`).
   void pointBracket(const Eigen::Vector3f& p, float r2, double* inner, double* outer);
-  /// After pointBracket(p): the same bracket with the straddling tiles split into their
-  /// 2 x 2 pixel quads (`inner`, `outer` to be given zeroed).
-  void refineBracket(const Eigen::Vector3f& p, float r2, double* inner, double* outer);
-  /// After refineBracket(p): adds the points of the straddling quads inside the sphere,
+  /// After pointBracket(p): adds the points of the straddling quads inside the sphere,
   /// tested one by one; `inner` then holds p's sphere exactly.
   void addStraddlingPoints(const Eigen::Vector3f& p, float r2, double* inner) const;
 
@@ -82,16 +81,14 @@ class SphereTileGrid {
   std::vector<float> xs_, ys_, zs_;  ///< planar, padded to whole tiles; invalid far (1e15)
   Grid quads_, tiles_, supers_;      ///< 2 x 2 pixels (four per tile, in a row), tiles, supers
 
-  // The last group: its inside tiles summed, its open tiles' boxes, moments and corners.
+  // The last group: its inside tiles and quads summed; its open quads' boxes, moments and
+  // pixel corners.
   double group_inside_[kChannels] = {};
   double group_open_[kChannels] = {};
   Boxes open_;
-  std::vector<std::size_t> open_tile_;
+  std::vector<std::size_t> open_quad_;
   std::vector<std::pair<int, int>> open_corner_;
   std::size_t open_count_ = 0;
-  // The last point: its inside tiles and quads summed, its straddling tiles and quads.
-  double point_inside_[kChannels] = {};
-  std::vector<std::size_t> straddling_tiles_;    ///< indices into the open tiles
   std::vector<std::pair<int, int>> straddling_;  ///< pixel corners of p's straddling quads
 };
 

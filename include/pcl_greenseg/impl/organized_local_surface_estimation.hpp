@@ -415,23 +415,14 @@ void OrganizedLocalSurfaceEstimation<PointT>::estimateAll(Write write) {
       const Eigen::Vector3f p = cloud[i].getVector3fMap();
       pcl::Normal out;
       int count = 0;
-      // Ever finer brackets of the sphere (tiles, then 2 x 2 quads), then the sphere exactly.
-      using Moments = NeighbourhoodBracket::Moments;
-      const auto settled = [&](const Moments& inner, const Moments& outer) -> bool {
-        return !exact_only_ && bracket_.decide(inner, outer, n, out, count) !=
-                                   NeighbourhoodBracket::Verdict::kUncertain;
-      };
-      double inner[SphereTileGrid::kChannels] = {}, outer[SphereTileGrid::kChannels] = {};
-      grid_.pointBracket(p, r2, inner, outer);
-      if (!settled(inner, outer)) {
-        double sums[SphereTileGrid::kChannels] = {};
-        std::fill(outer, outer + SphereTileGrid::kChannels, 0.0);
-        grid_.refineBracket(p, r2, sums, outer);
-        if (!settled(sums, outer)) {
-          // Eq. 10: the kd-tree's sphere, exactly: the straddling quads point by point.
-          grid_.addStraddlingPoints(p, r2, sums);
-          exactSurface(sums, out, count);
-        }
+      // The point's own bracket of tiles and quads, then the sphere exactly.
+      double sums[SphereTileGrid::kChannels] = {}, outer[SphereTileGrid::kChannels] = {};
+      grid_.pointBracket(p, r2, sums, outer);
+      if (exact_only_ || bracket_.decide(sums, outer, n, out, count) ==
+                             NeighbourhoodBracket::Verdict::kUncertain) {
+        // Eq. 10: the kd-tree's sphere, exactly: the straddling quads point by point.
+        grid_.addStraddlingPoints(p, r2, sums);
+        exactSurface(sums, out, count);
       }
       write(grouped_[g].second, i, out, count);
     }

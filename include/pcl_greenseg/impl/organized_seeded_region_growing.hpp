@@ -46,29 +46,33 @@ void OrganizedSeededRegionGrowing<PointT>::linkGridNeighbours() {
   const auto& cloud = *input_;
   const int width = static_cast<int>(cloud.width), height = static_cast<int>(cloud.height);
   const float r2 = r_g_ * r_g_;
-  // Each pixel looks at all 8 neighbours (to know whether it is on a border) and joins the
-  // ones within r_g (Eq. 18 iii) and the step limit; a refused neighbour makes a border,
-  // as a hole does. Every pair is joined from both sides, harmlessly.
+  // Each pair of 8-neighbours is tested once, from its first pixel in raster order: joined
+  // when within r_g (Eq. 18 iii) and the step limit, else both pixels are borders. A pixel
+  // next to a hole or a non-candidate is a border too (the image's edge is not).
+  for (const auto i : members_) border_[i] = 0;
+  constexpr int kForward[4][2] = {{1, 0}, {-1, 1}, {0, 1}, {1, 1}};  // (du, dv)
   for (const auto i : members_) {
     const int u = i % width, v = i / width;
-    const Eigen::Vector3f p = cloud[i].getVector3fMap();
     bool border = false;
-    for (int dv = -1; dv <= 1; ++dv) {
-      const int y = v + dv;
-      if (y < 0 || y >= height) continue;
-      for (int du = -1; du <= 1; ++du) {
-        const int x = u + du;
-        if ((du == 0 && dv == 0) || x < 0 || x >= width) continue;
-        const pcl::index_t j = y * width + x;
-        if (eligible_[j] && organized_detail::squaredDistance(cloud[j].getVector3fMap(), p) < r2 &&
-            stepAllowed(i, j)) {
-          join(i, j);
-        } else {
-          border = true;
-        }
+    const int x0 = std::max(0, u - 1), x1 = std::min(width - 1, u + 1);
+    for (int y = std::max(0, v - 1); y <= std::min(height - 1, v + 1) && !border; ++y)
+      for (int x = x0; x <= x1; ++x)
+        if (!eligible_[y * width + x]) border = true;
+    const Eigen::Vector3f p = cloud[i].getVector3fMap();
+    for (const auto& step : kForward) {
+      const int x = u + step[0], y = v + step[1];
+      if (x < 0 || x >= width || y >= height) continue;
+      const pcl::index_t j = y * width + x;
+      if (!eligible_[j]) continue;
+      if (organized_detail::squaredDistance(cloud[j].getVector3fMap(), p) < r2 &&
+          stepAllowed(i, j)) {
+        join(i, j);
+      } else {
+        border = true;
+        border_[j] = 1;
       }
     }
-    border_[i] = border ? 1 : 0;
+    if (border) border_[i] = 1;
   }
 }
 
