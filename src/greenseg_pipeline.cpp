@@ -210,13 +210,17 @@ void GreenSegPipeline::run(GreenSegResult& result, double transform_ms) const {
   result.search_note.clear();
   result.method = toString(method_);
   result.rho.assign(n, kNaN);
-  result.neighbours.assign(n, 0);
-  pcl::Normal no_surface;
-  no_surface.normal_x = no_surface.normal_y = no_surface.normal_z = no_surface.curvature = kNaN;
-  result.normals->resize(n);
-  std::fill(result.normals->begin(), result.normals->end(), no_surface);
-  result.normals->width = cloud->width;
-  result.normals->height = cloud->height;
+  // No local surface for a point the verification stage does not reach; when it runs, its
+  // estimator writes every point's (one pass over the frame instead of two).
+  const auto noSurface = [&result, &cloud, n]() {
+    result.neighbours.assign(n, 0);
+    pcl::Normal none;
+    none.normal_x = none.normal_y = none.normal_z = none.curvature = kNaN;
+    result.normals->resize(n);
+    std::fill(result.normals->begin(), result.normals->end(), none);
+    result.normals->width = cloud->width;
+    result.normals->height = cloud->height;
+  };
   result.timings.push_back({"transform", transform_ms});
   result.total_ms = transform_ms;
   StageClock clock(result);
@@ -236,6 +240,7 @@ void GreenSegPipeline::run(GreenSegResult& result, double transform_ms) const {
   clock.lap("range_filter");
 
   if (method_ != Method::kGreenSeg && method_ != Method::kBase) {
+    noSurface();
     runComparator(result);
     clock.lap(method_ == Method::kColumnScan ? "column_scan" : "plane_segmentation");
     for (const auto i : *ws.valid) {
@@ -261,6 +266,7 @@ void GreenSegPipeline::run(GreenSegResult& result, double transform_ms) const {
   clock.lap("ground_plane");
 
   if (method_ != Method::kGreenSeg || ws.base_ground->empty()) {
+    noSurface();
     for (const auto i : *ws.valid)  // Eq. 9
       if ((*cloud)[i].label == toValue(Label::kObstacle)) result.obstacle_indices.push_back(i);
   } else {

@@ -21,12 +21,12 @@ namespace pcl_greenseg {
 /// How, and why it stays exact where it matters:
 /// 1. Box estimate, O(1) per point. Summed-area tables of the moments (count, sum p,
 ///    sum p p^T) over P_valid, in 64-bit fixed point (a box's sums are exact integers; its
-///    covariance is formed from them in double, 1e-8 relative at worst). The sphere of Eq. 10 meets a locally planar
-///    surface in a disk of radius r; its image is an ellipse whose shape follows from the
-///    depth and the viewing angle (the surface taken parallel to the ground plane). The box
-///    has the ellipse's second moments (a uniform box of half width A has variance
-///    A(A+1)/3), so on a plane the box covariance is the disk's: same normal, same kappa.
-///    |N_i| is the box count scaled by ellipse area / box area.
+///    covariance is formed from them in double, 1e-8 relative at worst). The sphere of Eq. 10 meets
+///    a locally planar surface in a disk of radius r; its image is an ellipse whose shape follows
+///    from the depth and the viewing angle (the surface taken parallel to the ground plane). The
+///    box has the ellipse's second moments (a uniform box of half width A has variance A(A+1)/3),
+///    so on a plane the box covariance is the disk's: same normal, same kappa. |N_i| is the box
+///    count scaled by ellipse area / box area.
 /// 2. Certification. The box answer is kept only when it cannot change a label: the box
 ///    holds no points far outside the sphere (its in-plane spread about p is the disk's,
 ///    which catches depth discontinuities: a table edge over the floor), the view is not
@@ -138,7 +138,8 @@ class OrganizedLocalSurfaceEstimation : public pcl::Feature<PointT, pcl::Normal>
   std::vector<std::size_t> tile_starts_, tile_fill_;
   NeighbourhoodBracket bracket_{NeighbourhoodBracket::Thresholds()};
   Eigen::Vector3f origin_ = Eigen::Vector3f::Zero();
-  double scale_ = 1e4;  ///< fixed-point units per metre
+  Eigen::Vector3f camera_normal_ = Eigen::Vector3f::UnitZ();  ///< the plane normal, camera frame
+  double scale_ = 1e4;                                        ///< fixed-point units per metre
   std::vector<int> neighbour_counts_;
   std::size_t exact_count_ = 0;
 };

@@ -99,6 +99,7 @@ bool OrganizedLocalSurfaceEstimation<PointT>::initCompute() {
   thresholds.kappa_max = decisions_.kappa_max;
   thresholds.kappa_noise = decisions_.kappa_noise;
   bracket_ = NeighbourhoodBracket(thresholds);
+  camera_normal_ = projection_.cloudToCamera().linear() * plane_.normal;
   return true;
 }
 
@@ -223,16 +224,19 @@ bool OrganizedLocalSurfaceEstimation<PointT>::estimateBox(pcl::index_t i, pcl::N
 
   // The disk of radius r on the surface through p parallel to the ground plane, seen in the
   // image: the pixel Jacobian of that plane at p (ray-plane intersections half a pixel apart).
-  const Eigen::Vector3f n = projection_.cloudToCamera().linear() * plane_.normal;
+  const Eigen::Vector3f& n = camera_normal_;
   const Eigen::Vector3f ray = pc / pc.z();
-  const float n_dot_p = n.dot(pc);
-  if (!(std::abs(n.dot(ray)) >= margins_.min_cos_incidence * ray.norm())) return false;
-  const auto onPlane = [&](float du, float dv) {
-    const Eigen::Vector3f d(ray.x() + du / projection_.fx(), ray.y() + dv / projection_.fy(), 1.0F);
-    return Eigen::Vector3f(d * (n_dot_p / n.dot(d)));
+  const float n_dot_p = n.dot(pc), n_dot_ray = n.dot(ray);
+  if (!(std::abs(n_dot_ray) >= margins_.min_cos_incidence * ray.norm())) return false;
+  // The ray half a pixel either side, ray +- e, meets the plane at (ray +- e) k+-, with
+  // k+- = n.p / (n.ray +- n.e): the difference is ray (k+ - k-) + e (k+ + k-).
+  const auto across = [&](const Eigen::Vector3f& e) {
+    const float n_dot_e = n.dot(e);
+    const float k_plus = n_dot_p / (n_dot_ray + n_dot_e), k_minus = n_dot_p / (n_dot_ray - n_dot_e);
+    return Eigen::Vector3f(ray * (k_plus - k_minus) + e * (k_plus + k_minus));
   };
-  const Eigen::Vector3f ju = onPlane(0.5F, 0.0F) - onPlane(-0.5F, 0.0F);
-  const Eigen::Vector3f jv = onPlane(0.0F, 0.5F) - onPlane(0.0F, -0.5F);
+  const Eigen::Vector3f ju = across(Eigen::Vector3f(0.5F / projection_.fx(), 0.0F, 0.0F));
+  const Eigen::Vector3f jv = across(Eigen::Vector3f(0.0F, 0.5F / projection_.fy(), 0.0F));
   const double g11 = ju.squaredNorm(), g12 = ju.dot(jv), g22 = jv.squaredNorm();
   const double det = g11 * g22 - g12 * g12;
   if (!(det > 0.0)) return false;
@@ -259,7 +263,7 @@ bool OrganizedLocalSurfaceEstimation<PointT>::estimateBox(pcl::index_t i, pcl::N
   const Eigen::Matrix3d c = scaledCovariance(s);  // n^2 C, Eq. 11
   const double trace = c.trace();
   if (!(trace > 0.0)) return false;
-  const Eigen::Matrix3d unit_trace = c / trace;
+  const Eigen::Matrix3d unit_trace = c * (1.0 / trace);
   // A clear floor needs no eigen solver: one inverse iteration from the plane normal.
   // Closed-form eigen decomposition otherwise: the box answer is an estimate with margins.
   if (!floorSurface(unit_trace, out) && !organized_detail::surfaceFromCovariance(
