@@ -14,6 +14,7 @@
 #include <cstdlib>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -79,6 +80,8 @@ const Frame& realFrame() {
 /// cloud itself.
 Cloud::Ptr resampled(int width, int height) {
   static std::map<std::pair<int, int>, Cloud::Ptr> cache;
+  static std::mutex cache_mutex;  // the batch cases ask from several threads at once
+  const std::lock_guard<std::mutex> lock(cache_mutex);
   auto& slot = cache[std::make_pair(width, height)];
   if (slot) return slot;
   const Frame& real = realFrame();
@@ -131,6 +134,26 @@ void runPipeline(benchmark::State& state, pcl_greenseg::Method method,
 
 void BM_GreenSegOrganized(benchmark::State& state) {
   runPipeline(state, pcl_greenseg::Method::kGreenSeg, pcl_greenseg::SearchMethod::kOrganized);
+}
+
+// Batch throughput: every benchmark thread runs its own pipeline over the same frame, as
+// one pipeline per core would over a recorded sequence. items_per_second is summed over the
+// threads: frames per second times points per frame.
+void BM_GreenSegOrganizedBatch(benchmark::State& state) {
+  const Cloud::Ptr cloud =
+      resampled(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  pcl_greenseg::GreenSegPipeline pipeline(pcl_greenseg::GreenSegParameters(),
+                                          pcl_greenseg::Method::kGreenSeg);
+  pipeline.setExtrinsics(realFrame().mount);
+  pcl_greenseg::GreenSegResult result;
+  pipeline.compute(*cloud, result);  // untimed: the steady state of a frame sequence
+  for (auto _ : state) {
+    pipeline.compute(*cloud, result);
+    benchmark::DoNotOptimize(result.label_counts);
+  }
+  setPoints(state, *cloud);
+  state.counters["frames_per_second"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
 void BM_GreenSegReference(benchmark::State& state) {
@@ -212,6 +235,13 @@ void sensorResolutions(benchmark::internal::Benchmark* b) {
 
 BENCHMARK(BM_GreenSegOrganized)
     ->Apply(sensorResolutions)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_GreenSegOrganizedBatch)
+    ->ArgNames({"w", "h"})
+    ->Args({640, 480})
+    ->Args({848, 480})
+    ->ThreadRange(1, 2)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 BENCHMARK(BM_Base)->Apply(sensorResolutions)->Unit(benchmark::kMillisecond)->UseRealTime();

@@ -35,15 +35,13 @@ namespace pcl_greenseg {
 ///    in the conservative window of OrganizedProjection::window, so its energy off the box
 ///    plane is at most the window's, which bounds kappa_i (another surface anywhere within
 ///    r shows).
-/// 2b. Bracket, for what the box leaves open (mostly points within r of another surface):
-///    the 4 x 4 pixel tiles wholly inside the sphere and those not wholly outside bracket
-///    it, and NeighbourhoodBracket proves the label from the two (rigorous bounds, no
-///    margins to tune) without testing a single point.
-/// 3. Exact pass for the rest: the sphere exactly, over the conservative window: 4 x 4
-///    pixel tiles wholly inside it add their moments (kept in double, as the reference
-///    forms them), tiles wholly outside are skipped, and the pixels of tiles on the
-///    sphere's surface are tested one by one with FLANN's arithmetic. The neighbourhood is
-///    the kd-tree's.
+/// 3. Bracket, for what the box leaves open (mostly points within r of another surface),
+///    grouped by 4 x 4 image tile: SphereTileGrid classifies the window's tiles and quads
+///    against the group, then each point's open quads; the quads wholly inside its sphere
+///    and those not wholly outside bracket it, and NeighbourhoodBracket proves the label
+///    from the two (rigorous bounds, no margins to tune) without testing a point.
+/// 4. Exact pass for the rest: the straddling quads' pixels tested one by one with FLANN's
+///    arithmetic; with the inside quads' moments that is the kd-tree's sphere exactly.
 ///
 /// Work buffers persist between calls: processing frames of one size allocates nothing.
 template <typename PointT>

@@ -21,7 +21,8 @@ inline std::int64_t roundToInteger(double x) {
 }
 
 /// Squared distance exactly as FLANN's L2 accumulates it for 3-D points (left to right,
-/// in float): the exact pass must draw the kd-tree's sphere boundary bit for bit.
+/// in float): the organized region growing must draw the kd-tree's r_g boundary bit for bit
+/// (SphereTileGrid does the same, four lanes at a time, for the sphere of Eq. 10).
 inline float squaredDistance(const Eigen::Vector3f& a, const Eigen::Vector3f& b) {
   const float dx = a.x() - b.x(), dy = a.y() - b.y(), dz = a.z() - b.z();
   float result = 0.0F;
