@@ -17,7 +17,9 @@ namespace organized_detail {
 /// Round half away from zero, as std::llround, inline (libm's call costs more than the
 /// rest of a fixed-point conversion).
 inline std::int64_t roundToInteger(double x) {
-  return x >= 0.0 ? static_cast<std::int64_t>(x + 0.5) : -static_cast<std::int64_t>(0.5 - x);
+  // Half away from zero on both sides, which is what lround does; the check cannot see that.
+  return x >= 0.0 ? static_cast<std::int64_t>(x + 0.5)    // NOLINT(bugprone-incorrect-roundings)
+                  : -static_cast<std::int64_t>(0.5 - x);  // NOLINT(bugprone-incorrect-roundings)
 }
 
 /// Squared distance exactly as FLANN's L2 accumulates it for 3-D points (left to right,
@@ -244,7 +246,8 @@ bool OrganizedLocalSurfaceEstimation<PointT>::estimateBox(pcl::index_t i, pcl::N
   // Image covariance of the ellipse: (r^2 / 4) (J^T J)^-1; a box of half width A has A(A+1)/3.
   const double quarter_r2 = 0.25 * static_cast<double>(r) * r;
   const auto halfWidth = [](double variance) {
-    return std::max(1, static_cast<int>((-1.0 + std::sqrt(1.0 + 12.0 * variance)) / 2 + 0.5));
+    return std::max(1, static_cast<int>(organized_detail::roundToInteger(
+                           (-1.0 + std::sqrt(1.0 + 12.0 * variance)) / 2)));
   };
   const int a = halfWidth(quarter_r2 * g22 / det), b = halfWidth(quarter_r2 * g11 / det);
   const int u0 = std::max(0, u - a), u1 = std::min(width - 1, u + a);
@@ -324,7 +327,7 @@ bool OrganizedLocalSurfaceEstimation<PointT>::estimateBox(pcl::index_t i, pcl::N
         std::abs(kappa - decisions_.kappa_noise) < dk * decisions_.kappa_noise)
       return false;
   }
-  count = static_cast<int>(count_estimate + 0.5);
+  count = static_cast<int>(organized_detail::roundToInteger(count_estimate));
   return true;
 }
 
@@ -371,7 +374,7 @@ void OrganizedLocalSurfaceEstimation<PointT>::estimateAll(Write write) {
       write(k, i, out, count);
       continue;
     }
-    pending_.push_back({i, k});
+    pending_.emplace_back(i, k);
     ++tile_starts_[tileOf(i) + 1];
   }
   // Counting sort by tile: O(n), no comparisons, stable (raster order inside a tile).
