@@ -266,7 +266,7 @@ void SphereTileGrid::classifyGroup(const Eigen::Vector3f& lo, const Eigen::Vecto
 
 void SphereTileGrid::groupBracket(const Eigen::Vector3f& at, double* inner, double* outer) const {
   const Eigen::Vector3d e = (at - origin_).cast<double>();
-  double all[kChannels];
+  double all[kChannels] = {};
   for (int c = 0; c < kChannels; ++c) all[c] = group_inside_[c] + group_open_[c];
   addRawAbout(group_inside_, e, inner);
   addRawAbout(all, e, outer);
@@ -275,7 +275,7 @@ void SphereTileGrid::groupBracket(const Eigen::Vector3f& at, double* inner, doub
 void SphereTileGrid::pointBracket(const Eigen::Vector3f& p, float r2, double* inner,
                                   double* outer) {
   straddling_.clear();
-  double whole[kChannels], straddle[kChannels] = {};
+  double whole[kChannels] = {}, straddle[kChannels] = {};
   std::copy(group_inside_, group_inside_ + kChannels, whole);
   const Query query(p, p, r2);
   for (std::size_t k = 0; k < open_count_; k += 4) {
