@@ -17,6 +17,9 @@ namespace organized_detail {
 /// Round half away from zero, as std::llround, inline (libm's call costs more than the
 /// rest of a fixed-point conversion).
 inline std::int64_t roundToInteger(double x) {
+  // Beyond +-2^62 (or NaN) the cast would be undefined: saturate instead.
+  constexpr double kLimit = 4.6e18;
+  if (!(std::abs(x) < kLimit)) return x > 0.0 ? std::int64_t(kLimit) : -std::int64_t(kLimit);
   // Half away from zero on both sides, which is what lround does; the check cannot see that.
   return x >= 0.0 ? static_cast<std::int64_t>(x + 0.5)    // NOLINT(bugprone-incorrect-roundings)
                   : -static_cast<std::int64_t>(0.5 - x);  // NOLINT(bugprone-incorrect-roundings)
@@ -246,8 +249,9 @@ bool OrganizedLocalSurfaceEstimation<PointT>::estimateBox(pcl::index_t i, pcl::N
   // Image covariance of the ellipse: (r^2 / 4) (J^T J)^-1; a box of half width A has A(A+1)/3.
   const double quarter_r2 = 0.25 * static_cast<double>(r) * r;
   const auto halfWidth = [](double variance) {
-    return std::max(1, static_cast<int>(organized_detail::roundToInteger(
-                           (-1.0 + std::sqrt(1.0 + 12.0 * variance)) / 2)));
+    // At most a million pixels: the box is clamped to the image anyway.
+    const double half = std::min(1e6, (-1.0 + std::sqrt(1.0 + 12.0 * variance)) / 2);
+    return std::max(1, static_cast<int>(organized_detail::roundToInteger(half)));
   };
   const int a = halfWidth(quarter_r2 * g22 / det), b = halfWidth(quarter_r2 * g11 / det);
   const int u0 = std::max(0, u - a), u1 = std::min(width - 1, u + a);
