@@ -111,9 +111,15 @@ void SphereTileGrid::Boxes::assignEmpty(std::size_t n) {
   for (auto* hi : {&hi_x, &hi_y, &hi_z}) hi->assign(n, -kInf);
 }
 
-void SphereTileGrid::Boxes::copy(std::size_t to, const Boxes& from, std::size_t at) {
-  lo_x[to] = from.lo_x[at], lo_y[to] = from.lo_y[at], lo_z[to] = from.lo_z[at];
-  hi_x[to] = from.hi_x[at], hi_y[to] = from.hi_y[at], hi_z[to] = from.hi_z[at];
+void SphereTileGrid::Boxes::append(const Boxes& from, std::size_t at) {
+  lo_x.push_back(from.lo_x[at]), lo_y.push_back(from.lo_y[at]), lo_z.push_back(from.lo_z[at]);
+  hi_x.push_back(from.hi_x[at]), hi_y.push_back(from.hi_y[at]), hi_z.push_back(from.hi_z[at]);
+}
+
+void SphereTileGrid::Boxes::appendEmpty() {
+  constexpr float kInf = std::numeric_limits<float>::infinity();
+  for (auto* lo : {&lo_x, &lo_y, &lo_z}) lo->push_back(kInf);
+  for (auto* hi : {&hi_x, &hi_y, &hi_z}) hi->push_back(-kInf);
 }
 
 void SphereTileGrid::resetGrid(Grid& grid, int across, int down) {
@@ -210,13 +216,10 @@ void SphereTileGrid::classifyGroup(const Eigen::Vector3f& lo, const Eigen::Vecto
     classify4(quads_.boxes, q0, query, inside, outside);
     unsigned undecided = ~(inside | outside) & 0xFu;
     while (inside) addRaw(quads_.raw.data() + (q0 + takeLowest(inside)) * kChannels, group_inside_);
-    const Boxes& box = quads_.boxes;
     while (undecided) {
       const int quad = takeLowest(undecided);
       const std::size_t j = q0 + quad;
-      open_.lo_x.push_back(box.lo_x[j]), open_.lo_y.push_back(box.lo_y[j]);
-      open_.lo_z.push_back(box.lo_z[j]), open_.hi_x.push_back(box.hi_x[j]);
-      open_.hi_y.push_back(box.hi_y[j]), open_.hi_z.push_back(box.hi_z[j]);
+      open_.append(quads_.boxes, j);
       open_quad_.push_back(j);
       open_corner_.emplace_back(tx * kTile + (quad & 1) * 2, ty * kTile + (quad >> 1) * 2);
       addRaw(quads_.raw.data() + j * kChannels, group_open_);
@@ -257,11 +260,7 @@ void SphereTileGrid::classifyGroup(const Eigen::Vector3f& lo, const Eigen::Vecto
   }
   open_count_ = open_quad_.size();
   // Pad to whole lanes with empty boxes, outside every sphere.
-  constexpr float kInf = std::numeric_limits<float>::infinity();
-  while (open_.lo_x.size() % 4 != 0) {
-    for (auto* values : {&open_.lo_x, &open_.lo_y, &open_.lo_z}) values->push_back(kInf);
-    for (auto* values : {&open_.hi_x, &open_.hi_y, &open_.hi_z}) values->push_back(-kInf);
-  }
+  while (open_.lo_x.size() % 4 != 0) open_.appendEmpty();
 }
 
 void SphereTileGrid::groupBracket(const Eigen::Vector3f& at, double* inner, double* outer) const {

@@ -63,7 +63,8 @@ class SphereTileGrid {
   struct Boxes {
     std::vector<float> lo_x, lo_y, lo_z, hi_x, hi_y, hi_z;
     void assignEmpty(std::size_t n);  ///< lo = +inf, hi = -inf: outside every sphere
-    void copy(std::size_t to, const Boxes& from, std::size_t at);
+    void append(const Boxes& from, std::size_t at);
+    void appendEmpty();
   };
   struct Grid {
     Boxes boxes;
