@@ -4,6 +4,10 @@
 #include <cstring>
 #include <limits>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace pcl_greenseg {
 
 namespace {
@@ -17,8 +21,16 @@ constexpr int kChannels = SphereTileGrid::kChannels;
 
 Float4 broadcast(float x) { return Float4{x, x, x, x}; }
 
+/// Bit l set when lane l of a comparison is true (all ones).
 unsigned laneBits(const Int4& lanes) {
+#if defined(__SSE2__)
+  // One instruction instead of four lane extracts: the classification's inner loop.
+  __m128i bits;
+  std::memcpy(&bits, &lanes, sizeof(bits));
+  return static_cast<unsigned>(_mm_movemask_ps(_mm_castsi128_ps(bits)));
+#else
   return static_cast<unsigned>((lanes[0] & 1) | (lanes[1] & 2) | (lanes[2] & 4) | (lanes[3] & 8));
+#endif
 }
 
 /// The lowest set bit's lane, cleared: a loop over set bits mispredicts once per loop.
@@ -111,15 +123,21 @@ void SphereTileGrid::Boxes::assignEmpty(std::size_t n) {
   for (auto* hi : {&hi_x, &hi_y, &hi_z}) hi->assign(n, -kInf);
 }
 
-void SphereTileGrid::Boxes::append(const Boxes& from, std::size_t at) {
-  lo_x.push_back(from.lo_x[at]), lo_y.push_back(from.lo_y[at]), lo_z.push_back(from.lo_z[at]);
-  hi_x.push_back(from.hi_x[at]), hi_y.push_back(from.hi_y[at]), hi_z.push_back(from.hi_z[at]);
+void SphereTileGrid::Boxes::grow(std::size_t n) {
+  if (lo_x.size() >= n) return;
+  n = std::max(n, 2 * lo_x.size());
+  for (auto* values : {&lo_x, &lo_y, &lo_z, &hi_x, &hi_y, &hi_z}) values->resize(n);
 }
 
-void SphereTileGrid::Boxes::appendEmpty() {
+void SphereTileGrid::Boxes::set(std::size_t k, const Boxes& from, std::size_t at) {
+  lo_x[k] = from.lo_x[at], lo_y[k] = from.lo_y[at], lo_z[k] = from.lo_z[at];
+  hi_x[k] = from.hi_x[at], hi_y[k] = from.hi_y[at], hi_z[k] = from.hi_z[at];
+}
+
+void SphereTileGrid::Boxes::setEmpty(std::size_t k) {
   constexpr float kInf = std::numeric_limits<float>::infinity();
-  for (auto* lo : {&lo_x, &lo_y, &lo_z}) lo->push_back(kInf);
-  for (auto* hi : {&hi_x, &hi_y, &hi_z}) hi->push_back(-kInf);
+  lo_x[k] = lo_y[k] = lo_z[k] = kInf;
+  hi_x[k] = hi_y[k] = hi_z[k] = -kInf;
 }
 
 void SphereTileGrid::resetGrid(Grid& grid, int across, int down) {
@@ -203,11 +221,7 @@ void SphereTileGrid::classifyGroup(const Eigen::Vector3f& lo, const Eigen::Vecto
                                    int u0, int v0, int u1, int v1) {
   std::fill(group_inside_, group_inside_ + kChannels, 0.0);
   std::fill(group_open_, group_open_ + kChannels, 0.0);
-  for (auto* values :
-       {&open_.lo_x, &open_.lo_y, &open_.lo_z, &open_.hi_x, &open_.hi_y, &open_.hi_z})
-    values->clear();
-  open_quad_.clear();
-  open_corner_.clear();
+  open_count_ = 0;
   const Query query(lo, hi, r2);
   // An open tile: its four quads against the group, the open ones kept for the points.
   const auto open = [this, &query](std::size_t k, int tx, int ty) {
@@ -216,12 +230,22 @@ void SphereTileGrid::classifyGroup(const Eigen::Vector3f& lo, const Eigen::Vecto
     classify4(quads_.boxes, q0, query, inside, outside);
     unsigned undecided = ~(inside | outside) & 0xFu;
     while (inside) addRaw(quads_.raw.data() + (q0 + takeLowest(inside)) * kChannels, group_inside_);
+    if (!undecided) return;
+    // Room for this tile's quads and the padding to whole lanes; the buffers only grow, so
+    // a stream of frames stops allocating once they fit its largest window.
+    if (open_quad_.size() < open_count_ + 8) {
+      const std::size_t n = std::max(open_count_ + 8, 2 * open_quad_.size());
+      open_.grow(n);
+      open_quad_.resize(n);
+      open_corner_.resize(n);
+    }
     while (undecided) {
       const int quad = takeLowest(undecided);
       const std::size_t j = q0 + quad;
-      open_.append(quads_.boxes, j);
-      open_quad_.push_back(j);
-      open_corner_.emplace_back(tx * kTile + (quad & 1) * 2, ty * kTile + (quad >> 1) * 2);
+      open_.set(open_count_, quads_.boxes, j);
+      open_quad_[open_count_] = j;
+      open_corner_[open_count_] = {tx * kTile + (quad & 1) * 2, ty * kTile + (quad >> 1) * 2};
+      ++open_count_;
       addRaw(quads_.raw.data() + j * kChannels, group_open_);
     }
   };
@@ -258,9 +282,9 @@ void SphereTileGrid::classifyGroup(const Eigen::Vector3f& lo, const Eigen::Vecto
       }
     }
   }
-  open_count_ = open_quad_.size();
-  // Pad to whole lanes with empty boxes, outside every sphere.
-  while (open_.lo_x.size() % 4 != 0) open_.appendEmpty();
+  // Pad to whole lanes with empty boxes, outside every sphere (the room is there: each tile
+  // left at least four free entries).
+  for (std::size_t k = open_count_; k % 4 != 0; ++k) open_.setEmpty(k);
 }
 
 void SphereTileGrid::groupBracket(const Eigen::Vector3f& at, double* inner, double* outer) const {
@@ -271,12 +295,11 @@ void SphereTileGrid::groupBracket(const Eigen::Vector3f& at, double* inner, doub
   addRawAbout(all, e, outer);
 }
 
-void SphereTileGrid::pointBracket(const Eigen::Vector3f& p, float r2, double* inner,
-                                  double* outer) {
-  straddling_.clear();
+void SphereTileGrid::bracketOpen(const Eigen::Vector3f& lo, const Eigen::Vector3f& hi, float r2,
+                                 double* inner, double* outer, bool keep_straddling) {
   double whole[kChannels] = {}, straddle[kChannels] = {};
   std::copy(group_inside_, group_inside_ + kChannels, whole);
-  const Query query(p, p, r2);
+  const Query query(lo, hi, r2);
   for (std::size_t k = 0; k < open_count_; k += 4) {
     unsigned inside = 0, outside = 0;
     classify4(open_, k, query, inside, outside);
@@ -286,13 +309,24 @@ void SphereTileGrid::pointBracket(const Eigen::Vector3f& p, float r2, double* in
     while (straddling) {
       const std::size_t j = k + takeLowest(straddling);
       addRaw(quads_.raw.data() + open_quad_[j] * kChannels, straddle);
-      straddling_.push_back(open_corner_[j]);
+      if (keep_straddling) straddling_.push_back(open_corner_[j]);
     }
   }
-  const Eigen::Vector3d e = (p - origin_).cast<double>();
+  const Eigen::Vector3d e = (lo - origin_).cast<double>();
   addRawAbout(whole, e, inner);
   addRaw(whole, straddle);
   addRawAbout(straddle, e, outer);
+}
+
+void SphereTileGrid::boxBracket(const Eigen::Vector3f& lo, const Eigen::Vector3f& hi, float r2,
+                                double* inner, double* outer) {
+  bracketOpen(lo, hi, r2, inner, outer, false);
+}
+
+void SphereTileGrid::pointBracket(const Eigen::Vector3f& p, float r2, double* inner,
+                                  double* outer) {
+  straddling_.clear();
+  bracketOpen(p, p, r2, inner, outer, true);
 }
 
 void SphereTileGrid::addStraddlingPoints(const Eigen::Vector3f& p, float r2, double* inner) const {

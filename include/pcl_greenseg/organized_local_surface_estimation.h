@@ -120,6 +120,9 @@ class OrganizedLocalSurfaceEstimation : public pcl::Feature<PointT, pcl::Normal>
   /// write(slot, point index, normal, |N_i|).
   template <typename Write>
   void estimateAll(Write write);
+  /// One pending point (index, slot): its own bracket, else its sphere exactly.
+  template <typename Write>
+  void estimatePoint(const std::pair<pcl::index_t, std::size_t>& entry, Write& write);
 
   Decisions decisions_;
   Margins margins_;

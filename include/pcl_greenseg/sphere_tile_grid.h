@@ -50,6 +50,11 @@ class SphereTileGrid {
   /// Moments about `at` of the group's tiles wholly inside every sphere (added to `inner`)
   /// and of those not wholly outside every sphere (`outer`): a bracket of each sphere.
   void groupBracket(const Eigen::Vector3f& at, double* inner, double* outer) const;
+  /// For a box [lo, hi] inside the group's (a few of its points): moments about lo of the
+  /// points wholly inside every sphere around the box by their tile or quad (added to
+  /// `inner`), and of those and the quads not wholly outside every one (`outer`).
+  void boxBracket(const Eigen::Vector3f& lo, const Eigen::Vector3f& hi, float r2, double* inner,
+                  double* outer);
   /// For p in the group's box: moments about p of the points wholly inside p's sphere by
   /// their tile or quad (added to `inner`), and of those and the quads straddling its
   /// surface (`outer`).
@@ -63,8 +68,9 @@ class SphereTileGrid {
   struct Boxes {
     std::vector<float> lo_x, lo_y, lo_z, hi_x, hi_y, hi_z;
     void assignEmpty(std::size_t n);  ///< lo = +inf, hi = -inf: outside every sphere
-    void append(const Boxes& from, std::size_t at);
-    void appendEmpty();
+    void grow(std::size_t n);         ///< at least n boxes, the first ones kept
+    void set(std::size_t k, const Boxes& from, std::size_t at);
+    void setEmpty(std::size_t k);
   };
   struct Grid {
     Boxes boxes;
@@ -72,6 +78,11 @@ class SphereTileGrid {
     int across = 0, down = 0;  ///< across padded to a multiple of 4
   };
   static void resetGrid(Grid& grid, int across, int down);
+  /// The group's open quads against the spheres around [lo, hi]: moments about lo of the
+  /// wholly inside ones with the group's (to `inner`) and of those and the straddling ones
+  /// (to `outer`); the straddling quads' corners to straddling_ when kept.
+  void bracketOpen(const Eigen::Vector3f& lo, const Eigen::Vector3f& hi, float r2, double* inner,
+                   double* outer, bool keep_straddling);
   /// Adds every child's box and moments into its parent's, parent(k) the index.
   template <typename Parent>
   static void mergeInto(const Grid& children, Grid& parents, Parent parent);
@@ -83,7 +94,7 @@ class SphereTileGrid {
   Grid quads_, tiles_, supers_;      ///< 2 x 2 pixels (four per tile, in a row), tiles, supers
 
   // The last group: its inside tiles and quads summed; its open quads' boxes, moments and
-  // pixel corners.
+  // pixel corners (the first open_count_ entries; the buffers only grow).
   double group_inside_[kChannels] = {};
   double group_open_[kChannels] = {};
   Boxes open_;

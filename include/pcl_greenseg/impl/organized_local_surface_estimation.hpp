@@ -422,23 +422,69 @@ void OrganizedLocalSurfaceEstimation<PointT>::estimateAll(Write write) {
         continue;
       }
     }
+    // Failing that, the tile's 2 x 2 quarters: one classification of the open quads against
+    // a quarter's box settles up to four points. The group is ordered by quarter for it.
+    constexpr int kQuarterSide = SphereTileGrid::kTile / 2;
+    const auto quarterOf = [width](pcl::index_t i) {
+      return (i / width) % SphereTileGrid::kTile / kQuarterSide * 2 +
+             (i % width) % SphereTileGrid::kTile / kQuarterSide;
+    };
+    std::size_t quarter_end[4] = {};
+    std::pair<pcl::index_t, std::size_t> by_quarter[4][kQuarterSide * kQuarterSide];
     for (std::size_t g = begin; g < end; ++g) {
-      const pcl::index_t i = grouped_[g].first;
-      const Eigen::Vector3f p = cloud[i].getVector3fMap();
-      pcl::Normal out;
-      int count = 0;
-      // The point's own bracket of tiles and quads, then the sphere exactly.
-      double sums[SphereTileGrid::kChannels] = {}, outer[SphereTileGrid::kChannels] = {};
-      grid_.pointBracket(p, r2, sums, outer);
-      if (exact_only_ || bracket_.decide(sums, outer, n, out, count) ==
-                             NeighbourhoodBracket::Verdict::kUncertain) {
-        // Eq. 10: the kd-tree's sphere, exactly: the straddling quads point by point.
-        grid_.addStraddlingPoints(p, r2, sums);
-        exactSurface(sums, out, count);
+      const int q = quarterOf(grouped_[g].first);
+      by_quarter[q][quarter_end[q]++] = grouped_[g];
+    }
+    std::size_t g = begin;
+    for (int q = 0; q < 4; ++q)
+      for (std::size_t k = 0; k < quarter_end[q]; ++k) grouped_[g++] = by_quarter[q][k];
+    std::size_t quarter_begin = begin;
+    for (int q = 0; q < 4; ++q) {
+      const std::size_t quarter_last = quarter_begin + quarter_end[q];
+      if (!exact_only_ && quarter_end[q] > 1 && quarter_end[q] < end - begin) {
+        Eigen::Vector3f quarter_lo = cloud[grouped_[quarter_begin].first].getVector3fMap();
+        Eigen::Vector3f quarter_hi = quarter_lo;
+        for (std::size_t k = quarter_begin + 1; k < quarter_last; ++k) {
+          const Eigen::Vector3f p = cloud[grouped_[k].first].getVector3fMap();
+          quarter_lo = quarter_lo.cwiseMin(p), quarter_hi = quarter_hi.cwiseMax(p);
+        }
+        double inner[SphereTileGrid::kChannels] = {}, outer[SphereTileGrid::kChannels] = {};
+        grid_.boxBracket(quarter_lo, quarter_hi, r2, inner, outer);
+        pcl::Normal out;
+        int count = 0;
+        if (bracket_.decide(inner, outer, n, out, count) !=
+            NeighbourhoodBracket::Verdict::kUncertain) {
+          for (std::size_t k = quarter_begin; k < quarter_last; ++k)
+            write(grouped_[k].second, grouped_[k].first, out, count);
+          quarter_begin = quarter_last;
+          continue;
+        }
       }
-      write(grouped_[g].second, i, out, count);
+      for (; quarter_begin < quarter_last; ++quarter_begin)
+        estimatePoint(grouped_[quarter_begin], write);
     }
   }
+}
+
+template <typename PointT>
+template <typename Write>
+void OrganizedLocalSurfaceEstimation<PointT>::estimatePoint(
+    const std::pair<pcl::index_t, std::size_t>& entry, Write& write) {
+  const pcl::index_t i = entry.first;
+  const float r = static_cast<float>(this->search_radius_), r2 = r * r;
+  const Eigen::Vector3f p = (*this->input_)[i].getVector3fMap();
+  pcl::Normal out;
+  int count = 0;
+  // The point's own bracket of tiles and quads, then the sphere exactly.
+  double sums[SphereTileGrid::kChannels] = {}, outer[SphereTileGrid::kChannels] = {};
+  grid_.pointBracket(p, r2, sums, outer);
+  if (exact_only_ || bracket_.decide(sums, outer, plane_.normal.template cast<double>(), out,
+                                     count) == NeighbourhoodBracket::Verdict::kUncertain) {
+    // Eq. 10: the kd-tree's sphere, exactly: the straddling quads point by point.
+    grid_.addStraddlingPoints(p, r2, sums);
+    exactSurface(sums, out, count);
+  }
+  write(entry.second, i, out, count);
 }
 
 template <typename PointT>
