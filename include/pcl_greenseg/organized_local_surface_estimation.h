@@ -140,7 +140,11 @@ class OrganizedLocalSurfaceEstimation : public pcl::Feature<PointT, pcl::Normal>
   NeighbourhoodBracket bracket_{NeighbourhoodBracket::Thresholds()};
   Eigen::Vector3f origin_ = Eigen::Vector3f::Zero();
   Eigen::Vector3f camera_normal_ = Eigen::Vector3f::UnitZ();  ///< the plane normal, camera frame
-  double scale_ = 1e4;                                        ///< fixed-point units per metre
+  Eigen::Vector3f half_pixel_u_ = Eigen::Vector3f::Zero();    ///< half a pixel along u, on z = 1
+  Eigen::Vector3f half_pixel_v_ = Eigen::Vector3f::Zero();
+  float n_dot_half_pixel_u_ = 0.0F, n_dot_half_pixel_v_ = 0.0F;
+  double scale_ = 1e4;        ///< fixed-point units per metre
+  double inv_scale2_ = 1e-8;  ///< 1 / scale_^2
   std::vector<int> neighbour_counts_;
   std::size_t exact_count_ = 0;
 };

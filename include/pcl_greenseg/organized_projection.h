@@ -1,5 +1,7 @@
 #pragma once
 
+#include <cmath>
+#include <limits>
 #include <string>
 
 #include <pcl/point_cloud.h>
@@ -30,7 +32,27 @@ class OrganizedProjection {
   /// Half widths (pixels) of the window around p's pixel that contains the projection of
   /// every point q with |q - p| <= radius. p in the cloud's frame. Returns false when the
   /// sphere reaches behind the camera (then the whole image is the window).
-  bool window(const Eigen::Vector3f& p, float radius, int& half_u, int& half_v) const;
+  bool window(const Eigen::Vector3f& p, float radius, int& half_u, int& half_v) const {
+    return windowInCamera(toCamera(p), radius, half_u, half_v);
+  }
+  /// The same for p already in the camera frame (c = toCamera(p)).
+  bool windowInCamera(const Eigen::Vector3f& c, float radius, int& half_u, int& half_v) const {
+    const float nearest = c.z() - radius;
+    if (!(nearest > 0.0F)) {
+      half_u = half_v = std::numeric_limits<int>::max() / 4;
+      return false;
+    }
+    // For |q - p| <= r: |x_q/z_q - x_p/z_p| = |dx - (x_p/z_p) dz| / z_q
+    //   <= r sqrt(1 + (x_p/z_p)^2) / (z_p - r)   (Cauchy-Schwarz, z_q >= z_p - r).
+    // Both pixels may be off the model by the residual, hence 2 residuals and one for rounding.
+    const float tx = c.x() / c.z(), ty = c.y() / c.z();
+    const float slack = 2.0F * residual_ + 1.0F;
+    half_u =
+        static_cast<int>(std::ceil(fx_ * radius * std::sqrt(1.0F + tx * tx) / nearest + slack));
+    half_v =
+        static_cast<int>(std::ceil(fy_ * radius * std::sqrt(1.0F + ty * ty) / nearest + slack));
+    return true;
+  }
 
   Eigen::Vector3f toCamera(const Eigen::Vector3f& p) const { return cloud_to_camera_ * p; }
   const Eigen::Isometry3f& cloudToCamera() const { return cloud_to_camera_; }

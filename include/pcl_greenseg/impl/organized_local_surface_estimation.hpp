@@ -106,6 +106,10 @@ bool OrganizedLocalSurfaceEstimation<PointT>::initCompute() {
   thresholds.kappa_noise = decisions_.kappa_noise;
   bracket_ = NeighbourhoodBracket(thresholds);
   camera_normal_ = projection_.cloudToCamera().linear() * plane_.normal;
+  half_pixel_u_ = Eigen::Vector3f(0.5F / projection_.fx(), 0.0F, 0.0F);
+  half_pixel_v_ = Eigen::Vector3f(0.0F, 0.5F / projection_.fy(), 0.0F);
+  n_dot_half_pixel_u_ = camera_normal_.dot(half_pixel_u_);
+  n_dot_half_pixel_v_ = camera_normal_.dot(half_pixel_v_);
   return true;
 }
 
@@ -126,6 +130,7 @@ void OrganizedLocalSurfaceEstimation<PointT>::buildMomentTables() {
   }
   const double limit = std::sqrt(4.0e18 / static_cast<double>(std::max<std::size_t>(count, 1)));
   scale_ = std::min(1e4, limit / static_cast<double>(extent));
+  inv_scale2_ = 1.0 / (scale_ * scale_);
 
   const std::size_t stride = (width + 1) * kChannels;
   moments_.resize((height + 1) * stride);
@@ -202,7 +207,7 @@ bool OrganizedLocalSurfaceEstimation<PointT>::floorSurface(const Eigen::Matrix3d
   Eigen::Vector3d m = adjugate * n;
   const double length = m.norm();
   if (!(length > 1e-9)) return false;  // a line or a wall: the eigen solver decides
-  m /= length;
+  m *= 1.0 / length;
   if (m.z() < 0.0) m = -m;
   const double kappa = std::max(0.0, m.dot(a * m));  // Rayleigh quotient: lambda_0 to O(angle^2)
   const double rho = std::abs(m.dot(n));
@@ -230,30 +235,34 @@ bool OrganizedLocalSurfaceEstimation<PointT>::estimateBox(pcl::index_t i, pcl::N
 
   // The disk of radius r on the surface through p parallel to the ground plane, seen in the
   // image: the pixel Jacobian of that plane at p (ray-plane intersections half a pixel apart).
+  // Divisions are the box estimate's latency: each appears once, as a reciprocal.
   const Eigen::Vector3f& n = camera_normal_;
-  const Eigen::Vector3f ray = pc / pc.z();
+  const float inv_z = 1.0F / pc.z();
+  const Eigen::Vector3f ray = pc * inv_z;
   const float n_dot_p = n.dot(pc), n_dot_ray = n.dot(ray);
-  if (!(std::abs(n_dot_ray) >= margins_.min_cos_incidence * ray.norm())) return false;
+  const float min_cos = margins_.min_cos_incidence;
+  if (!(n_dot_ray * n_dot_ray >= min_cos * min_cos * ray.squaredNorm())) return false;
   // The ray half a pixel either side, ray +- e, meets the plane at (ray +- e) k+-, with
-  // k+- = n.p / (n.ray +- n.e): the difference is ray (k+ - k-) + e (k+ + k-).
-  const auto across = [&](const Eigen::Vector3f& e) {
-    const float n_dot_e = n.dot(e);
-    const float k_plus = n_dot_p / (n_dot_ray + n_dot_e), k_minus = n_dot_p / (n_dot_ray - n_dot_e);
-    return Eigen::Vector3f(ray * (k_plus - k_minus) + e * (k_plus + k_minus));
+  // k+- = n.p / (n.ray +- n.e): the difference is ray (k+ - k-) + e (k+ + k-), where
+  // k+ - k- = -2 (n.e) q and k+ + k- = 2 (n.ray) q for q = n.p / ((n.ray)^2 - (n.e)^2).
+  const auto across = [&](const Eigen::Vector3f& e, float n_dot_e) {
+    const float q = n_dot_p / (n_dot_ray * n_dot_ray - n_dot_e * n_dot_e);
+    return Eigen::Vector3f(ray * (-2.0F * n_dot_e * q) + e * (2.0F * n_dot_ray * q));
   };
-  const Eigen::Vector3f ju = across(Eigen::Vector3f(0.5F / projection_.fx(), 0.0F, 0.0F));
-  const Eigen::Vector3f jv = across(Eigen::Vector3f(0.0F, 0.5F / projection_.fy(), 0.0F));
+  const Eigen::Vector3f ju = across(half_pixel_u_, n_dot_half_pixel_u_);
+  const Eigen::Vector3f jv = across(half_pixel_v_, n_dot_half_pixel_v_);
   const double g11 = ju.squaredNorm(), g12 = ju.dot(jv), g22 = jv.squaredNorm();
   const double det = g11 * g22 - g12 * g12;
   if (!(det > 0.0)) return false;
+  const double inv_det = 1.0 / det;
   // Image covariance of the ellipse: (r^2 / 4) (J^T J)^-1; a box of half width A has A(A+1)/3.
   const double quarter_r2 = 0.25 * static_cast<double>(r) * r;
   const auto halfWidth = [](double variance) {
     // At most a million pixels: the box is clamped to the image anyway.
-    const double half = std::min(1e6, (-1.0 + std::sqrt(1.0 + 12.0 * variance)) / 2);
+    const double half = std::min(1e6, 0.5 * (std::sqrt(1.0 + 12.0 * variance) - 1.0));
     return std::max(1, static_cast<int>(organized_detail::roundToInteger(half)));
   };
-  const int a = halfWidth(quarter_r2 * g22 / det), b = halfWidth(quarter_r2 * g11 / det);
+  const int a = halfWidth(quarter_r2 * g22 * inv_det), b = halfWidth(quarter_r2 * g11 * inv_det);
   const int u0 = std::max(0, u - a), u1 = std::min(width - 1, u + a);
   const int v0 = std::max(0, v - b), v1 = std::min(height - 1, v + b);
 
@@ -263,7 +272,7 @@ bool OrganizedLocalSurfaceEstimation<PointT>::estimateBox(pcl::index_t i, pcl::N
   if (box_n < 3) return false;
 
   constexpr double kPi = 3.14159265358979323846;
-  const double ellipse_area = kPi * quarter_r2 * 4.0 / std::sqrt(det);
+  const double ellipse_area = kPi * quarter_r2 * 4.0 * std::sqrt(inv_det);
   const double box_area = static_cast<double>(2 * a + 1) * (2 * b + 1);
   const double count_estimate = static_cast<double>(box_n) * ellipse_area / box_area;
   if (count_estimate < margins_.neighbours * decisions_.n_neighbors) return false;
@@ -289,10 +298,12 @@ bool OrganizedLocalSurfaceEstimation<PointT>::estimateBox(pcl::index_t i, pcl::N
       2.0 * (pq.x() * static_cast<double>(s[1]) + pq.y() * static_cast<double>(s[2]) +
              pq.z() * static_cast<double>(s[3])) +
       static_cast<double>(box_n) * pq.squaredNorm();
-  const double msd = sum_sq / static_cast<double>(box_n) / (scale_ * scale_);
-  const double box_trace = trace / (static_cast<double>(box_n) * box_n) / (scale_ * scale_);
+  const double inv_n = 1.0 / static_cast<double>(box_n);
+  const double msd = sum_sq * inv_n * inv_scale2_;
+  const double box_trace = trace * inv_n * inv_n * inv_scale2_;
   const double in_plane = msd - box_trace * out.curvature;
-  const double disk_msd = a * (a + 1) / 3.0 * g11 + b * (b + 1) / 3.0 * g22;
+  constexpr double kThird = 1.0 / 3.0;
+  const double disk_msd = (a * (a + 1) * g11 + b * (b + 1) * g22) * kThird;
   if (!(in_plane <= margins_.spread * disk_msd)) return false;
 
   // Certified only if no threshold lies within its margin of the box answer. A few points
@@ -311,19 +322,32 @@ bool OrganizedLocalSurfaceEstimation<PointT>::estimateBox(pcl::index_t i, pcl::N
     // energy off the box plane, sum (m^T (q - c))^2, is at most the window's. That bounds
     // the sphere's lambda_min, hence kappa: another surface anywhere within r shows here.
     int half_u = 0, half_v = 0;
-    projection_.window(p, r, half_u, half_v);
+    projection_.windowInCamera(pc, r, half_u, half_v);
     std::int64_t w[kChannels];
     boxSums(std::max(0, u - half_u), std::max(0, v - half_v), std::min(width - 1, u + half_u),
             std::min(height - 1, v + half_v), w);
+    // The window's energy about its own mean along m, n_w^2 m^T C_w m = n_w m^T S_2 m -
+    // (m^T S_1)^2, plus n_w times the squared offset of its mean from the box's along m.
     const Eigen::Vector3d m(out.normal_x, out.normal_y, out.normal_z);
-    const Eigen::Vector3d box_mean(s[1], s[2], s[3]), window_mean(w[1], w[2], w[3]);
     const double nw = static_cast<double>(w[0]);
-    const double m_offset = m.dot(window_mean / nw - box_mean / static_cast<double>(box_n));
+    const double m_s1 = m.x() * static_cast<double>(w[1]) + m.y() * static_cast<double>(w[2]) +
+                        m.z() * static_cast<double>(w[3]);
+    const double m_s2_m =
+        m.x() * m.x() * static_cast<double>(w[4]) + m.y() * m.y() * static_cast<double>(w[7]) +
+        m.z() * m.z() * static_cast<double>(w[9]) +
+        2.0 *
+            (m.x() * m.y() * static_cast<double>(w[5]) + m.x() * m.z() * static_cast<double>(w[6]) +
+             m.y() * m.z() * static_cast<double>(w[8]));
+    const double inv_nw = 1.0 / nw;
+    const double m_offset =
+        m_s1 * inv_nw - (m.x() * static_cast<double>(s[1]) + m.y() * static_cast<double>(s[2]) +
+                         m.z() * static_cast<double>(s[3])) *
+                            inv_n;
     const double off_plane =
-        (m.dot(scaledCovariance(w) * m) / nw + nw * m_offset * m_offset) / (scale_ * scale_);
+        ((nw * m_s2_m - m_s1 * m_s1) * inv_nw + nw * m_offset * m_offset) * inv_scale2_;
     const double kappa_limit = decisions_.kappa_max * margins_.kappa_bound;
     // Another surface may lie within r: the bracket of the tiles decides.
-    if (!(off_plane / count_estimate / box_trace <= kappa_limit)) return false;
+    if (!(off_plane <= kappa_limit * count_estimate * box_trace)) return false;
   } else {
     // A rejection must not come from points outside the sphere: their spread gives them away.
     if (!(rho <= decisions_.rho_min - margins_.rho_reject) ||
