@@ -162,6 +162,42 @@ TEST_F(BatchResume, ABadFrameAmongGoodOnesIsReportedAndSkipped) {
   EXPECT_EQ(linesOf(r.out).size(), 3U) << r.out;
 }
 
+TEST_F(BatchResume, ThreadsWriteWhatOneThreadWritesAndStillReportABadFrame) {
+  copiesOfTheFixture(5);
+  const std::string bytes = fileBytes(kFixture);
+  std::ofstream(dir_ / "in" / "f03b.pcd", std::ios::binary) << bytes.substr(0, bytes.size() / 3);
+  const ToolRun one = run("pcl_greenseg", folderBatch());
+  fs::rename(dir_ / "out", dir_ / "out_one");
+  const ToolRun three = run("pcl_greenseg", folderBatch({"-threads", "3"}));
+  EXPECT_EQ(one.status, 1) << one.err;
+  EXPECT_EQ(three.status, 1) << three.err;
+  const std::vector<std::string> names = namesIn(dir_ / "out_one");
+  EXPECT_EQ(names.size(), 5U);
+  EXPECT_EQ(namesIn(dir_ / "out"), names);
+  for (const std::string& name : names)  // bit for bit: each thread has its own pipeline
+    EXPECT_EQ(fileBytes(dir_ / "out" / name), fileBytes(dir_ / "out_one" / name)) << name;
+  EXPECT_EQ(countLinesWith(three.err, "error: " + path("in/f03b.pcd") + ": "), 1U) << three.err;
+  EXPECT_EQ(
+      countLinesWith(three.err, "pcl_greenseg: 5 frames written, skipped 0 already done, 1 failed"),
+      1U)
+      << three.err;
+  EXPECT_EQ(linesOf(three.out).size(), 5U) << three.out;  // one whole summary line a frame
+  for (const std::string& line : linesOf(three.out))
+    EXPECT_EQ(countLinesWith(line, ".pcd: "), 1U) << line;
+}
+
+TEST_F(BatchResume, ThreadsNeedAFolderAndAWholeNumber) {
+  const ToolRun file = run("pcl_greenseg", {kFixture, path("o.pcd"), "-threads", "2"});
+  EXPECT_EQ(file.status, 1);
+  EXPECT_EQ(countLinesWith(file.err, "-threads goes with -input_dir"), 1U) << file.err;
+  copiesOfTheFixture(1);
+  const ToolRun zero = run("pcl_greenseg", folderBatch({"-threads", "0"}));
+  EXPECT_EQ(zero.status, 1);
+  EXPECT_EQ(countLinesWith(zero.err, "-threads '0' is not a whole number from 1 to 256"), 1U)
+      << zero.err;
+  EXPECT_FALSE(fs::exists(dir_ / "out"));
+}
+
 TEST_F(BatchResume, SigintStopsAfterTheFrameInHandAndResumeFinishesTheRest) {
   copiesOfTheFixture(20);
   const ToolRun stopped = interruptWhenWritten(folderBatch(), dir_ / "out" / "f01.pcd", SIGINT);

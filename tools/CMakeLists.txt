@@ -16,6 +16,7 @@ endfunction()
 
 greenseg_add_tool(pcl_greenseg pcl_greenseg.cpp)
 greenseg_add_tool(pcl_greenseg_eval pcl_greenseg_eval.cpp)
+target_link_libraries(tool_pcl_greenseg PRIVATE Threads::Threads)  # -threads
 target_link_libraries(tool_pcl_greenseg_eval PRIVATE nlohmann_json::nlohmann_json)
 greenseg_add_tool(pcl_greenseg_label_image pcl_greenseg_label_image.cpp)
 greenseg_add_tool(pcl_greenseg_ground_plane pcl_greenseg_ground_plane.cpp)

@@ -2,12 +2,15 @@
 // images and of RealSense .bag recordings.
 
 #include <algorithm>
+#include <atomic>
 #include <cctype>
 #include <cstdio>
 #include <functional>
 #include <iostream>
+#include <mutex>
 #include <set>
 #include <stdexcept>
+#include <thread>
 
 #include "depth_source.h"
 #include "pcl_greenseg/greenseg_pipeline.h"
@@ -40,6 +43,10 @@ std::vector<tools::OptionSpec> options() {
        "batch: skip frames whose outputs are already complete PCD files, remove the "
        "temporaries of an interrupted run",
        ""},
+      {"-threads", "N",
+       "-input_dir: segment N frames at once, one pipeline per thread (labels are the same; "
+       "frames finish out of order)",
+       "1"},
       {"-json", "", "print the summary as one JSON object per frame on stdout", ""},
       tools::labelSchemeOption(),
   };
@@ -57,12 +64,19 @@ struct Settings {
   gs::LabelScheme scheme = gs::LabelScheme::kGreenSeg;
   tools::ExtrinsicsSource extrinsics;
   bool json = false;
+  int threads = 1;  ///< -input_dir frames segmented at once
 };
 
 gs::GreenSegPipeline makePipeline(const Settings& settings) {
   gs::GreenSegPipeline pipeline(settings.parameters, settings.method);
   if (settings.column_scan) pipeline.setColumnScanParameters(*settings.column_scan);
   return pipeline;
+}
+
+/// Serialises the lines of frames segmented at once (-threads).
+std::mutex& outputMutex() {
+  static std::mutex mutex;
+  return mutex;
 }
 
 /// What became of one frame. A bad frame is reported and the batch goes on; an output
@@ -93,11 +107,9 @@ Outcome segmentAndWrite(const Settings& settings, const gs::GreenSegPipeline& pi
       return Outcome::kNotWritten;
     }
   }
-  if (settings.json) {
-    std::cout << result.summaryJson() << std::endl;
-  } else {
-    std::cout << name << ": " << result.summary() << std::endl;
-  }
+  const std::string line = settings.json ? result.summaryJson() : name + ": " + result.summary();
+  const std::lock_guard<std::mutex> lock(outputMutex());
+  std::cout << line << std::endl;
   return Outcome::kWritten;
 }
 
@@ -281,21 +293,43 @@ int processFolder(const Settings& settings, const tools::Arguments& arguments,
   Batch batch(output_dir, obstacles_dir, arguments.has("-resume"));
   if (!batch.prepare([&](const std::string& name) { return names.count(name) > 0; }, error))
     return tools::fail(kTool, error);
-  gs::GreenSegPipeline pipeline = makePipeline(settings);
-  gs::GreenSegResult result;
-  for (std::size_t k = 0; k < files.size() && tools::interruptSignal() == 0; ++k) {
-    const std::string name = tools::baseName(files[k]);
-    const std::string progress =
-        "[" + std::to_string(k + 1) + "/" + std::to_string(files.size()) + "] " + name;
-    if (batch.alreadyDone(name)) {
-      std::cerr << progress << ": already done" << std::endl;
-      continue;
+  // Workers take the next file in name order; each keeps its own pipeline and result, so
+  // its buffers are reused frame after frame. One worker is the plain loop.
+  std::atomic<std::size_t> next{0};
+  std::atomic<bool> stopped{false};
+  const auto threads =
+      static_cast<std::size_t>(std::min<std::size_t>(settings.threads, files.size()));
+  // Built here, where a bad parameter is reported, not inside a thread.
+  std::vector<gs::GreenSegPipeline> pipelines(threads, makePipeline(settings));
+  std::vector<gs::GreenSegResult> results(threads);
+  const auto work = [&](std::size_t worker) {
+    gs::GreenSegPipeline& pipeline = pipelines[worker];
+    gs::GreenSegResult& result = results[worker];
+    std::string frame_error;
+    while (!stopped && tools::interruptSignal() == 0) {
+      const std::size_t k = next++;
+      if (k >= files.size()) break;
+      const std::string name = tools::baseName(files[k]);
+      const std::string progress =
+          "[" + std::to_string(k + 1) + "/" + std::to_string(files.size()) + "] " + name;
+      {
+        const std::lock_guard<std::mutex> lock(outputMutex());
+        if (batch.alreadyDone(name)) {
+          std::cerr << progress << ": already done" << std::endl;
+          continue;
+        }
+        std::cerr << progress << std::endl;
+      }
+      const Outcome outcome = processFile(settings, pipeline, result, files[k], batch.output(name),
+                                          batch.obstacles(name), frame_error);
+      const std::lock_guard<std::mutex> lock(outputMutex());
+      if (!batch.record(outcome, frame_error)) stopped = true;
     }
-    std::cerr << progress << std::endl;
-    const Outcome outcome = processFile(settings, pipeline, result, files[k], batch.output(name),
-                                        batch.obstacles(name), error);
-    if (!batch.record(outcome, error)) break;
-  }
+  };
+  std::vector<std::thread> workers;
+  for (std::size_t t = 1; t < threads; ++t) workers.emplace_back(work, t);
+  work(0);
+  for (auto& worker : workers) worker.join();
   return batch.finish(files.size());
 }
 
@@ -330,6 +364,10 @@ int run(int argc, char** argv) {
                          "-column_scan_defaults '" + *defaults + "' is not one of table2, shipped");
   }
   settings.json = arguments.has("-json");
+  if (!tools::parseCount(arguments, "-threads", 1, 256, settings.threads, error))
+    return tools::fail(kTool, error);
+  if (settings.threads > 1 && !arguments.has("-input_dir"))
+    return tools::fail(kTool, "-threads goes with -input_dir");
   if (!tools::parseLabelScheme(arguments, settings.scheme, error) ||
       !tools::parseParameterOptions(arguments, settings.parameters, error) ||
       !tools::parseExtrinsicsOptions(arguments, settings.extrinsics, error))

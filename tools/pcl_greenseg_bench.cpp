@@ -528,20 +528,6 @@ std::vector<tools::OptionSpec> options() {
   return list;
 }
 
-bool parseCount(const tools::Arguments& arguments, const std::string& name, int& out,
-                std::string& error) {
-  const auto text = arguments.value(name);
-  if (!text) return true;
-  double value = 0.0;
-  if (!gs::parseNumber(*text, value) || value < 1.0 || value > 100000.0 ||
-      value != std::floor(value)) {
-    error = name + " '" + *text + "' is not a whole number from 1 to 100000";
-    return false;
-  }
-  out = static_cast<int>(value);
-  return true;
-}
-
 bool parseSizes(const std::string& text, std::vector<Size>& sizes, std::string& error) {
   sizes.clear();
   std::stringstream list(text);
@@ -619,8 +605,9 @@ int run(int argc, char** argv) {
   settings.json = arguments.has("-json");
   if (!parseSizes(arguments.value("-sizes").value_or("424x240,640x480,848x480,1280x720"),
                   settings.sizes, error) ||
-      !parseCount(arguments, "-repeat", settings.repeat, error) ||
-      !parseCount(arguments, "-reference_repeat", settings.reference_repeat, error) ||
+      !tools::parseCount(arguments, "-repeat", 1, 100000, settings.repeat, error) ||
+      !tools::parseCount(arguments, "-reference_repeat", 1, 100000, settings.reference_repeat,
+                         error) ||
       !tools::parseParameterOptions(arguments, settings.parameters, error))
     return tools::fail(kTool, error);
 

@@ -214,6 +214,20 @@ OptionSpec labelSchemeOption() {
           "label numbering: this project's, the authors' Python one, or Intel's", "greenseg"};
 }
 
+bool parseCount(const Arguments& arguments, const std::string& name, int min, int max, int& out,
+                std::string& error) {
+  const auto text = arguments.value(name);
+  if (!text) return true;
+  double value = 0.0;
+  if (!parseNumber(*text, value) || value < min || value > max || value != std::floor(value)) {
+    error = name + " '" + *text + "' is not a whole number from " + std::to_string(min) + " to " +
+            std::to_string(max);
+    return false;
+  }
+  out = static_cast<int>(value);
+  return true;
+}
+
 bool parseLabelScheme(const Arguments& arguments, LabelScheme& scheme, std::string& error) {
   const auto text = arguments.value("-label_scheme");
   if (!text) return true;

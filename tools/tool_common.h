@@ -87,6 +87,10 @@ struct ExtrinsicsSource {
 bool parseExtrinsicsOptions(const Arguments& arguments, ExtrinsicsSource& source,
                             std::string& error);
 
+/// A whole-number option from `min` to `max`; `out` keeps its value when the option is absent.
+bool parseCount(const Arguments& arguments, const std::string& name, int min, int max, int& out,
+                std::string& error);
+
 /// -label_scheme greenseg|reference|groundfloor (default greenseg).
 OptionSpec labelSchemeOption();
 bool parseLabelScheme(const Arguments& arguments, LabelScheme& scheme, std::string& error);
