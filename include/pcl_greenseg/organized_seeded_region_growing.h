@@ -88,6 +88,7 @@ class OrganizedSeededRegionGrowing : public pcl::PCLBase<PointT> {
   // Per-frame state, reused across frames.
   std::vector<std::uint8_t> eligible_;
   std::vector<std::uint8_t> border_;
+  std::vector<std::uint8_t> framed_;  ///< eligible_ with a one-pixel frame (2: outside)
   std::vector<pcl::index_t> parent_;
   std::vector<float> delta_;             ///< delta_i (Eq. 5) of eligible pixels
   std::vector<pcl::index_t> members_;    ///< eligible indices, in index order

@@ -48,31 +48,42 @@ void OrganizedSeededRegionGrowing<PointT>::linkGridNeighbours() {
   const float r2 = r_g_ * r_g_;
   // Each pair of 8-neighbours is tested once, from its first pixel in raster order: joined
   // when within r_g (Eq. 18 iii) and the step limit, else both pixels are borders. A pixel
-  // next to a hole or a non-candidate is a border too (the image's edge is not).
+  // next to a hole or a non-candidate is a border too (the image's edge is not): the
+  // eligibility mask framed by one pixel of kOutside makes that nine loads, no bounds tests.
+  // The partition and the borders do not depend on the order the pairs are visited in.
+  constexpr std::uint8_t kOutside = 2;  // beyond the image: not a hole, not a neighbour
+  const int framed_width = width + 2;
+  framed_.assign(static_cast<std::size_t>(framed_width) * (height + 2), kOutside);
+  for (int v = 0; v < height; ++v)
+    std::copy_n(eligible_.data() + static_cast<std::size_t>(v) * width, width,
+                framed_.data() + static_cast<std::size_t>(v + 1) * framed_width + 1);
   for (const auto i : members_) border_[i] = 0;
-  constexpr int kForward[4][2] = {{1, 0}, {-1, 1}, {0, 1}, {1, 1}};  // (du, dv)
-  for (const auto i : members_) {
-    const int u = i % width, v = i / width;
-    bool border = false;
-    const int x0 = std::max(0, u - 1), x1 = std::min(width - 1, u + 1);
-    for (int y = std::max(0, v - 1); y <= std::min(height - 1, v + 1) && !border; ++y)
-      for (int x = x0; x <= x1; ++x)
-        if (!eligible_[y * width + x]) border = true;
-    const Eigen::Vector3f p = cloud[i].getVector3fMap();
-    for (const auto& step : kForward) {
-      const int x = u + step[0], y = v + step[1];
-      if (x < 0 || x >= width || y >= height) continue;
-      const pcl::index_t j = y * width + x;
-      if (!eligible_[j]) continue;
-      if (organized_detail::squaredDistance(cloud[j].getVector3fMap(), p) < r2 &&
-          stepAllowed(i, j)) {
-        join(i, j);
-      } else {
-        border = true;
-        border_[j] = 1;
+  const int fw = framed_width;
+  // (du, dv) of the forward neighbours, and their offsets in the frame and in the cloud.
+  const int forward_framed[4] = {1, fw - 1, fw, fw + 1};
+  const int forward_cloud[4] = {1, width - 1, width, width + 1};
+  for (int v = 0; v < height; ++v) {
+    const std::uint8_t* row = framed_.data() + static_cast<std::size_t>(v + 1) * fw + 1;
+    for (int u = 0; u < width; ++u) {
+      const std::uint8_t* at = row + u;
+      if (*at != 1) continue;
+      const pcl::index_t i = static_cast<pcl::index_t>(v) * width + u;
+      bool border = (at[-fw - 1] == 0) | (at[-fw] == 0) | (at[-fw + 1] == 0) | (at[-1] == 0) |
+                    (at[1] == 0) | (at[fw - 1] == 0) | (at[fw] == 0) | (at[fw + 1] == 0);
+      const Eigen::Vector3f p = cloud[i].getVector3fMap();
+      for (int k = 0; k < 4; ++k) {
+        if (at[forward_framed[k]] != 1) continue;
+        const pcl::index_t j = i + forward_cloud[k];
+        if (organized_detail::squaredDistance(cloud[j].getVector3fMap(), p) < r2 &&
+            stepAllowed(i, j)) {
+          join(i, j);
+        } else {
+          border = true;
+          border_[j] = 1;
+        }
       }
+      if (border) border_[i] = 1;
     }
-    if (border) border_[i] = 1;
   }
 }
 
