@@ -13,11 +13,16 @@ bool fitPlaneLeastSquares(const pcl::PointCloud<PointT>& cloud, const pcl::Indic
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
   for (const auto i : indices) centroid += cloud[i].getVector3fMap().template cast<double>();
   centroid /= static_cast<double>(indices.size());
-  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+  // The six distinct entries only: each is summed in the same order as a full q q^T would
+  // be, so the plane is the same bit for bit, at two thirds of the work.
+  double xx = 0.0, xy = 0.0, xz = 0.0, yy = 0.0, yz = 0.0, zz = 0.0;
   for (const auto i : indices) {
     const Eigen::Vector3d q = cloud[i].getVector3fMap().template cast<double>() - centroid;
-    covariance.noalias() += q * q.transpose();
+    xx += q.x() * q.x(), xy += q.x() * q.y(), xz += q.x() * q.z();
+    yy += q.y() * q.y(), yz += q.y() * q.z(), zz += q.z() * q.z();
   }
+  Eigen::Matrix3d covariance;
+  covariance << xx, xy, xz, xy, yy, yz, xz, yz, zz;
   covariance /= static_cast<double>(indices.size());
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(covariance);
   if (solver.info() != Eigen::Success) return false;
