@@ -120,6 +120,12 @@ class OrganizedLocalSurfaceEstimation : public pcl::Feature<PointT, pcl::Normal>
   /// write(slot, point index, normal, |N_i|).
   template <typename Write>
   void estimateAll(Write write);
+  /// Writes the label the bracket proves for every point of grouped_[begin, end); false
+  /// when it proves none.
+  template <typename Write>
+  bool settleFromBracket(const NeighbourhoodBracket::Moments& inner,
+                         const NeighbourhoodBracket::Moments& outer, std::size_t begin,
+                         std::size_t end, Write& write) const;
   /// One pending point (index, slot): its own bracket, else its sphere exactly.
   template <typename Write>
   void estimatePoint(const std::pair<pcl::index_t, std::size_t>& entry, Write& write);

@@ -412,7 +412,6 @@ void OrganizedLocalSurfaceEstimation<PointT>::estimateAll(Write write) {
   for (const auto& entry : pending_) grouped_[tile_fill_[tileOf(entry.first)]++] = entry;
 
   const float r = static_cast<float>(this->search_radius_), r2 = r * r;
-  const Eigen::Vector3d n = plane_.normal.template cast<double>();
   for (std::size_t t = 0; t + 1 < tile_starts_.size(); ++t) {
     const std::size_t begin = tile_starts_[t], end = tile_starts_[t + 1];
     if (begin == end) continue;
@@ -435,16 +434,9 @@ void OrganizedLocalSurfaceEstimation<PointT>::estimateAll(Write write) {
 
     // One verdict for the whole group when its bracket settles every point's label.
     if (!exact_only_ && end - begin > 1) {
-      double inner[SphereTileGrid::kChannels] = {}, outer[SphereTileGrid::kChannels] = {};
+      NeighbourhoodBracket::Moments inner = {}, outer = {};
       grid_.groupBracket(lo, inner, outer);
-      pcl::Normal out;
-      int count = 0;
-      if (bracket_.decide(inner, outer, n, out, count) !=
-          NeighbourhoodBracket::Verdict::kUncertain) {
-        for (std::size_t g = begin; g < end; ++g)
-          write(grouped_[g].second, grouped_[g].first, out, count);
-        continue;
-      }
+      if (settleFromBracket(inner, outer, begin, end, write)) continue;
     }
     // Failing that, the tile's 2 x 2 quarters: one classification of the open quads against
     // a quarter's box settles up to four points. The group is ordered by quarter for it.
@@ -472,14 +464,9 @@ void OrganizedLocalSurfaceEstimation<PointT>::estimateAll(Write write) {
           const Eigen::Vector3f p = cloud[grouped_[k].first].getVector3fMap();
           quarter_lo = quarter_lo.cwiseMin(p), quarter_hi = quarter_hi.cwiseMax(p);
         }
-        double inner[SphereTileGrid::kChannels] = {}, outer[SphereTileGrid::kChannels] = {};
+        NeighbourhoodBracket::Moments inner = {}, outer = {};
         grid_.boxBracket(quarter_lo, quarter_hi, r2, inner, outer);
-        pcl::Normal out;
-        int count = 0;
-        if (bracket_.decide(inner, outer, n, out, count) !=
-            NeighbourhoodBracket::Verdict::kUncertain) {
-          for (std::size_t k = quarter_begin; k < quarter_last; ++k)
-            write(grouped_[k].second, grouped_[k].first, out, count);
+        if (settleFromBracket(inner, outer, quarter_begin, quarter_last, write)) {
           quarter_begin = quarter_last;
           continue;
         }
@@ -488,6 +475,21 @@ void OrganizedLocalSurfaceEstimation<PointT>::estimateAll(Write write) {
         estimatePoint(grouped_[quarter_begin], write);
     }
   }
+}
+
+template <typename PointT>
+template <typename Write>
+bool OrganizedLocalSurfaceEstimation<PointT>::settleFromBracket(
+    const NeighbourhoodBracket::Moments& inner, const NeighbourhoodBracket::Moments& outer,
+    std::size_t begin, std::size_t end, Write& write) const {
+  pcl::Normal out;
+  int count = 0;
+  if (bracket_.decide(inner, outer, plane_.normal.template cast<double>(), out, count) ==
+      NeighbourhoodBracket::Verdict::kUncertain)
+    return false;
+  for (std::size_t g = begin; g < end; ++g)
+    write(grouped_[g].second, grouped_[g].first, out, count);
+  return true;
 }
 
 template <typename PointT>
