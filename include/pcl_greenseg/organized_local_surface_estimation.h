@@ -37,7 +37,8 @@ namespace pcl_greenseg {
 ///    r shows).
 /// 3. Bracket, for what the box leaves open (mostly points within r of another surface),
 ///    grouped by 4 x 4 image tile: SphereTileGrid classifies the window's tiles and quads
-///    against the group, then each point's open quads; the quads wholly inside its sphere
+///    against the group, then (when the group's own bracket proves nothing) against each
+///    2 x 2 quarter of it, then each point's open quads; the quads wholly inside its sphere
 ///    and those not wholly outside bracket it, and NeighbourhoodBracket proves the label
 ///    from the two (rigorous bounds, no margins to tune) without testing a point.
 /// 4. Exact pass for the rest: the straddling quads' pixels tested one by one with FLANN's
@@ -116,7 +117,8 @@ class OrganizedLocalSurfaceEstimation : public pcl::Feature<PointT, pcl::Normal>
   /// Normal, kappa and |N_i| from the sphere's exact moments (Eqs. 11-12, 15).
   void exactSurface(const double* sums, pcl::Normal& out, int& count);
   /// Every index: the box estimate, else its sphere in its image tile's group — settled by
-  /// the group's or the point's tile bracket when that proves the label, else exactly.
+  /// the group's, its quarter's or the point's tile bracket when that proves the label,
+  /// else exactly.
   /// write(slot, point index, normal, |N_i|).
   template <typename Write>
   void estimateAll(Write write);
