@@ -10,6 +10,7 @@
 #include <mutex>
 #include <set>
 #include <stdexcept>
+#include <system_error>
 #include <thread>
 
 #include "depth_source.h"
@@ -327,7 +328,14 @@ int processFolder(const Settings& settings, const tools::Arguments& arguments,
     }
   };
   std::vector<std::thread> workers;
-  for (std::size_t t = 1; t < threads; ++t) workers.emplace_back(work, t);
+  try {
+    for (std::size_t t = 1; t < threads; ++t) workers.emplace_back(work, t);
+  } catch (const std::system_error& failure) {
+    // The threads that did start share the frames: fewer at once, the same outputs.
+    const std::lock_guard<std::mutex> lock(outputMutex());
+    std::cerr << kTool << ": warning: started " << workers.size() + 1 << " of " << threads
+              << " threads (" << failure.what() << ")" << std::endl;
+  }
   work(0);
   for (auto& worker : workers) worker.join();
   return batch.finish(files.size());
