@@ -35,14 +35,16 @@ bool GroundPlane::fromCoefficients(const pcl::ModelCoefficients& coefficients, G
 }
 
 template bool fitPlaneLeastSquares<pcl::PointXYZL>(const pcl::PointCloud<pcl::PointXYZL>&,
-                                                   const pcl::Indices&, GroundPlane&);
+                                                   const pcl::Indices&, GroundPlane&,
+                                                   const Eigen::Vector3d*);
 template bool fitPlaneLeastSquares<pcl::PointXYZRGBL>(const pcl::PointCloud<pcl::PointXYZRGBL>&,
-                                                      const pcl::Indices&, GroundPlane&);
+                                                      const pcl::Indices&, GroundPlane&,
+                                                      const Eigen::Vector3d*);
 template void planeInliers<pcl::PointXYZL>(const pcl::PointCloud<pcl::PointXYZL>&,
                                            const pcl::Indices&, const GroundPlane&, float,
-                                           pcl::Indices&);
+                                           pcl::Indices&, Eigen::Vector3d*);
 template void planeInliers<pcl::PointXYZRGBL>(const pcl::PointCloud<pcl::PointXYZRGBL>&,
                                               const pcl::Indices&, const GroundPlane&, float,
-                                              pcl::Indices&);
+                                              pcl::Indices&, Eigen::Vector3d*);
 
 }  // namespace pcl_greenseg

@@ -31,10 +31,11 @@ bool refitInBand(const pcl::PointCloud<pcl::PointXYZL>& cloud, const pcl::Indice
                  float band, GroundPlane& plane, pcl::Indices& inliers) {
   if (!fitPlaneLeastSquares(cloud, candidates, plane)) return false;
   pcl::Indices previous;
+  Eigen::Vector3d inlier_sum;
   for (int k = 0; k < kMaxRefits; ++k) {
-    planeInliers(cloud, candidates, plane, band, inliers);
+    planeInliers(cloud, candidates, plane, band, inliers, &inlier_sum);
     if (inliers == previous) return true;
-    if (!fitPlaneLeastSquares(cloud, inliers, plane)) return false;
+    if (!fitPlaneLeastSquares(cloud, inliers, plane, &inlier_sum)) return false;
     previous.swap(inliers);
   }
   planeInliers(cloud, candidates, plane, band, inliers);

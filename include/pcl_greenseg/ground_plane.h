@@ -28,14 +28,17 @@ struct GroundPlane {
 /// Eq. 7: the least-squares plane of the indexed points — normal = eigenvector of the
 /// smallest eigenvalue of their covariance, d = -n^T centroid — oriented up. Accumulates in
 /// double and centres before the outer products. False if fewer than 3 points or they are
-/// collinear/identical (no unique plane).
+/// collinear/identical (no unique plane). `sum`, when given, is the points' sum as
+/// planeInliers returns it (the centroid pass is then skipped; the plane is the same).
 template <typename PointT>
 bool fitPlaneLeastSquares(const pcl::PointCloud<PointT>& cloud, const pcl::Indices& indices,
-                          GroundPlane& plane);
+                          GroundPlane& plane, const Eigen::Vector3d* sum = nullptr);
 
-/// Indices (a subset of `indices`) with |delta| <= tolerance.
+/// Indices (a subset of `indices`) with |delta| <= tolerance; `sum`, when given, receives
+/// the inliers' sum in double, accumulated as fitPlaneLeastSquares accumulates its centroid.
 template <typename PointT>
 void planeInliers(const pcl::PointCloud<PointT>& cloud, const pcl::Indices& indices,
-                  const GroundPlane& plane, float tolerance, pcl::Indices& inliers);
+                  const GroundPlane& plane, float tolerance, pcl::Indices& inliers,
+                  Eigen::Vector3d* sum = nullptr);
 
 }  // namespace pcl_greenseg

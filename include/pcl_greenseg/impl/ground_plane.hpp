@@ -8,10 +8,13 @@ namespace pcl_greenseg {
 
 template <typename PointT>
 bool fitPlaneLeastSquares(const pcl::PointCloud<PointT>& cloud, const pcl::Indices& indices,
-                          GroundPlane& plane) {
+                          GroundPlane& plane, const Eigen::Vector3d* sum) {
   if (indices.size() < 3) return false;
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-  for (const auto i : indices) centroid += cloud[i].getVector3fMap().template cast<double>();
+  if (sum)
+    centroid = *sum;
+  else
+    for (const auto i : indices) centroid += cloud[i].getVector3fMap().template cast<double>();
   centroid /= static_cast<double>(indices.size());
   // The six distinct entries only: each is summed in the same order as a full q q^T would
   // be, so the plane is the same bit for bit, at two thirds of the work.
@@ -38,11 +41,19 @@ bool fitPlaneLeastSquares(const pcl::PointCloud<PointT>& cloud, const pcl::Indic
 
 template <typename PointT>
 void planeInliers(const pcl::PointCloud<PointT>& cloud, const pcl::Indices& indices,
-                  const GroundPlane& plane, float tolerance, pcl::Indices& inliers) {
+                  const GroundPlane& plane, float tolerance, pcl::Indices& inliers,
+                  Eigen::Vector3d* sum) {
   inliers.clear();
-  for (const auto i : indices)
-    if (std::abs(plane.signedDistance(cloud[i].getVector3fMap())) <= tolerance)
+  // The sum rides along the test: a refit then reads its inliers once, not twice.
+  Eigen::Vector3d total = Eigen::Vector3d::Zero();
+  for (const auto i : indices) {
+    const Eigen::Vector3f p = cloud[i].getVector3fMap();
+    if (std::abs(plane.signedDistance(p)) <= tolerance) {
       inliers.push_back(i);
+      total += p.template cast<double>();
+    }
+  }
+  if (sum) *sum = total;
 }
 
 }  // namespace pcl_greenseg

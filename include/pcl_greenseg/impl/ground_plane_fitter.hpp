@@ -83,8 +83,9 @@ bool GroundPlaneFitter<PointT>::fitGpf(const pcl::Indices& sample, GroundPlane& 
   const auto h_ground = static_cast<float>(parameters_.max_surface_height);
   pcl::Indices inliers;
   for (int iteration = 0; iteration < parameters_.gpf_iterations; ++iteration) {
-    planeInliers(*input_, sample, plane, h_ground, inliers);
-    if (!fitPlaneLeastSquares(*input_, inliers, plane)) return false;
+    Eigen::Vector3d inlier_sum;
+    planeInliers(*input_, sample, plane, h_ground, inliers, &inlier_sum);
+    if (!fitPlaneLeastSquares(*input_, inliers, plane, &inlier_sum)) return false;
   }
   return true;
 }
@@ -121,14 +122,15 @@ bool GroundPlaneFitter<PointT>::segment(pcl::PointIndices& inliers,
     // exactly the least-squares plane of the final ground set, so anyone can recompute it
     // from the labels (the stage tools do, and warn when it did not converge).
     const auto h_ground = static_cast<float>(parameters_.max_surface_height);
-    planeInliers(*input_, finite, plane, h_ground, inliers.indices);
+    Eigen::Vector3d inlier_sum;
+    planeInliers(*input_, finite, plane, h_ground, inliers.indices, &inlier_sum);
     auto& previous = previous_;
     bool refined = true;
     for (int iteration = 0; iteration < parameters_.plane_refinement_iterations; ++iteration) {
-      refined = fitPlaneLeastSquares(*input_, inliers.indices, plane);
+      refined = fitPlaneLeastSquares(*input_, inliers.indices, plane, &inlier_sum);
       if (!refined) break;
       previous.swap(inliers.indices);
-      planeInliers(*input_, finite, plane, h_ground, inliers.indices);
+      planeInliers(*input_, finite, plane, h_ground, inliers.indices, &inlier_sum);
       if (inliers.indices == previous) break;
     }
     plane_found_ = refined && withinIncline(plane) && !inliers.indices.empty();
