@@ -217,36 +217,37 @@ void SphereTileGrid::mergeInto(const Grid& children, Grid& parents, Parent paren
   }
 }
 
-void SphereTileGrid::classifyGroup(const Eigen::Vector3f& lo, const Eigen::Vector3f& hi, float r2,
-                                   int u0, int v0, int u1, int v1) {
-  std::fill(group_inside_, group_inside_ + kChannels, 0.0);
-  std::fill(group_open_, group_open_ + kChannels, 0.0);
-  open_count_ = 0;
+void SphereTileGrid::classifyGroup(Scratch& s, const Eigen::Vector3f& lo, const Eigen::Vector3f& hi,
+                                   float r2, int u0, int v0, int u1, int v1) const {
+  std::fill(s.group_inside_, s.group_inside_ + kChannels, 0.0);
+  std::fill(s.group_open_, s.group_open_ + kChannels, 0.0);
+  s.open_count_ = 0;
   const Query query(lo, hi, r2);
   // An open tile: its four quads against the group, the open ones kept for the points.
-  const auto open = [this, &query](std::size_t k, int tx, int ty) {
+  const auto open = [this, &s, &query](std::size_t k, int tx, int ty) {
     const std::size_t q0 = k * 4;
     unsigned inside = 0, outside = 0;
     classify4(quads_.boxes, q0, query, inside, outside);
     unsigned undecided = ~(inside | outside) & 0xFu;
-    while (inside) addRaw(quads_.raw.data() + (q0 + takeLowest(inside)) * kChannels, group_inside_);
+    while (inside)
+      addRaw(quads_.raw.data() + (q0 + takeLowest(inside)) * kChannels, s.group_inside_);
     if (!undecided) return;
     // Room for this tile's quads and the padding to whole lanes; the buffers only grow, so
     // a stream of frames stops allocating once they fit its largest window.
-    if (open_quad_.size() < open_count_ + 8) {
-      const std::size_t n = std::max(open_count_ + 8, 2 * open_quad_.size());
-      open_.grow(n);
-      open_quad_.resize(n);
-      open_corner_.resize(n);
+    if (s.open_quad_.size() < s.open_count_ + 8) {
+      const std::size_t n = std::max(s.open_count_ + 8, 2 * s.open_quad_.size());
+      s.open_.grow(n);
+      s.open_quad_.resize(n);
+      s.open_corner_.resize(n);
     }
     while (undecided) {
       const int quad = takeLowest(undecided);
       const std::size_t j = q0 + quad;
-      open_.set(open_count_, quads_.boxes, j);
-      open_quad_[open_count_] = j;
-      open_corner_[open_count_] = {tx * kTile + (quad & 1) * 2, ty * kTile + (quad >> 1) * 2};
-      ++open_count_;
-      addRaw(quads_.raw.data() + j * kChannels, group_open_);
+      s.open_.set(s.open_count_, quads_.boxes, j);
+      s.open_quad_[s.open_count_] = j;
+      s.open_corner_[s.open_count_] = {tx * kTile + (quad & 1) * 2, ty * kTile + (quad >> 1) * 2};
+      ++s.open_count_;
+      addRaw(quads_.raw.data() + j * kChannels, s.group_open_);
     }
   };
   // Tiles beyond the window but inside a visited super-tile change nothing: every sphere
@@ -264,7 +265,7 @@ void SphereTileGrid::classifyGroup(const Eigen::Vector3f& lo, const Eigen::Vecto
       inside &= in_window;
       unsigned descend = ~(outside | inside) & in_window;
       while (inside)
-        addRaw(supers_.raw.data() + (super_k0 + takeLowest(inside)) * kChannels, group_inside_);
+        addRaw(supers_.raw.data() + (super_k0 + takeLowest(inside)) * kChannels, s.group_inside_);
       while (descend) {
         const int sx = group + takeLowest(descend);
         for (int ty = sy * kSuper; ty <= ty1; ++ty) {
@@ -273,7 +274,7 @@ void SphereTileGrid::classifyGroup(const Eigen::Vector3f& lo, const Eigen::Vecto
           classify4(tiles_.boxes, k0, query, tiles_in, tiles_out);
           unsigned tiles_open = ~(tiles_out | tiles_in) & 0xFu;
           while (tiles_in)
-            addRaw(tiles_.raw.data() + (k0 + takeLowest(tiles_in)) * kChannels, group_inside_);
+            addRaw(tiles_.raw.data() + (k0 + takeLowest(tiles_in)) * kChannels, s.group_inside_);
           while (tiles_open) {
             const int t = takeLowest(tiles_open);
             open(k0 + t, sx * kSuper + t, ty);
@@ -284,32 +285,34 @@ void SphereTileGrid::classifyGroup(const Eigen::Vector3f& lo, const Eigen::Vecto
   }
   // Pad to whole lanes with empty boxes, outside every sphere (the room is there: each tile
   // left at least four free entries).
-  for (std::size_t k = open_count_; k % 4 != 0; ++k) open_.setEmpty(k);
+  for (std::size_t k = s.open_count_; k % 4 != 0; ++k) s.open_.setEmpty(k);
 }
 
-void SphereTileGrid::groupBracket(const Eigen::Vector3f& at, double* inner, double* outer) const {
+void SphereTileGrid::groupBracket(const Scratch& s, const Eigen::Vector3f& at, double* inner,
+                                  double* outer) const {
   const Eigen::Vector3d e = (at - origin_).cast<double>();
   double all[kChannels] = {};
-  for (int c = 0; c < kChannels; ++c) all[c] = group_inside_[c] + group_open_[c];
-  addRawAbout(group_inside_, e, inner);
+  for (int c = 0; c < kChannels; ++c) all[c] = s.group_inside_[c] + s.group_open_[c];
+  addRawAbout(s.group_inside_, e, inner);
   addRawAbout(all, e, outer);
 }
 
-void SphereTileGrid::bracketOpen(const Eigen::Vector3f& lo, const Eigen::Vector3f& hi, float r2,
-                                 double* inner, double* outer, bool keep_straddling) {
+void SphereTileGrid::bracketOpen(const Scratch& s, const Eigen::Vector3f& lo,
+                                 const Eigen::Vector3f& hi, float r2, double* inner, double* outer,
+                                 std::vector<std::pair<int, int>>* straddling_corners) const {
   double whole[kChannels] = {}, straddle[kChannels] = {};
-  std::copy(group_inside_, group_inside_ + kChannels, whole);
+  std::copy(s.group_inside_, s.group_inside_ + kChannels, whole);
   const Query query(lo, hi, r2);
-  for (std::size_t k = 0; k < open_count_; k += 4) {
+  for (std::size_t k = 0; k < s.open_count_; k += 4) {
     unsigned inside = 0, outside = 0;
-    classify4(open_, k, query, inside, outside);
+    classify4(s.open_, k, query, inside, outside);
     unsigned straddling = ~(inside | outside) & 0xFu;  // padded lanes are outside
     while (inside)
-      addRaw(quads_.raw.data() + open_quad_[k + takeLowest(inside)] * kChannels, whole);
+      addRaw(quads_.raw.data() + s.open_quad_[k + takeLowest(inside)] * kChannels, whole);
     while (straddling) {
       const std::size_t j = k + takeLowest(straddling);
-      addRaw(quads_.raw.data() + open_quad_[j] * kChannels, straddle);
-      if (keep_straddling) straddling_.push_back(open_corner_[j]);
+      addRaw(quads_.raw.data() + s.open_quad_[j] * kChannels, straddle);
+      if (straddling_corners) straddling_corners->push_back(s.open_corner_[j]);
     }
   }
   const Eigen::Vector3d e = (lo - origin_).cast<double>();
@@ -318,24 +321,26 @@ void SphereTileGrid::bracketOpen(const Eigen::Vector3f& lo, const Eigen::Vector3
   addRawAbout(straddle, e, outer);
 }
 
-void SphereTileGrid::boxBracket(const Eigen::Vector3f& lo, const Eigen::Vector3f& hi, float r2,
-                                double* inner, double* outer) {
-  bracketOpen(lo, hi, r2, inner, outer, false);
+void SphereTileGrid::boxBracket(const Scratch& s, const Eigen::Vector3f& lo,
+                                const Eigen::Vector3f& hi, float r2, double* inner,
+                                double* outer) const {
+  bracketOpen(s, lo, hi, r2, inner, outer, nullptr);
 }
 
-void SphereTileGrid::pointBracket(const Eigen::Vector3f& p, float r2, double* inner,
-                                  double* outer) {
-  straddling_.clear();
-  bracketOpen(p, p, r2, inner, outer, true);
+void SphereTileGrid::pointBracket(Scratch& s, const Eigen::Vector3f& p, float r2, double* inner,
+                                  double* outer) const {
+  s.straddling_.clear();
+  bracketOpen(s, p, p, r2, inner, outer, &s.straddling_);
 }
 
-void SphereTileGrid::addStraddlingPoints(const Eigen::Vector3f& p, float r2, double* inner) const {
+void SphereTileGrid::addStraddlingPoints(const Scratch& s, const Eigen::Vector3f& p, float r2,
+                                         double* inner) const {
   LaneMoments moments;
   const Float4 px = broadcast(p.x()), py = broadcast(p.y()), pz = broadcast(p.z()),
                radius2 = broadcast(r2);
   const Int4 one_bits = {0x3f800000, 0x3f800000, 0x3f800000, 0x3f800000};  // 1.0F
   Float4* acc = moments.acc;
-  for (const auto& corner : straddling_) {
+  for (const auto& corner : s.straddling_) {
     // The quad's four pixels in four lanes; the planar arrays are padded to whole tiles.
     const std::size_t a = static_cast<std::size_t>(corner.second) * padded_width_ + corner.first;
     const std::size_t b = a + padded_width_;

@@ -42,26 +42,50 @@ class SphereTileGrid {
   /// Builds the tiles from the points set since reset().
   void build();
 
+  class Scratch;
+
   /// Classifies the tiles of the pixel box [u0, u1] x [v0, v1] against the spheres of
   /// radius^2 r2 around every point of the box [lo, hi]. The box of pixels must hold each
   /// of those spheres' points (a union of conservative windows).
-  void classifyGroup(const Eigen::Vector3f& lo, const Eigen::Vector3f& hi, float r2, int u0, int v0,
-                     int u1, int v1);
+  void classifyGroup(Scratch& scratch, const Eigen::Vector3f& lo, const Eigen::Vector3f& hi,
+                     float r2, int u0, int v0, int u1, int v1) const;
   /// Moments about `at` of the group's tiles wholly inside every sphere (added to `inner`)
   /// and of those not wholly outside every sphere (`outer`): a bracket of each sphere.
-  void groupBracket(const Eigen::Vector3f& at, double* inner, double* outer) const;
+  void groupBracket(const Scratch& scratch, const Eigen::Vector3f& at, double* inner,
+                    double* outer) const;
   /// For a box [lo, hi] inside the group's (a few of its points): moments about lo of the
   /// points wholly inside every sphere around the box by their tile or quad (added to
   /// `inner`), and of those and the quads not wholly outside every one (`outer`).
-  void boxBracket(const Eigen::Vector3f& lo, const Eigen::Vector3f& hi, float r2, double* inner,
-                  double* outer);
+  void boxBracket(const Scratch& scratch, const Eigen::Vector3f& lo, const Eigen::Vector3f& hi,
+                  float r2, double* inner, double* outer) const;
   /// For p in the group's box: moments about p of the points wholly inside p's sphere by
   /// their tile or quad (added to `inner`), and of those and the quads straddling its
   /// surface (`outer`).
-  void pointBracket(const Eigen::Vector3f& p, float r2, double* inner, double* outer);
+  void pointBracket(Scratch& scratch, const Eigen::Vector3f& p, float r2, double* inner,
+                    double* outer) const;
   /// After pointBracket(p): adds the points of the straddling quads inside the sphere,
   /// tested one by one; `inner` then holds p's sphere exactly.
-  void addStraddlingPoints(const Eigen::Vector3f& p, float r2, double* inner) const;
+  void addStraddlingPoints(const Scratch& scratch, const Eigen::Vector3f& p, float r2,
+                           double* inner) const;
+
+  /// The same queries on the grid's own scratch, for one thread.
+  void classifyGroup(const Eigen::Vector3f& lo, const Eigen::Vector3f& hi, float r2, int u0, int v0,
+                     int u1, int v1) {
+    classifyGroup(scratch_, lo, hi, r2, u0, v0, u1, v1);
+  }
+  void groupBracket(const Eigen::Vector3f& at, double* inner, double* outer) const {
+    groupBracket(scratch_, at, inner, outer);
+  }
+  void boxBracket(const Eigen::Vector3f& lo, const Eigen::Vector3f& hi, float r2, double* inner,
+                  double* outer) const {
+    boxBracket(scratch_, lo, hi, r2, inner, outer);
+  }
+  void pointBracket(const Eigen::Vector3f& p, float r2, double* inner, double* outer) {
+    pointBracket(scratch_, p, r2, inner, outer);
+  }
+  void addStraddlingPoints(const Eigen::Vector3f& p, float r2, double* inner) const {
+    addStraddlingPoints(scratch_, p, r2, inner);
+  }
 
  private:
   /// Boxes in float, structure of arrays: four are classified at once.
@@ -80,9 +104,10 @@ class SphereTileGrid {
   static void resetGrid(Grid& grid, int across, int down);
   /// The group's open quads against the spheres around [lo, hi]: moments about lo of the
   /// wholly inside ones with the group's (to `inner`) and of those and the straddling ones
-  /// (to `outer`); the straddling quads' corners to straddling_ when kept.
-  void bracketOpen(const Eigen::Vector3f& lo, const Eigen::Vector3f& hi, float r2, double* inner,
-                   double* outer, bool keep_straddling);
+  /// (to `outer`); the straddling quads' corners to `straddling` when given.
+  void bracketOpen(const Scratch& scratch, const Eigen::Vector3f& lo, const Eigen::Vector3f& hi,
+                   float r2, double* inner, double* outer,
+                   std::vector<std::pair<int, int>>* straddling) const;
   /// Adds every child's box and moments into its parent's, parent(k) the index.
   template <typename Parent>
   static void mergeInto(const Grid& children, Grid& parents, Parent parent);
@@ -93,15 +118,23 @@ class SphereTileGrid {
   std::vector<float> xs_, ys_, zs_;  ///< planar, padded to whole tiles; invalid far (1e15)
   Grid quads_, tiles_, supers_;      ///< 2 x 2 pixels (four per tile, in a row), tiles, supers
 
-  // The last group: its inside tiles and quads summed; its open quads' boxes, moments and
-  // pixel corners (the first open_count_ entries; the buffers only grow).
-  double group_inside_[kChannels] = {};
-  double group_open_[kChannels] = {};
-  Boxes open_;
-  std::vector<std::size_t> open_quad_;
-  std::vector<std::pair<int, int>> open_corner_;
-  std::size_t open_count_ = 0;
-  std::vector<std::pair<int, int>> straddling_;  ///< pixel corners of p's straddling quads
+ public:
+  /// What the queries of one group leave for the next (its inside tiles and quads summed;
+  /// its open quads' boxes, moments and pixel corners). The grid itself is only read by the
+  /// queries: threads query one grid at once, each with its own Scratch. Buffers only grow.
+  class Scratch {
+    friend class SphereTileGrid;
+    double group_inside_[kChannels] = {};
+    double group_open_[kChannels] = {};
+    Boxes open_;
+    std::vector<std::size_t> open_quad_;
+    std::vector<std::pair<int, int>> open_corner_;
+    std::size_t open_count_ = 0;
+    std::vector<std::pair<int, int>> straddling_;  ///< pixel corners of p's straddling quads
+  };
+
+ private:
+  Scratch scratch_;
 };
 
 }  // namespace pcl_greenseg
