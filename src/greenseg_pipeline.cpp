@@ -334,6 +334,7 @@ void GreenSegPipeline::verify(GreenSegResult& result, bool organized) const {
     decisions.kappa_max = static_cast<float>(p.kappa_max);
     decisions.kappa_noise = static_cast<float>(p.kappa_noise);
     surface.setDecisions(decisions);
+    surface.setNumberOfThreads(static_cast<unsigned int>(p.frame_threads));
     surface.setProjection(ws.projection);
     surface.setGroundPlane(result.plane);
     estimateSurface(surface, ws, p, result);

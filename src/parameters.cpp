@@ -54,6 +54,8 @@ std::string validate(const GreenSegParameters& p) {
     return describe("max_step", p.max_step, ">= 0 (0 = no limit)");
   if (!(std::isfinite(p.kappa_noise) && p.kappa_noise >= 0.0))
     return describe("kappa_noise", p.kappa_noise, ">= 0");
+  if (p.frame_threads < 0 || p.frame_threads > 256)
+    return describe("frame_threads", p.frame_threads, "in [0, 256] (0 = one per hardware thread)");
   return {};
 }
 

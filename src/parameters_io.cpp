@@ -135,6 +135,8 @@ const Field kFields[] = {
     {"search", &P::search,
      "neighbours for Eqs. 10-19: image grid (organized) or kd-tree (the exact reference)",
      "auto | organized | kdtree"},
+    {"frame_threads", &P::frame_threads,
+     "threads for the organized neighbourhoods of one frame (0 = all; same labels)"},
 };
 
 struct ValueReader {

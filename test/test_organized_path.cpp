@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 
 #include <pcl/common/transforms.h>
@@ -110,26 +111,41 @@ TEST(OrganizedProjection, WindowHoldsEveryPointOfTheSphere) {
   EXPECT_GT(checked, 10000U);
 }
 
-TEST(OrganizedLocalSurfaceEstimation, ExactPassFindsTheKdTreeSphere) {
-  const DepthScene scene = renderScene(0.002F);
-  const GreenSegResult reference = runPipeline(scene, SearchMethod::kKdTree);
-  auto base_ground = pcl::make_shared<pcl::Indices>();
-  auto valid = pcl::make_shared<pcl::Indices>();
-  for (std::size_t i = 0; i < reference.cloud->size(); ++i) {
-    if (reference.neighbours[i] > 0) base_ground->push_back(static_cast<pcl::index_t>(i));
-    if ((*reference.cloud)[i].label != 0) valid->push_back(static_cast<pcl::index_t>(i));
-  }
-  ASSERT_GT(base_ground->size(), 5000U);
+/// The kd-tree reference on a scene, and an organized estimator set up on its base ground.
+struct SurfaceCase {
+  GreenSegResult reference;
+  pcl::shared_ptr<pcl::Indices> base_ground = pcl::make_shared<pcl::Indices>();
+  pcl::shared_ptr<pcl::Indices> valid = pcl::make_shared<pcl::Indices>();
   OrganizedProjection projection;
-  ASSERT_TRUE(projection.fit(*reference.cloud, *valid, scene.mount));
+  bool fitted = false;
+
+  explicit SurfaceCase(const DepthScene& scene)
+      : reference(runPipeline(scene, SearchMethod::kKdTree)) {
+    for (std::size_t i = 0; i < reference.cloud->size(); ++i) {
+      if (reference.neighbours[i] > 0) base_ground->push_back(static_cast<pcl::index_t>(i));
+      if ((*reference.cloud)[i].label != 0) valid->push_back(static_cast<pcl::index_t>(i));
+    }
+    fitted = projection.fit(*reference.cloud, *valid, scene.mount);
+  }
+  void configure(OrganizedLocalSurfaceEstimation<pcl::PointXYZL>& organized) const {
+    organized.setInputCloud(reference.cloud);
+    organized.setIndices(base_ground);
+    organized.setSurfaceIndices(valid);
+    organized.setProjection(projection);
+    organized.setGroundPlane(reference.plane);
+    organized.setRadiusSearch(0.05);
+  }
+};
+
+TEST(OrganizedLocalSurfaceEstimation, ExactPassFindsTheKdTreeSphere) {
+  const SurfaceCase test_case(renderScene(0.002F));
+  const GreenSegResult& reference = test_case.reference;
+  const auto& base_ground = test_case.base_ground;
+  ASSERT_GT(base_ground->size(), 5000U);
+  ASSERT_TRUE(test_case.fitted);
 
   OrganizedLocalSurfaceEstimation<pcl::PointXYZL> organized;
-  organized.setInputCloud(reference.cloud);
-  organized.setIndices(base_ground);
-  organized.setSurfaceIndices(valid);
-  organized.setProjection(projection);
-  organized.setGroundPlane(reference.plane);
-  organized.setRadiusSearch(0.05);
+  test_case.configure(organized);
   organized.setExactOnly(true);
   pcl::PointCloud<pcl::Normal> normals;
   std::vector<std::uint32_t> counts;
@@ -146,6 +162,31 @@ TEST(OrganizedLocalSurfaceEstimation, ExactPassFindsTheKdTreeSphere) {
     EXPECT_NEAR(a.normal_x, b.normal_x, 1e-4);
     EXPECT_NEAR(a.normal_z, b.normal_z, 1e-4);
     EXPECT_NEAR(a.curvature, b.curvature, 1e-5 + 1e-3 * b.curvature);
+  }
+}
+
+TEST(OrganizedLocalSurfaceEstimation, ThreadsGiveTheSameNormalsBitForBit) {
+  const SurfaceCase test_case(renderScene(0.003F));
+  ASSERT_GT(test_case.base_ground->size(), 3U * 4096U);  // enough points for three threads
+  ASSERT_TRUE(test_case.fitted);
+  const auto estimate = [&](unsigned int threads, pcl::PointCloud<pcl::Normal>& normals,
+                            std::vector<std::uint32_t>& counts) {
+    OrganizedLocalSurfaceEstimation<pcl::PointXYZL> organized;
+    test_case.configure(organized);
+    organized.setNumberOfThreads(threads);
+    organized.computeAligned(normals, &counts);
+    return organized.getExactCount();
+  };
+  pcl::PointCloud<pcl::Normal> one, many;
+  std::vector<std::uint32_t> one_counts, many_counts;
+  const std::size_t exact = estimate(1, one, one_counts);
+  EXPECT_GT(exact, 0U);  // the box's foot and the strips' edges reach the exact pass
+  for (const unsigned int threads : {2U, 3U}) {
+    EXPECT_EQ(estimate(threads, many, many_counts), exact) << threads;
+    ASSERT_EQ(many.size(), one.size());
+    EXPECT_EQ(many_counts, one_counts) << threads;
+    EXPECT_EQ(std::memcmp(many.data(), one.data(), one.size() * sizeof(pcl::Normal)), 0)
+        << threads << " threads";
   }
 }
 

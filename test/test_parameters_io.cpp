@@ -174,6 +174,20 @@ TEST(ParametersIo, ValidateRejectsNegativeAndNonFiniteMaxStep) {
   }
 }
 
+TEST(ParametersIo, FrameThreadsAreZeroToTwoHundredFiftySix) {
+  GreenSegParameters p;
+  EXPECT_EQ(p.frame_threads, 1);  // single-threaded unless asked
+  for (const int good : {0, 1, 2, 256}) {
+    p.frame_threads = good;
+    EXPECT_EQ(pcl_greenseg::validate(p), "") << good;
+  }
+  for (const int bad : {-1, 257}) {
+    p.frame_threads = bad;
+    EXPECT_NE(pcl_greenseg::validate(p).find("parameter frame_threads = "), std::string::npos)
+        << bad;
+  }
+}
+
 TEST(ParametersIo, RejectsSyntaxErrorsAndNonMappings) {
   expectParseError("rho_min: [0.5\nkappa_max: 0.1\n", "line 2: end of sequence flow not found");
   expectParseError("- rho_min\n- 0.5\n",

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <map>
 #include <string>
 
@@ -71,6 +72,42 @@ TEST(RealData, GreenSegOnMosdLearn0FindsTheTableAndMissesNoObject) {
   // The paper's claim: verification removes the object bases that the plane band calls ground.
   EXPECT_GT(base_scores.missedObstacleRate(), 0.2);
   EXPECT_GT(scores.mean().iou, base_scores.mean().iou);
+}
+
+TEST(RealData, FrameThreadsChangeNoBitOfTheOutput) {
+  // Threads share a frame's points and tiles; a race or a share computed twice would
+  // show as a different label, rho, kappa, count or exact-pass tally.
+  const Frame frame = loadFrame("learn0.pcd");
+  const auto run = [&frame](int frame_threads) {
+    GreenSegParameters parameters;
+    parameters.frame_threads = frame_threads;
+    GreenSegPipeline pipeline(parameters);
+    pipeline.setExtrinsics(frame.extrinsics.cast<float>());
+    GreenSegResult result;
+    pipeline.compute(frame.cloud, result);
+    pipeline.compute(frame.cloud, result);  // the second frame reuses every buffer
+    return result;
+  };
+  const GreenSegResult one = run(1);
+  ASSERT_EQ(one.search, "organized");
+  ASSERT_GT(one.exact_points, 0U);
+  for (const int threads : {2, 3, 0}) {
+    const GreenSegResult many = run(threads);
+    EXPECT_EQ(many.exact_points, one.exact_points) << threads;
+    EXPECT_EQ(many.region_points, one.region_points) << threads;
+    ASSERT_EQ(many.cloud->size(), one.cloud->size());
+    std::size_t differing = 0;
+    for (std::size_t i = 0; i < one.cloud->size(); ++i) {
+      const bool same_rho = std::memcmp(&many.rho[i], &one.rho[i], sizeof(float)) == 0;
+      const bool same_kappa = std::memcmp(&(*many.normals)[i].curvature,
+                                          &(*one.normals)[i].curvature, sizeof(float)) == 0;
+      differing += (*many.cloud)[i].label != (*one.cloud)[i].label || !same_rho || !same_kappa ||
+                           many.neighbours[i] != one.neighbours[i]
+                       ? 1
+                       : 0;
+    }
+    EXPECT_EQ(differing, 0U) << threads << " threads";
+  }
 }
 
 }  // namespace

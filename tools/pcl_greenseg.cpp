@@ -10,11 +10,10 @@
 #include <mutex>
 #include <set>
 #include <stdexcept>
-#include <system_error>
-#include <thread>
 
 #include "depth_source.h"
 #include "pcl_greenseg/greenseg_pipeline.h"
+#include "pcl_greenseg/thread_team.h"
 #include "tool_common.h"
 
 namespace gs = pcl_greenseg;
@@ -327,17 +326,8 @@ int processFolder(const Settings& settings, const tools::Arguments& arguments,
       if (!batch.record(outcome, frame_error)) stopped = true;
     }
   };
-  std::vector<std::thread> workers;
-  try {
-    for (std::size_t t = 1; t < threads; ++t) workers.emplace_back(work, t);
-  } catch (const std::system_error& failure) {
-    // The threads that did start share the frames: fewer at once, the same outputs.
-    const std::lock_guard<std::mutex> lock(outputMutex());
-    std::cerr << kTool << ": warning: started " << workers.size() + 1 << " of " << threads
-              << " threads (" << failure.what() << ")" << std::endl;
-  }
-  work(0);
-  for (auto& worker : workers) worker.join();
+  // A worker thread that cannot start leaves its share to the others (gs::runThreads).
+  gs::runThreads(threads, work);
   return batch.finish(files.size());
 }
 

@@ -81,6 +81,11 @@ class OrganizedLocalSurfaceEstimation : public pcl::Feature<PointT, pcl::Normal>
   const Margins& getMargins() const { return margins_; }
   /// Every point through the exact pass (the box estimate off): slow, for checking.
   void setExactOnly(bool exact_only) { exact_only_ = exact_only; }
+  /// Threads for the box estimate and the tile groups of one frame (as PCL's *OMP
+  /// estimators: 0 = one per hardware thread). Every point's answer is computed alone, so
+  /// the output is the same bit for bit whatever the number. Default 1.
+  void setNumberOfThreads(unsigned int threads) { threads_ = threads; }
+  unsigned int getNumberOfThreads() const { return threads_; }
 
   /// P_valid (Eq. 10's domain); without it every finite point counts.
   void setSurfaceIndices(const pcl::IndicesConstPtr& indices) { surface_indices_ = indices; }
@@ -115,13 +120,23 @@ class OrganizedLocalSurfaceEstimation : public pcl::Feature<PointT, pcl::Normal>
   /// Box estimate of point i; false when it is not certified.
   bool estimateBox(pcl::index_t i, pcl::Normal& out, int& count) const;
   /// Normal, kappa and |N_i| from the sphere's exact moments (Eqs. 11-12, 15).
-  void exactSurface(const double* sums, pcl::Normal& out, int& count);
+  void exactSurface(const double* sums, pcl::Normal& out, int& count) const;
   /// Every index: the box estimate, else its sphere in its image tile's group — settled by
   /// the group's, its quarter's or the point's tile bracket when that proves the label,
   /// else exactly.
   /// write(slot, point index, normal, |N_i|).
   template <typename Write>
   void estimateAll(Write write);
+  /// The box estimate of indices [begin, end); what it leaves open to `pending`.
+  template <typename Write>
+  void estimateBoxes(std::size_t begin, std::size_t end,
+                     std::vector<std::pair<pcl::index_t, std::size_t>>& pending,
+                     Write& write) const;
+  /// The open points of image tile t (grouped_[tile_starts_[t], tile_starts_[t + 1])), on
+  /// one thread's scratch; `exact` counts those decided in the exact pass.
+  template <typename Write>
+  void settleTile(std::size_t t, SphereTileGrid::Scratch& scratch, std::size_t& exact,
+                  Write& write);
   /// Writes the label the bracket proves for every point of grouped_[begin, end); false
   /// when it proves none.
   template <typename Write>
@@ -130,11 +145,13 @@ class OrganizedLocalSurfaceEstimation : public pcl::Feature<PointT, pcl::Normal>
                          std::size_t end, Write& write) const;
   /// One pending point (index, slot): its own bracket, else its sphere exactly.
   template <typename Write>
-  void estimatePoint(const std::pair<pcl::index_t, std::size_t>& entry, Write& write);
+  void estimatePoint(const std::pair<pcl::index_t, std::size_t>& entry,
+                     SphereTileGrid::Scratch& scratch, std::size_t& exact, Write& write) const;
 
   Decisions decisions_;
   Margins margins_;
   bool exact_only_ = false;
+  unsigned int threads_ = 1;
   pcl::IndicesConstPtr surface_indices_;
   OrganizedProjection projection_;
   GroundPlane plane_;
@@ -144,6 +161,9 @@ class OrganizedLocalSurfaceEstimation : public pcl::Feature<PointT, pcl::Normal>
   std::vector<std::int64_t> moments_;  ///< (W+1) x (H+1) x kChannels summed-area table
   SphereTileGrid grid_;
   std::vector<std::pair<pcl::index_t, std::size_t>> pending_, grouped_;  ///< (point, slot)
+  std::vector<std::vector<std::pair<pcl::index_t, std::size_t>>> thread_pending_;
+  std::vector<SphereTileGrid::Scratch> scratches_;  ///< one per thread
+  std::vector<std::size_t> thread_exact_;           ///< exact-pass points per thread
   std::vector<std::size_t> tile_starts_, tile_fill_;
   NeighbourhoodBracket bracket_{NeighbourhoodBracket::Thresholds()};
   Eigen::Vector3f origin_ = Eigen::Vector3f::Zero();

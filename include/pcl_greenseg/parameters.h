@@ -75,6 +75,9 @@ struct GreenSegParameters {
   double max_step = 0.0;
   double kappa_noise = 0.25;  ///< rejected ground above this kappa becomes noise
   SearchMethod search = SearchMethod::kAuto;
+  /// Threads for the organized neighbourhood work of one frame (0 = one per hardware
+  /// thread). The labels do not depend on it.
+  int frame_threads = 1;
 };
 
 /// Checks ranges and consistency; returns an empty string when valid, otherwise one line

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -9,6 +10,7 @@
 
 #include "pcl_greenseg/organized_local_surface_estimation.h"
 #include "pcl_greenseg/sphere_tile_grid.h"
+#include "pcl_greenseg/thread_team.h"
 
 namespace pcl_greenseg {
 
@@ -361,8 +363,7 @@ bool OrganizedLocalSurfaceEstimation<PointT>::estimateBox(pcl::index_t i, pcl::N
 
 template <typename PointT>
 void OrganizedLocalSurfaceEstimation<PointT>::exactSurface(const double* sums, pcl::Normal& out,
-                                                           int& count) {
-  ++exact_count_;
+                                                           int& count) const {
   constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
   out.normal_x = out.normal_y = out.normal_z = out.curvature = kNaN;
   count = static_cast<int>(std::lround(sums[0]));
@@ -378,102 +379,151 @@ void OrganizedLocalSurfaceEstimation<PointT>::exactSurface(const double* sums, p
 
 template <typename PointT>
 template <typename Write>
-void OrganizedLocalSurfaceEstimation<PointT>::estimateAll(Write write) {
+void OrganizedLocalSurfaceEstimation<PointT>::estimateBoxes(
+    std::size_t begin, std::size_t end, std::vector<std::pair<pcl::index_t, std::size_t>>& pending,
+    Write& write) const {
   constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
   const auto& cloud = *this->input_;
   const auto& indices = *this->indices_;
+  pending.clear();
+  for (std::size_t k = begin; k < end; ++k) {
+    const pcl::index_t i = indices[k];
+    pcl::Normal out;
+    out.normal_x = out.normal_y = out.normal_z = out.curvature = kNaN;
+    int count = 0;
+    if (!cloud[i].getVector3fMap().allFinite() || (!exact_only_ && estimateBox(i, out, count)))
+      write(k, i, out, count);
+    else
+      pending.emplace_back(i, k);
+  }
+}
+
+template <typename PointT>
+template <typename Write>
+void OrganizedLocalSurfaceEstimation<PointT>::estimateAll(Write write) {
+  const auto& cloud = *this->input_;
+  const std::size_t n = this->indices_->size();
   const int width = static_cast<int>(cloud.width), height = static_cast<int>(cloud.height);
   exact_count_ = 0;
+  // Every point's answer depends on nothing computed for another, so shares of the points
+  // (contiguous, kept in order) and of the tiles can go to threads without changing a bit.
+  constexpr std::size_t kPointsPerThread = 4096;
+  const std::size_t hardware = std::max(1U, std::thread::hardware_concurrency());
+  const std::size_t threads =
+      std::max<std::size_t>(1, std::min({std::size_t{threads_ == 0 ? hardware : threads_},
+                                         n / kPointsPerThread, kMaxThreadTeam}));
+  if (scratches_.size() < threads) scratches_.resize(threads);
+  if (thread_pending_.size() < threads) thread_pending_.resize(threads);
 
   // The box estimate first; what it leaves open waits for its image tile's group.
+  if (threads == 1) {
+    estimateBoxes(0, n, pending_, write);
+  } else {
+    runThreads(threads, [&](std::size_t t) {
+      estimateBoxes(n * t / threads, n * (t + 1) / threads, thread_pending_[t], write);
+    });
+    pending_.clear();
+    for (std::size_t t = 0; t < threads; ++t)
+      pending_.insert(pending_.end(), thread_pending_[t].begin(), thread_pending_[t].end());
+  }
   const int tiles_across = (width + SphereTileGrid::kTile - 1) / SphereTileGrid::kTile;
   const int tiles_down = (height + SphereTileGrid::kTile - 1) / SphereTileGrid::kTile;
   const auto tileOf = [&](pcl::index_t i) {
     return (i / width) / SphereTileGrid::kTile * tiles_across + (i % width) / SphereTileGrid::kTile;
   };
-  pending_.clear();
-  tile_starts_.assign(static_cast<std::size_t>(tiles_across) * tiles_down + 1, 0);
-  for (std::size_t k = 0; k < indices.size(); ++k) {
-    const pcl::index_t i = indices[k];
-    pcl::Normal out;
-    out.normal_x = out.normal_y = out.normal_z = out.curvature = kNaN;
-    int count = 0;
-    if (!cloud[i].getVector3fMap().allFinite() || (!exact_only_ && estimateBox(i, out, count))) {
-      write(k, i, out, count);
-      continue;
-    }
-    pending_.emplace_back(i, k);
-    ++tile_starts_[tileOf(i) + 1];
-  }
   // Counting sort by tile: O(n), no comparisons, stable (raster order inside a tile).
+  tile_starts_.assign(static_cast<std::size_t>(tiles_across) * tiles_down + 1, 0);
+  for (const auto& entry : pending_) ++tile_starts_[tileOf(entry.first) + 1];
   for (std::size_t t = 1; t < tile_starts_.size(); ++t) tile_starts_[t] += tile_starts_[t - 1];
   grouped_.resize(pending_.size());
   tile_fill_.assign(tile_starts_.begin(), tile_starts_.end() - 1);
   for (const auto& entry : pending_) grouped_[tile_fill_[tileOf(entry.first)]++] = entry;
 
-  const float r = static_cast<float>(this->search_radius_), r2 = r * r;
-  for (std::size_t t = 0; t + 1 < tile_starts_.size(); ++t) {
-    const std::size_t begin = tile_starts_[t], end = tile_starts_[t + 1];
-    if (begin == end) continue;
-    // The group's box and the union of its points' conservative windows.
-    Eigen::Vector3f lo = cloud[grouped_[begin].first].getVector3fMap(), hi = lo;
-    int u0 = width, v0 = height, u1 = -1, v1 = -1;
-    for (std::size_t g = begin; g < end; ++g) {
-      const pcl::index_t i = grouped_[g].first;
-      const Eigen::Vector3f p = cloud[i].getVector3fMap();
-      lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
-      int half_u = 0, half_v = 0;
-      projection_.window(p, r, half_u, half_v);
-      const int u = i % width, v = i / width;
-      u0 = std::min(u0, std::max(0, u - std::min(half_u, width)));
-      u1 = std::max(u1, std::min(width - 1, u + half_u));
-      v0 = std::min(v0, std::max(0, v - std::min(half_v, height)));
-      v1 = std::max(v1, std::min(height - 1, v + half_v));
-    }
-    grid_.classifyGroup(lo, hi, r2, u0, v0, u1, v1);
+  const std::size_t tiles = tile_starts_.size() - 1;
+  if (threads == 1) {
+    for (std::size_t t = 0; t < tiles; ++t) settleTile(t, scratches_[0], exact_count_, write);
+    return;
+  }
+  // The open points cluster (near objects): tiles are dealt in small runs, not in shares.
+  constexpr std::size_t kTilesPerRun = 16;
+  std::atomic<std::size_t> next_run{0};
+  thread_exact_.assign(threads, 0);
+  runThreads(threads, [&](std::size_t thread) {
+    for (std::size_t run = next_run++; run * kTilesPerRun < tiles; run = next_run++)
+      for (std::size_t t = run * kTilesPerRun; t < std::min(tiles, (run + 1) * kTilesPerRun); ++t)
+        settleTile(t, scratches_[thread], thread_exact_[thread], write);
+  });
+  for (const auto count : thread_exact_) exact_count_ += count;
+}
 
-    // One verdict for the whole group when its bracket settles every point's label.
-    if (!exact_only_ && end - begin > 1) {
-      NeighbourhoodBracket::Moments inner = {}, outer = {};
-      grid_.groupBracket(lo, inner, outer);
-      if (settleFromBracket(inner, outer, begin, end, write)) continue;
-    }
-    // Failing that, the tile's 2 x 2 quarters: one classification of the open quads against
-    // a quarter's box settles up to four points. The group is ordered by quarter for it.
-    constexpr int kQuarterSide = SphereTileGrid::kTile / 2;
-    const auto quarterOf = [width](pcl::index_t i) {
-      return (i / width) % SphereTileGrid::kTile / kQuarterSide * 2 +
-             (i % width) % SphereTileGrid::kTile / kQuarterSide;
-    };
-    std::size_t quarter_end[4] = {};
-    std::pair<pcl::index_t, std::size_t> by_quarter[4][kQuarterSide * kQuarterSide];
-    for (std::size_t g = begin; g < end; ++g) {
-      const int q = quarterOf(grouped_[g].first);
-      by_quarter[q][quarter_end[q]++] = grouped_[g];
-    }
-    std::size_t g = begin;
-    for (int q = 0; q < 4; ++q)
-      for (std::size_t k = 0; k < quarter_end[q]; ++k) grouped_[g++] = by_quarter[q][k];
-    std::size_t quarter_begin = begin;
-    for (int q = 0; q < 4; ++q) {
-      const std::size_t quarter_last = quarter_begin + quarter_end[q];
-      if (!exact_only_ && quarter_end[q] > 1 && quarter_end[q] < end - begin) {
-        Eigen::Vector3f quarter_lo = cloud[grouped_[quarter_begin].first].getVector3fMap();
-        Eigen::Vector3f quarter_hi = quarter_lo;
-        for (std::size_t k = quarter_begin + 1; k < quarter_last; ++k) {
-          const Eigen::Vector3f p = cloud[grouped_[k].first].getVector3fMap();
-          quarter_lo = quarter_lo.cwiseMin(p), quarter_hi = quarter_hi.cwiseMax(p);
-        }
-        NeighbourhoodBracket::Moments inner = {}, outer = {};
-        grid_.boxBracket(quarter_lo, quarter_hi, r2, inner, outer);
-        if (settleFromBracket(inner, outer, quarter_begin, quarter_last, write)) {
-          quarter_begin = quarter_last;
-          continue;
-        }
+template <typename PointT>
+template <typename Write>
+void OrganizedLocalSurfaceEstimation<PointT>::settleTile(std::size_t t,
+                                                         SphereTileGrid::Scratch& scratch,
+                                                         std::size_t& exact, Write& write) {
+  const std::size_t begin = tile_starts_[t], end = tile_starts_[t + 1];
+  if (begin == end) return;
+  const auto& cloud = *this->input_;
+  const int width = static_cast<int>(cloud.width), height = static_cast<int>(cloud.height);
+  const float r = static_cast<float>(this->search_radius_), r2 = r * r;
+  // The group's box and the union of its points' conservative windows.
+  Eigen::Vector3f lo = cloud[grouped_[begin].first].getVector3fMap(), hi = lo;
+  int u0 = width, v0 = height, u1 = -1, v1 = -1;
+  for (std::size_t g = begin; g < end; ++g) {
+    const pcl::index_t i = grouped_[g].first;
+    const Eigen::Vector3f p = cloud[i].getVector3fMap();
+    lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+    int half_u = 0, half_v = 0;
+    projection_.window(p, r, half_u, half_v);
+    const int u = i % width, v = i / width;
+    u0 = std::min(u0, std::max(0, u - std::min(half_u, width)));
+    u1 = std::max(u1, std::min(width - 1, u + half_u));
+    v0 = std::min(v0, std::max(0, v - std::min(half_v, height)));
+    v1 = std::max(v1, std::min(height - 1, v + half_v));
+  }
+  grid_.classifyGroup(scratch, lo, hi, r2, u0, v0, u1, v1);
+
+  // One verdict for the whole group when its bracket settles every point's label.
+  if (!exact_only_ && end - begin > 1) {
+    NeighbourhoodBracket::Moments inner = {}, outer = {};
+    grid_.groupBracket(scratch, lo, inner, outer);
+    if (settleFromBracket(inner, outer, begin, end, write)) return;
+  }
+  // Failing that, the tile's 2 x 2 quarters: one classification of the open quads against
+  // a quarter's box settles up to four points. The group is ordered by quarter for it.
+  constexpr int kQuarterSide = SphereTileGrid::kTile / 2;
+  const auto quarterOf = [width](pcl::index_t i) {
+    return (i / width) % SphereTileGrid::kTile / kQuarterSide * 2 +
+           (i % width) % SphereTileGrid::kTile / kQuarterSide;
+  };
+  std::size_t quarter_end[4] = {};
+  std::pair<pcl::index_t, std::size_t> by_quarter[4][kQuarterSide * kQuarterSide];
+  for (std::size_t g = begin; g < end; ++g) {
+    const int q = quarterOf(grouped_[g].first);
+    by_quarter[q][quarter_end[q]++] = grouped_[g];
+  }
+  std::size_t g = begin;
+  for (int q = 0; q < 4; ++q)
+    for (std::size_t k = 0; k < quarter_end[q]; ++k) grouped_[g++] = by_quarter[q][k];
+  std::size_t quarter_begin = begin;
+  for (int q = 0; q < 4; ++q) {
+    const std::size_t quarter_last = quarter_begin + quarter_end[q];
+    if (!exact_only_ && quarter_end[q] > 1 && quarter_end[q] < end - begin) {
+      Eigen::Vector3f quarter_lo = cloud[grouped_[quarter_begin].first].getVector3fMap();
+      Eigen::Vector3f quarter_hi = quarter_lo;
+      for (std::size_t k = quarter_begin + 1; k < quarter_last; ++k) {
+        const Eigen::Vector3f p = cloud[grouped_[k].first].getVector3fMap();
+        quarter_lo = quarter_lo.cwiseMin(p), quarter_hi = quarter_hi.cwiseMax(p);
       }
-      for (; quarter_begin < quarter_last; ++quarter_begin)
-        estimatePoint(grouped_[quarter_begin], write);
+      NeighbourhoodBracket::Moments inner = {}, outer = {};
+      grid_.boxBracket(scratch, quarter_lo, quarter_hi, r2, inner, outer);
+      if (settleFromBracket(inner, outer, quarter_begin, quarter_last, write)) {
+        quarter_begin = quarter_last;
+        continue;
+      }
     }
+    for (; quarter_begin < quarter_last; ++quarter_begin)
+      estimatePoint(grouped_[quarter_begin], scratch, exact, write);
   }
 }
 
@@ -495,7 +545,8 @@ bool OrganizedLocalSurfaceEstimation<PointT>::settleFromBracket(
 template <typename PointT>
 template <typename Write>
 void OrganizedLocalSurfaceEstimation<PointT>::estimatePoint(
-    const std::pair<pcl::index_t, std::size_t>& entry, Write& write) {
+    const std::pair<pcl::index_t, std::size_t>& entry, SphereTileGrid::Scratch& scratch,
+    std::size_t& exact, Write& write) const {
   const pcl::index_t i = entry.first;
   const float r = static_cast<float>(this->search_radius_), r2 = r * r;
   const Eigen::Vector3f p = (*this->input_)[i].getVector3fMap();
@@ -503,12 +554,13 @@ void OrganizedLocalSurfaceEstimation<PointT>::estimatePoint(
   int count = 0;
   // The point's own bracket of tiles and quads, then the sphere exactly.
   double sums[SphereTileGrid::kChannels] = {}, outer[SphereTileGrid::kChannels] = {};
-  grid_.pointBracket(p, r2, sums, outer);
+  grid_.pointBracket(scratch, p, r2, sums, outer);
   if (exact_only_ || bracket_.decide(sums, outer, plane_.normal.template cast<double>(), out,
                                      count) == NeighbourhoodBracket::Verdict::kUncertain) {
     // Eq. 10: the kd-tree's sphere, exactly: the straddling quads point by point.
-    grid_.addStraddlingPoints(p, r2, sums);
+    grid_.addStraddlingPoints(scratch, p, r2, sums);
     exactSurface(sums, out, count);
+    ++exact;
   }
   write(entry.second, i, out, count);
 }
