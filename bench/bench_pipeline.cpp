@@ -102,11 +102,12 @@ void setPoints(benchmark::State& state, const Cloud& cloud) {
 }
 
 void runPipeline(benchmark::State& state, pcl_greenseg::Method method,
-                 pcl_greenseg::SearchMethod search) {
+                 pcl_greenseg::SearchMethod search, int frame_threads = 1) {
   const Cloud::Ptr cloud =
       resampled(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
   pcl_greenseg::GreenSegParameters parameters;
   parameters.search = search;
+  parameters.frame_threads = frame_threads;
   pcl_greenseg::GreenSegPipeline pipeline(parameters, method);
   pipeline.setExtrinsics(realFrame().mount);
   pcl_greenseg::GreenSegResult result;
@@ -134,6 +135,13 @@ void runPipeline(benchmark::State& state, pcl_greenseg::Method method,
 
 void BM_GreenSegOrganized(benchmark::State& state) {
   runPipeline(state, pcl_greenseg::Method::kGreenSeg, pcl_greenseg::SearchMethod::kOrganized);
+}
+
+// One frame's organized local surface over state.range(2) threads (frame_threads): the
+// latency of a frame when frames come one at a time.
+void BM_GreenSegOrganizedFrameThreads(benchmark::State& state) {
+  runPipeline(state, pcl_greenseg::Method::kGreenSeg, pcl_greenseg::SearchMethod::kOrganized,
+              static_cast<int>(state.range(2)));
 }
 
 // Batch throughput: every benchmark thread runs its own pipeline over the same frame, as
@@ -242,6 +250,12 @@ BENCHMARK(BM_GreenSegOrganizedBatch)
     ->Args({640, 480})
     ->Args({848, 480})
     ->ThreadRange(1, 2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_GreenSegOrganizedFrameThreads)
+    ->ArgNames({"w", "h", "frame_threads"})
+    ->ArgsProduct({{640}, {480}, {1, 2}})
+    ->ArgsProduct({{848}, {480}, {1, 2}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 BENCHMARK(BM_Base)->Apply(sensorResolutions)->Unit(benchmark::kMillisecond)->UseRealTime();

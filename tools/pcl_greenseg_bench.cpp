@@ -163,6 +163,7 @@ struct Settings {
   int reference_repeat = 1;
   bool skip_slow = false;
   bool json = false;
+  int frame_threads = 1;  ///< -frame_threads: an extra organized row with that many threads
 };
 
 /// What the frames table reports per size, beside the rows.
@@ -191,17 +192,21 @@ gs::GreenSegPipeline makePipeline(const Settings& settings, gs::SearchMethod sea
 /// timed frames find the result's and the workspace's buffers in place (steady state); the
 /// kd-tree path warms up with the Base method because one of its frames takes seconds.
 Row pipelineRow(const Settings& settings, const SizedFrame& frame, gs::SearchMethod search,
-                gs::Method warmup_method, int frames, gs::GreenSegResult& result) {
+                gs::Method warmup_method, int frames, gs::GreenSegResult& result,
+                int frame_threads = 1) {
   const tools::HeapProbe setup;
-  gs::GreenSegPipeline pipeline = makePipeline(settings, search, warmup_method);
+  Settings row_settings = settings;
+  row_settings.parameters.frame_threads = frame_threads;
+  gs::GreenSegPipeline pipeline = makePipeline(row_settings, search, warmup_method);
   pipeline.compute(*frame.camera, result);
   pipeline.setMethod(gs::Method::kGreenSeg);
   const std::int64_t held = setup.heldAbove();
-  Row row = timeFrames(search == gs::SearchMethod::kOrganized ? "organized" : "kdtree reference",
-                       frames, result.valid_points, [&](Laps& laps) {
-                         pipeline.compute(*frame.camera, result);
-                         copyLaps(result, laps);
-                       });
+  std::string name = search == gs::SearchMethod::kOrganized ? "organized" : "kdtree reference";
+  if (frame_threads != 1) name += ", frame_threads " + std::to_string(frame_threads);
+  Row row = timeFrames(name, frames, result.valid_points, [&](Laps& laps) {
+    pipeline.compute(*frame.camera, result);
+    copyLaps(result, laps);
+  });
   const std::string expected = search == gs::SearchMethod::kOrganized ? "organized" : "kdtree";
   if (result.search != expected && result.base_ground_points > 0)
     throw std::runtime_error(frame.size.text() + ": the pipeline took the " + result.search +
@@ -403,7 +408,8 @@ void printTables(std::ostream& out, const Settings& settings, const std::vector<
   out << "input: " << settings.input << " (real frame " << settings.input_size.text()
       << ", resampled as a pinhole depth image)\n"
       << "machine: " << cpuModel() << ", " << std::thread::hardware_concurrency()
-      << " logical cores, load average " << loadAverage() << " at the end; single-threaded\n"
+      << " logical cores, load average " << loadAverage()
+      << " at the end; single-threaded unless a row names its frame_threads\n"
       << "median over " << settings.repeat << " frames (kdtree reference "
       << settings.reference_repeat << ", naive PCL 1) after one warm-up frame: stages and total "
       << "in wall ms, cpu = thread CPU ms, Mpts/s = valid points / total, other = wall time "
@@ -588,7 +594,8 @@ int run(int argc, char** argv) {
                      "resolutions: per stage and total median ms per frame, points per second\n"
                      "and heap per frame, single-threaded, for the organized path, the kd-tree\n"
                      "reference, the naive PCL composition, PCL's integral-image normals and\n"
-                     "a floor (one depth read and one label write per pixel).",
+                     "a floor (one depth read and one label write per pixel); -frame_threads N\n"
+                     "adds an organized row with N threads a frame (its labels checked equal).",
                      option_list);
     return 0;
   }
@@ -610,6 +617,9 @@ int run(int argc, char** argv) {
                          error) ||
       !tools::parseParameterOptions(arguments, settings.parameters, error))
     return tools::fail(kTool, error);
+  // Every row single-threaded; -frame_threads adds one organized row with that many.
+  settings.frame_threads = settings.parameters.frame_threads;
+  settings.parameters.frame_threads = 1;
 
   Cloud real;
   tools::PinholeDepth real_depth;
@@ -647,6 +657,19 @@ int run(int argc, char** argv) {
     std::vector<Row> size_rows;
     size_rows.push_back(floorRow(settings, frame, settings.repeat, fact.valid));
     size_rows.push_back(row);
+    if (settings.frame_threads != 1) {
+      progress(size, "organized, frame_threads " + std::to_string(settings.frame_threads),
+               settings.repeat);
+      gs::GreenSegResult threaded;
+      size_rows.push_back(pipelineRow(settings, frame, gs::SearchMethod::kOrganized,
+                                      gs::Method::kGreenSeg, settings.repeat, threaded,
+                                      settings.frame_threads));
+      for (std::size_t i = 0; i < threaded.cloud->size(); ++i)
+        if ((*threaded.cloud)[i].label != (*organized.cloud)[i].label)
+          throw std::runtime_error(size.text() + ": frame_threads " +
+                                   std::to_string(settings.frame_threads) +
+                                   " labelled a point differently");
+    }
     progress(size, "IntegralImageNormalEstimation", settings.repeat);
     size_rows.push_back(integralRow(frame, IntegralNormals::COVARIANCE_MATRIX,
                                     "IntegralImage COVARIANCE_MATRIX", settings.repeat,
