@@ -86,6 +86,7 @@ greenseg_add_test(test_organized_path test_organized_path.cpp)
 # The bounds that settle a label from a bracket of the sphere (issue 4).
 greenseg_add_test(test_neighbourhood_bracket test_neighbourhood_bracket.cpp)
 greenseg_add_test(test_sphere_tile_grid test_sphere_tile_grid.cpp)
+greenseg_add_test(test_thread_team test_thread_team.cpp)
 greenseg_add_test(test_column_scan test_column_scan.cpp)
 greenseg_add_test(test_pcl_comparators test_pcl_comparators.cpp)
 greenseg_add_test(test_mount_calibration test_mount_calibration.cpp)
