@@ -1,5 +1,7 @@
 #include "pcl_greenseg/sphere_tile_grid.h"
 
+#include "pcl_greenseg/thread_team.h"
+
 #include <algorithm>
 #include <cstring>
 #include <limits>
@@ -161,7 +163,7 @@ void SphereTileGrid::reset(int width, int height, const Eigen::Vector3f& origin)
   zs_.assign(n, kFar);
 }
 
-void SphereTileGrid::build() {
+void SphereTileGrid::build(std::size_t threads) {
   const int tiles_across = (width_ + kTile - 1) / kTile;
   const int tiles_down = (height_ + kTile - 1) / kTile;
   resetGrid(tiles_, tiles_across, tiles_down);
@@ -170,41 +172,52 @@ void SphereTileGrid::build() {
   const std::size_t quads = tiles_.raw.size() / kChannels * 4;
   quads_.boxes.assignEmpty(quads);
   quads_.raw.assign(quads * kChannels, 0.0);
+  resetGrid(supers_, (tiles_across + kSuper - 1) / kSuper, (tiles_down + kSuper - 1) / kSuper);
+  // Threads take bands of super-tile rows: a parent's children are all in its band and are
+  // added in the same order as on one thread, so the sums are the same bit for bit.
+  const std::size_t bands = std::max<std::size_t>(1, std::min<std::size_t>(threads, supers_.down));
+  const auto superRow = [this, bands](std::size_t t) {
+    return static_cast<int>(static_cast<std::size_t>(supers_.down) * t / bands);
+  };
   Boxes& quad = quads_.boxes;
   const Eigen::Vector3d origin = origin_.cast<double>();
-  for (int v = 0; v < height_; ++v) {
-    const std::size_t row = static_cast<std::size_t>(v / kTile) * tiles_.across;
-    const int quad_row = (v % kTile) / 2 * 2;
-    for (int u = 0; u < width_; ++u) {
-      const std::size_t i = static_cast<std::size_t>(v) * padded_width_ + u;
-      if (xs_[i] == kFar) continue;
-      const std::size_t k = (row + u / kTile) * 4 + quad_row + (u % kTile) / 2;
-      const float x = xs_[i], y = ys_[i], z = zs_[i];
-      quad.lo_x[k] = std::min(quad.lo_x[k], x), quad.hi_x[k] = std::max(quad.hi_x[k], x);
-      quad.lo_y[k] = std::min(quad.lo_y[k], y), quad.hi_y[k] = std::max(quad.hi_y[k], y);
-      quad.lo_z[k] = std::min(quad.lo_z[k], z), quad.hi_z[k] = std::max(quad.hi_z[k], z);
-      const Eigen::Vector3d q = Eigen::Vector3d(x, y, z) - origin;
-      double* raw = quads_.raw.data() + k * kChannels;
-      raw[0] += 1.0, raw[1] += q.x(), raw[2] += q.y(), raw[3] += q.z();
-      raw[4] += q.x() * q.x(), raw[5] += q.x() * q.y(), raw[6] += q.x() * q.z();
-      raw[7] += q.y() * q.y(), raw[8] += q.y() * q.z(), raw[9] += q.z() * q.z();
-    }
-  }
-  mergeInto(quads_, tiles_, [](std::size_t k) { return k / 4; });
-  resetGrid(supers_, (tiles_across + kSuper - 1) / kSuper, (tiles_down + kSuper - 1) / kSuper);
   const int across = tiles_.across, supers_across = supers_.across;
-  mergeInto(tiles_, supers_, [across, supers_across](std::size_t k) {
-    const std::size_t ty = k / across, tx = k % across;
-    return ty / kSuper * supers_across + tx / kSuper;
+  runThreads(bands, [&](std::size_t t) {
+    const int ty0 = superRow(t) * kSuper, ty1 = std::min(tiles_down, superRow(t + 1) * kSuper);
+    for (int v = ty0 * kTile; v < std::min(height_, ty1 * kTile); ++v) {
+      const std::size_t row = static_cast<std::size_t>(v / kTile) * tiles_.across;
+      const int quad_row = (v % kTile) / 2 * 2;
+      for (int u = 0; u < width_; ++u) {
+        const std::size_t i = static_cast<std::size_t>(v) * padded_width_ + u;
+        if (xs_[i] == kFar) continue;
+        const std::size_t k = (row + u / kTile) * 4 + quad_row + (u % kTile) / 2;
+        const float x = xs_[i], y = ys_[i], z = zs_[i];
+        quad.lo_x[k] = std::min(quad.lo_x[k], x), quad.hi_x[k] = std::max(quad.hi_x[k], x);
+        quad.lo_y[k] = std::min(quad.lo_y[k], y), quad.hi_y[k] = std::max(quad.hi_y[k], y);
+        quad.lo_z[k] = std::min(quad.lo_z[k], z), quad.hi_z[k] = std::max(quad.hi_z[k], z);
+        const Eigen::Vector3d q = Eigen::Vector3d(x, y, z) - origin;
+        double* raw = quads_.raw.data() + k * kChannels;
+        raw[0] += 1.0, raw[1] += q.x(), raw[2] += q.y(), raw[3] += q.z();
+        raw[4] += q.x() * q.x(), raw[5] += q.x() * q.y(), raw[6] += q.x() * q.z();
+        raw[7] += q.y() * q.y(), raw[8] += q.y() * q.z(), raw[9] += q.z() * q.z();
+      }
+    }
+    const std::size_t k0 = static_cast<std::size_t>(ty0) * across;
+    const std::size_t k1 = static_cast<std::size_t>(ty1) * across;
+    mergeInto(quads_, tiles_, 4 * k0, 4 * k1, [](std::size_t k) { return k / 4; });
+    mergeInto(tiles_, supers_, k0, k1, [across, supers_across](std::size_t k) {
+      const std::size_t ty = k / across, tx = k % across;
+      return ty / kSuper * supers_across + tx / kSuper;
+    });
   });
 }
 
 template <typename Parent>
-void SphereTileGrid::mergeInto(const Grid& children, Grid& parents, Parent parent) {
+void SphereTileGrid::mergeInto(const Grid& children, Grid& parents, std::size_t begin,
+                               std::size_t end, Parent parent) {
   const Boxes& from = children.boxes;
   Boxes& to = parents.boxes;
-  const std::size_t n = children.raw.size() / kChannels;
-  for (std::size_t k = 0; k < n; ++k) {
+  for (std::size_t k = begin; k < end; ++k) {
     if (children.raw[k * kChannels] == 0.0) continue;
     const std::size_t j = parent(k);
     to.lo_x[j] = std::min(to.lo_x[j], from.lo_x[k]),

@@ -107,7 +107,11 @@ class OrganizedLocalSurfaceEstimation : public pcl::Feature<PointT, pcl::Normal>
   void computeFeature(PointCloudOut& output) override;
 
  private:
-  static constexpr int kChannels = 10;  // n, x, y, z, xx, xy, xz, yy, yz, zz
+  static constexpr int kChannels = 10;                // n, x, y, z, xx, xy, xz, yy, yz, zz
+  static constexpr std::size_t kPointsPerRun = 4096;  ///< a thread's unit of the box pass
+
+  /// Threads for this input: setNumberOfThreads, at most one per run of points.
+  std::size_t threadCount() const;
 
   void buildMomentTables();
   /// Channel sums over the pixel box [u0, u1] x [v0, v1] (inclusive).
@@ -157,13 +161,16 @@ class OrganizedLocalSurfaceEstimation : public pcl::Feature<PointT, pcl::Normal>
   GroundPlane plane_;
 
   // Per-frame state, reused across frames.
-  std::vector<std::uint8_t> valid_;    ///< P_valid mask, one byte per pixel
-  std::vector<std::int64_t> moments_;  ///< (W+1) x (H+1) x kChannels summed-area table
+  std::vector<std::uint8_t> valid_;         ///< P_valid mask, one byte per pixel
+  std::vector<std::int64_t> moments_;       ///< (W+1) x (H+1) x kChannels summed-area table
+  std::vector<std::int64_t> band_offsets_;  ///< threads: the table rows above each band
+  std::vector<float> band_extent_;
+  std::vector<std::size_t> band_count_;
   SphereTileGrid grid_;
-  std::vector<std::pair<pcl::index_t, std::size_t>> pending_, grouped_;  ///< (point, slot)
-  std::vector<std::vector<std::pair<pcl::index_t, std::size_t>>> thread_pending_;
-  std::vector<SphereTileGrid::Scratch> scratches_;  ///< one per thread
-  std::vector<std::size_t> thread_exact_;           ///< exact-pass points per thread
+  std::vector<std::pair<pcl::index_t, std::size_t>> pending_, grouped_;         ///< (point, slot)
+  std::vector<std::vector<std::pair<pcl::index_t, std::size_t>>> run_pending_;  ///< per run
+  std::vector<SphereTileGrid::Scratch> scratches_;                              ///< one per thread
+  std::vector<std::size_t> thread_exact_;  ///< exact-pass points per thread
   std::vector<std::size_t> tile_starts_, tile_fill_;
   NeighbourhoodBracket bracket_{NeighbourhoodBracket::Thresholds()};
   Eigen::Vector3f origin_ = Eigen::Vector3f::Zero();

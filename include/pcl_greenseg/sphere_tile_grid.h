@@ -39,8 +39,9 @@ class SphereTileGrid {
     const std::size_t at = i / width_ * padded_width_ + i % width_;
     xs_[at] = q.x(), ys_[at] = q.y(), zs_[at] = q.z();
   }
-  /// Builds the tiles from the points set since reset().
-  void build();
+  /// Builds the tiles from the points set since reset(), on up to `threads` threads (the
+  /// same tiles whatever the number).
+  void build(std::size_t threads = 1);
 
   class Scratch;
 
@@ -108,9 +109,11 @@ class SphereTileGrid {
   void bracketOpen(const Scratch& scratch, const Eigen::Vector3f& lo, const Eigen::Vector3f& hi,
                    float r2, double* inner, double* outer,
                    std::vector<std::pair<int, int>>* straddling) const;
-  /// Adds every child's box and moments into its parent's, parent(k) the index.
+  /// Adds the box and moments of children [begin, end) into their parents', parent(k) the
+  /// index.
   template <typename Parent>
-  static void mergeInto(const Grid& children, Grid& parents, Parent parent);
+  static void mergeInto(const Grid& children, Grid& parents, std::size_t begin, std::size_t end,
+                        Parent parent);
 
   int width_ = 0, height_ = 0;
   Eigen::Vector3f origin_ = Eigen::Vector3f::Zero();

@@ -100,7 +100,7 @@ bool OrganizedLocalSurfaceEstimation<PointT>::initCompute() {
   grid_.reset(static_cast<int>(cloud.width), static_cast<int>(cloud.height), origin_);
   for (std::size_t i = 0; i < cloud.size(); ++i)
     if (valid_[i]) grid_.setPoint(i, cloud[i].getVector3fMap());
-  grid_.build();
+  grid_.build(threadCount());
   NeighbourhoodBracket::Thresholds thresholds;
   thresholds.n_neighbors = decisions_.n_neighbors;
   thresholds.rho_min = decisions_.rho_min;
@@ -116,20 +116,39 @@ bool OrganizedLocalSurfaceEstimation<PointT>::initCompute() {
 }
 
 template <typename PointT>
+std::size_t OrganizedLocalSurfaceEstimation<PointT>::threadCount() const {
+  const std::size_t hardware = std::max(1U, std::thread::hardware_concurrency());
+  const std::size_t runs = (this->indices_->size() + kPointsPerRun - 1) / kPointsPerRun;
+  return std::max<std::size_t>(
+      1, std::min({std::size_t{threads_ == 0 ? hardware : threads_}, runs, kMaxThreadTeam}));
+}
+
+template <typename PointT>
 void OrganizedLocalSurfaceEstimation<PointT>::buildMomentTables() {
   const auto& cloud = *this->input_;
   const std::size_t width = cloud.width, height = cloud.height;
   origin_ = projection_.cloudToCamera().inverse().translation();
+  const std::size_t threads = std::min(threadCount(), height);
 
   // Fixed point: exact integer sums. The unit is 0.1 mm unless the extent of the points
-  // would let sum(p p^T) overflow 63 bits, then coarser.
-  float extent = 1e-3F;
+  // would let sum(p p^T) overflow 63 bits, then coarser. Integer sums do not depend on
+  // their order, so bands of rows can be summed on threads and joined: the same table.
+  std::vector<float>& extents = band_extent_;
+  std::vector<std::size_t>& counts = band_count_;
+  extents.assign(threads, 1e-3F);
+  counts.assign(threads, 0);
+  const auto band = [height, threads](std::size_t t) { return height * t / threads; };
+  runThreads(threads, [&](std::size_t t) {
+    for (std::size_t i = band(t) * width; i < band(t + 1) * width; ++i) {
+      if (!valid_[i]) continue;
+      extents[t] =
+          std::max(extents[t], (cloud[i].getVector3fMap() - origin_).cwiseAbs().maxCoeff());
+      ++counts[t];
+    }
+  });
+  const float extent = *std::max_element(extents.begin(), extents.end());
   std::size_t count = 0;
-  for (std::size_t i = 0; i < cloud.size(); ++i) {
-    if (!valid_[i]) continue;
-    extent = std::max(extent, (cloud[i].getVector3fMap() - origin_).cwiseAbs().maxCoeff());
-    ++count;
-  }
+  for (const auto c : counts) count += c;
   const double limit = std::sqrt(4.0e18 / static_cast<double>(std::max<std::size_t>(count, 1)));
   scale_ = std::min(1e4, limit / static_cast<double>(extent));
   inv_scale2_ = 1.0 / (scale_ * scale_);
@@ -137,26 +156,48 @@ void OrganizedLocalSurfaceEstimation<PointT>::buildMomentTables() {
   const std::size_t stride = (width + 1) * kChannels;
   moments_.resize((height + 1) * stride);
   std::fill(moments_.begin(), moments_.begin() + static_cast<std::ptrdiff_t>(stride), 0);
-  for (std::size_t v = 0; v < height; ++v) {
-    std::int64_t row[kChannels] = {};
-    const std::int64_t* above = moments_.data() + v * stride;
-    std::int64_t* here = moments_.data() + (v + 1) * stride;
-    for (int c = 0; c < kChannels; ++c) here[c] = 0;
-    for (std::size_t u = 0; u < width; ++u) {
-      const std::size_t i = v * width + u;
-      if (valid_[i]) {
-        const Eigen::Vector3f q = cloud[i].getVector3fMap() - origin_;
-        const std::int64_t x = organized_detail::roundToInteger(q.x() * scale_),
-                           y = organized_detail::roundToInteger(q.y() * scale_),
-                           z = organized_detail::roundToInteger(q.z() * scale_);
-        row[0] += 1, row[1] += x, row[2] += y, row[3] += z;
-        row[4] += x * x, row[5] += x * y, row[6] += x * z;
-        row[7] += y * y, row[8] += y * z, row[9] += z * z;
+  // Each band as if the image began at its first row (table row 0, all zeros, above it).
+  runThreads(threads, [&](std::size_t t) {
+    for (std::size_t v = band(t); v < band(t + 1); ++v) {
+      std::int64_t row[kChannels] = {};
+      const std::int64_t* above = moments_.data() + (v == band(t) ? 0 : v * stride);
+      std::int64_t* here = moments_.data() + (v + 1) * stride;
+      for (int c = 0; c < kChannels; ++c) here[c] = 0;
+      for (std::size_t u = 0; u < width; ++u) {
+        const std::size_t i = v * width + u;
+        if (valid_[i]) {
+          const Eigen::Vector3f q = cloud[i].getVector3fMap() - origin_;
+          const std::int64_t x = organized_detail::roundToInteger(q.x() * scale_),
+                             y = organized_detail::roundToInteger(q.y() * scale_),
+                             z = organized_detail::roundToInteger(q.z() * scale_);
+          row[0] += 1, row[1] += x, row[2] += y, row[3] += z;
+          row[4] += x * x, row[5] += x * y, row[6] += x * z;
+          row[7] += y * y, row[8] += y * z, row[9] += z * z;
+        }
+        const std::size_t at = (u + 1) * kChannels;
+        for (int c = 0; c < kChannels; ++c) here[at + c] = above[at + c] + row[c];
       }
-      const std::size_t at = (u + 1) * kChannels;
-      for (int c = 0; c < kChannels; ++c) here[at + c] = above[at + c] + row[c];
     }
+  });
+  if (threads == 1) return;
+  // Then every later band gets the sums of the bands above it: the last rows so far, summed.
+  std::vector<std::int64_t>& offsets = band_offsets_;
+  offsets.assign(threads * stride, 0);
+  for (std::size_t t = 1; t < threads; ++t) {
+    const std::int64_t* last = moments_.data() + band(t) * stride;  // band t - 1's last row
+    for (std::size_t k = 0; k < stride; ++k)
+      offsets[t * stride + k] = offsets[(t - 1) * stride + k] + last[k];
   }
+  const std::size_t first = band(1), rows = height - first;
+  runThreads(threads, [&](std::size_t t) {
+    for (std::size_t v = first + rows * t / threads; v < first + rows * (t + 1) / threads; ++v) {
+      std::size_t owner = 1;
+      while (band(owner + 1) <= v) ++owner;
+      const std::int64_t* offset = offsets.data() + owner * stride;
+      std::int64_t* here = moments_.data() + (v + 1) * stride;
+      for (std::size_t k = 0; k < stride; ++k) here[k] += offset[k];
+    }
+  });
 }
 
 template <typename PointT>
@@ -405,26 +446,28 @@ void OrganizedLocalSurfaceEstimation<PointT>::estimateAll(Write write) {
   const std::size_t n = this->indices_->size();
   const int width = static_cast<int>(cloud.width), height = static_cast<int>(cloud.height);
   exact_count_ = 0;
-  // Every point's answer depends on nothing computed for another, so shares of the points
-  // (contiguous, kept in order) and of the tiles can go to threads without changing a bit.
-  constexpr std::size_t kPointsPerThread = 4096;
-  const std::size_t hardware = std::max(1U, std::thread::hardware_concurrency());
-  const std::size_t threads =
-      std::max<std::size_t>(1, std::min({std::size_t{threads_ == 0 ? hardware : threads_},
-                                         n / kPointsPerThread, kMaxThreadTeam}));
+  // Every point's answer depends on nothing computed for another, so runs of points (their
+  // open points joined in order) and of tiles can go to threads without changing a bit.
+  const std::size_t runs = (n + kPointsPerRun - 1) / kPointsPerRun;
+  const std::size_t threads = threadCount();
   if (scratches_.size() < threads) scratches_.resize(threads);
-  if (thread_pending_.size() < threads) thread_pending_.resize(threads);
 
-  // The box estimate first; what it leaves open waits for its image tile's group.
+  // The box estimate first; what it leaves open waits for its image tile's group. Threads
+  // take runs of points as they come (the cost of a point varies across the image); each
+  // run keeps its open points, and the runs are joined in order.
   if (threads == 1) {
     estimateBoxes(0, n, pending_, write);
   } else {
-    runThreads(threads, [&](std::size_t t) {
-      estimateBoxes(n * t / threads, n * (t + 1) / threads, thread_pending_[t], write);
+    if (run_pending_.size() < runs) run_pending_.resize(runs);
+    std::atomic<std::size_t> next{0};
+    runThreads(threads, [&](std::size_t) {
+      for (std::size_t run = next++; run < runs; run = next++)
+        estimateBoxes(run * kPointsPerRun, std::min(n, (run + 1) * kPointsPerRun),
+                      run_pending_[run], write);
     });
     pending_.clear();
-    for (std::size_t t = 0; t < threads; ++t)
-      pending_.insert(pending_.end(), thread_pending_[t].begin(), thread_pending_[t].end());
+    for (std::size_t run = 0; run < runs; ++run)
+      pending_.insert(pending_.end(), run_pending_[run].begin(), run_pending_[run].end());
   }
   const int tiles_across = (width + SphereTileGrid::kTile - 1) / SphereTileGrid::kTile;
   const int tiles_down = (height + SphereTileGrid::kTile - 1) / SphereTileGrid::kTile;
