@@ -5,14 +5,10 @@
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${1:-$root/build-asan}
-"$root/scripts/install_deps.sh"
-mkdir -p "$build"
 # -O1: a usable speed for the real-data tests at half the compile time of -O2 with ASan;
 # -g1: line tables for the stack traces.
-cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1" "-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O1 -g1" \
-  -DPCL_GREENSEG_SANITIZE=ON -DPCL_GREENSEG_WERROR=ON -DPCL_GREENSEG_BUILD_BENCHMARKS=OFF \
-  > "$build/configure.log" 2>&1 || { cat "$build/configure.log"; exit 1; }
+"$root/.ci/configure.sh" "$build" "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1" \
+  "-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O1 -g1" -DPCL_GREENSEG_SANITIZE=ON
 # Everything but pcl_greenseg_bench (EXCLUDE_FROM_ALL under PCL_GREENSEG_SANITIZE).
 cmake --build "$build" -j "$(nproc)"
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1

@@ -6,13 +6,8 @@
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${1:-$root/build-tsan}
-"$root/scripts/install_deps.sh"
-mkdir -p "$build"
-cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  "-DCMAKE_CXX_FLAGS=-fsanitize=thread" "-DCMAKE_EXE_LINKER_FLAGS=-fsanitize=thread" \
-  "-DCMAKE_SHARED_LINKER_FLAGS=-fsanitize=thread" -DPCL_GREENSEG_WERROR=ON \
-  -DPCL_GREENSEG_BUILD_BENCHMARKS=OFF > "$build/configure.log" 2>&1 ||
-  { cat "$build/configure.log"; exit 1; }
+"$root/.ci/configure.sh" "$build" "-DCMAKE_CXX_FLAGS=-fsanitize=thread" \
+  "-DCMAKE_EXE_LINKER_FLAGS=-fsanitize=thread" "-DCMAKE_SHARED_LINKER_FLAGS=-fsanitize=thread"
 # gtest_discover_tests runs the test programs while building: TSan must be set up already.
 export TSAN_OPTIONS="suppressions=$root/.ci/tsan.supp halt_on_error=1 second_deadlock_stack=1"
 cmake --build "$build" -j "$(nproc)" --target test_thread_team test_organized_path \
