@@ -81,9 +81,10 @@ class OrganizedLocalSurfaceEstimation : public pcl::Feature<PointT, pcl::Normal>
   const Margins& getMargins() const { return margins_; }
   /// Every point through the exact pass (the box estimate off): slow, for checking.
   void setExactOnly(bool exact_only) { exact_only_ = exact_only; }
-  /// Threads for the box estimate and the tile groups of one frame (as PCL's *OMP
-  /// estimators: 0 = one per hardware thread). Every point's answer is computed alone, so
-  /// the output is the same bit for bit whatever the number. Default 1.
+  /// Threads for one frame (as PCL's *OMP estimators: 0 = one per hardware thread): the
+  /// tables, the box estimate and the tile groups. Every point's answer is computed alone
+  /// and the tables' sums are exact, so the output is the same bit for bit whatever the
+  /// number. Default 1.
   void setNumberOfThreads(unsigned int threads) { threads_ = threads; }
   unsigned int getNumberOfThreads() const { return threads_; }
 
