@@ -82,6 +82,7 @@ TEST_P(SphereTileGridTest, BracketHoldsTheSphereAndTheStraddlingQuadsCompleteIt)
   std::mt19937 random(5);
   std::uniform_int_distribution<int> pixel(0, width * height - 1);
   const float r = 0.05F, r2 = r * r;
+  SphereTileGrid::Scratch scratch;
   int tested = 0, straddled = 0;
   while (tested < 200) {
     const int i = pixel(random);
@@ -91,13 +92,13 @@ TEST_P(SphereTileGridTest, BracketHoldsTheSphereAndTheStraddlingQuadsCompleteIt)
     double exact[kChannels];
     bruteForce(image, p, r2, exact);
     // The whole image as the window: conservative by construction.
-    grid.classifyGroup(p, p, r2, 0, 0, width - 1, height - 1);
+    grid.classifyGroup(scratch, p, p, r2, 0, 0, width - 1, height - 1);
     double inner[kChannels] = {}, outer[kChannels] = {};
-    grid.pointBracket(p, r2, inner, outer);
+    grid.pointBracket(scratch, p, r2, inner, outer);
     ASSERT_LE(inner[0], exact[0]) << "pixel " << i;
     ASSERT_GE(outer[0], exact[0]) << "pixel " << i;
     if (outer[0] > inner[0]) ++straddled;
-    grid.addStraddlingPoints(p, r2, inner);
+    grid.addStraddlingPoints(scratch, p, r2, inner);
     ASSERT_EQ(inner[0], exact[0]) << "pixel " << i;
     for (int c = 1; c < kChannels; ++c)
       ASSERT_NEAR(inner[c], exact[c], 1e-6 * std::max(1.0, std::abs(exact[c])))
@@ -122,17 +123,18 @@ TEST(SphereTileGrid, AGroupGivesEachPointItsOwnSphere) {
   ASSERT_GT(group.size(), 8U);
   Eigen::Vector3f lo = group.front(), hi = group.front();
   for (const auto& p : group) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
-  grid.classifyGroup(lo, hi, r2, 0, 0, 119, 89);
+  SphereTileGrid::Scratch scratch;
+  grid.classifyGroup(scratch, lo, hi, r2, 0, 0, 119, 89);
   double group_inner[kChannels] = {}, group_outer[kChannels] = {};
-  grid.groupBracket(lo, group_inner, group_outer);
+  grid.groupBracket(scratch, lo, group_inner, group_outer);
   for (const auto& p : group) {
     double exact[kChannels];
     bruteForce(image, p, r2, exact);
     EXPECT_LE(group_inner[0], exact[0]);
     EXPECT_GE(group_outer[0], exact[0]);
     double inner[kChannels] = {}, outer[kChannels] = {};
-    grid.pointBracket(p, r2, inner, outer);
-    grid.addStraddlingPoints(p, r2, inner);
+    grid.pointBracket(scratch, p, r2, inner, outer);
+    grid.addStraddlingPoints(scratch, p, r2, inner);
     EXPECT_EQ(inner[0], exact[0]);
     EXPECT_NEAR(inner[9], exact[9], 1e-6 * std::max(1.0, exact[9]));
   }

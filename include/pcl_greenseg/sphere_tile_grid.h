@@ -69,25 +69,6 @@ class SphereTileGrid {
   void addStraddlingPoints(const Scratch& scratch, const Eigen::Vector3f& p, float r2,
                            double* inner) const;
 
-  /// The same queries on the grid's own scratch, for one thread.
-  void classifyGroup(const Eigen::Vector3f& lo, const Eigen::Vector3f& hi, float r2, int u0, int v0,
-                     int u1, int v1) {
-    classifyGroup(scratch_, lo, hi, r2, u0, v0, u1, v1);
-  }
-  void groupBracket(const Eigen::Vector3f& at, double* inner, double* outer) const {
-    groupBracket(scratch_, at, inner, outer);
-  }
-  void boxBracket(const Eigen::Vector3f& lo, const Eigen::Vector3f& hi, float r2, double* inner,
-                  double* outer) const {
-    boxBracket(scratch_, lo, hi, r2, inner, outer);
-  }
-  void pointBracket(const Eigen::Vector3f& p, float r2, double* inner, double* outer) {
-    pointBracket(scratch_, p, r2, inner, outer);
-  }
-  void addStraddlingPoints(const Eigen::Vector3f& p, float r2, double* inner) const {
-    addStraddlingPoints(scratch_, p, r2, inner);
-  }
-
  private:
   /// Boxes in float, structure of arrays: four are classified at once.
   struct Boxes {
@@ -135,9 +116,6 @@ class SphereTileGrid {
     std::size_t open_count_ = 0;
     std::vector<std::pair<int, int>> straddling_;  ///< pixel corners of p's straddling quads
   };
-
- private:
-  Scratch scratch_;
 };
 
 }  // namespace pcl_greenseg
