@@ -34,6 +34,22 @@ bool GroundPlane::fromCoefficients(const pcl::ModelCoefficients& coefficients, G
   return true;
 }
 
+std::size_t countInliersAbove(const float* xs, const float* ys, const float* zs, std::size_t n,
+                              const GroundPlane& plane, float tolerance, std::size_t to_beat) {
+  // Blocks long enough for the branch-free inner loop to vectorise, short enough to stop
+  // early: most hypotheses are lost after a fraction of the points.
+  constexpr std::size_t kBlock = 2048;
+  const float nx = plane.normal.x(), ny = plane.normal.y(), nz = plane.normal.z(), d = plane.d;
+  std::size_t count = 0;
+  for (std::size_t begin = 0; begin < n; begin += kBlock) {
+    if (count + (n - begin) <= to_beat) return count;
+    const std::size_t end = std::min(n, begin + kBlock);
+    for (std::size_t k = begin; k < end; ++k)
+      count += std::abs(nx * xs[k] + ny * ys[k] + nz * zs[k] + d) <= tolerance ? 1 : 0;
+  }
+  return count;
+}
+
 template bool fitPlaneLeastSquares<pcl::PointXYZL>(const pcl::PointCloud<pcl::PointXYZL>&,
                                                    const pcl::Indices&, GroundPlane&,
                                                    const Eigen::Vector3d*);

@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
+#include <vector>
 
 #include "pcl_greenseg/ground_plane_fitter.h"
 #include "synthetic_scenes.h"
@@ -159,6 +161,42 @@ TEST(GroundPlaneFitter, RansacIgnoresGhostsThatCaptureGpf) {
   gpf.setInputCloud(cloud);
   gpf.segment(inliers, coefficients);
   EXPECT_LT(inliers.indices.size(), floor_points / 10);  // GPF settles among the ghosts
+}
+
+// RANSAC's early stop must not change the winner: the count is exact whenever it beats the
+// bar, and never above the bar otherwise, wherever the inliers sit in the arrays.
+TEST(CountInliersAbove, ExactWhenItBeatsTheBarAndNeverOverItOtherwise) {
+  GroundPlane plane;
+  plane.normal = Eigen::Vector3f(0.1F, -0.2F, 1.0F).normalized();
+  plane.d = -0.05F;
+  std::mt19937 rng(7U);
+  std::uniform_real_distribution<float> coordinate(-2.0F, 2.0F), height(-0.5F, 0.5F);
+  for (const std::size_t n : {std::size_t{0}, std::size_t{1}, std::size_t{2047}, std::size_t{2048},
+                              std::size_t{9000}, std::size_t{9001}}) {
+    std::vector<float> xs(n), ys(n), zs(n);
+    for (std::size_t k = 0; k < n; ++k) xs[k] = coordinate(rng), ys[k] = coordinate(rng);
+    // Inliers first in one half of the cases, last in the other: early stops happen in both.
+    for (std::size_t k = 0; k < n; ++k) {
+      const bool inlier = (k < n / 3) == (n % 2 == 0);
+      const float delta = inlier ? 0.5F * height(rng) * 0.2F : 0.2F + std::abs(height(rng));
+      zs[k] = (delta - plane.d - plane.normal.x() * xs[k] - plane.normal.y() * ys[k]) /
+              plane.normal.z();
+    }
+    std::size_t exact = 0;
+    for (std::size_t k = 0; k < n; ++k)
+      exact += std::abs(plane.normal.x() * xs[k] + plane.normal.y() * ys[k] +
+                        plane.normal.z() * zs[k] + plane.d) <= 0.12F;
+    ASSERT_GT(n == 0 ? 1 : exact, 0U);
+    for (const std::size_t bar : {std::size_t{0}, exact / 2,
+                                  exact - std::min(exact, std::size_t{1}), exact, exact + 1, n}) {
+      const std::size_t count =
+          countInliersAbove(xs.data(), ys.data(), zs.data(), n, plane, 0.12F, bar);
+      if (exact > bar)
+        EXPECT_EQ(count, exact) << "n " << n << " bar " << bar;
+      else
+        EXPECT_LE(count, bar) << "n " << n << " bar " << bar;
+    }
+  }
 }
 
 TEST(ClassifyBase, HeightReferences) {

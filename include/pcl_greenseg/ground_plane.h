@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cmath>
+#include <cstddef>
 
 #include <pcl/ModelCoefficients.h>
 #include <pcl/point_cloud.h>
@@ -40,5 +41,12 @@ template <typename PointT>
 void planeInliers(const pcl::PointCloud<PointT>& cloud, const pcl::Indices& indices,
                   const GroundPlane& plane, float tolerance, pcl::Indices& inliers,
                   Eigen::Vector3d* sum = nullptr);
+
+/// RANSAC's score of a hypothesis: how many of the n points (planar arrays) lie within
+/// `tolerance` of the plane, |n_x x + n_y y + n_z z + d| <= tolerance. Exact whenever it
+/// exceeds `to_beat`; otherwise some count <= to_beat, returned as soon as the points left
+/// could no longer lift it above (a hypothesis that cannot win is not scored to the end).
+std::size_t countInliersAbove(const float* xs, const float* ys, const float* zs, std::size_t n,
+                              const GroundPlane& plane, float tolerance, std::size_t to_beat);
 
 }  // namespace pcl_greenseg

@@ -43,17 +43,23 @@ template <typename PointT>
 void planeInliers(const pcl::PointCloud<PointT>& cloud, const pcl::Indices& indices,
                   const GroundPlane& plane, float tolerance, pcl::Indices& inliers,
                   Eigen::Vector3d* sum) {
-  inliers.clear();
+  // Branch-free: every index is written, the count advances only for an inlier, and an
+  // outlier adds 0.0 to the sum (x + 0.0 == x, so the sum is the inliers' sum bit for bit).
   // The sum rides along the test: a refit then reads its inliers once, not twice.
-  Eigen::Vector3d total = Eigen::Vector3d::Zero();
+  inliers.resize(indices.size());
+  std::size_t count = 0;
+  double sum_x = 0.0, sum_y = 0.0, sum_z = 0.0;
   for (const auto i : indices) {
     const Eigen::Vector3f p = cloud[i].getVector3fMap();
-    if (std::abs(plane.signedDistance(p)) <= tolerance) {
-      inliers.push_back(i);
-      total += p.template cast<double>();
-    }
+    const bool inlier = std::abs(plane.signedDistance(p)) <= tolerance;
+    inliers[count] = i;
+    count += inlier ? 1 : 0;
+    sum_x += inlier ? static_cast<double>(p.x()) : 0.0;
+    sum_y += inlier ? static_cast<double>(p.y()) : 0.0;
+    sum_z += inlier ? static_cast<double>(p.z()) : 0.0;
   }
-  if (sum) *sum = total;
+  inliers.resize(count);
+  if (sum) *sum = Eigen::Vector3d(sum_x, sum_y, sum_z);
 }
 
 }  // namespace pcl_greenseg

@@ -21,8 +21,8 @@ bool GroundPlaneFitter<PointT>::fitRansac(const pcl::Indices& sample, GroundPlan
   // same seed gives the same planes on every platform.
   std::mt19937 rng(parameters_.ransac_seed);
   const auto h_ground = static_cast<float>(parameters_.max_surface_height);
-  // The sample as planar arrays: the inlier count below is one branch-free pass the
-  // compiler vectorises, with the arithmetic of GroundPlane::signedDistance.
+  // The sample as planar arrays: the inlier count is a branch-free pass the compiler
+  // vectorises.
   auto& xs = sample_x_;
   auto& ys = sample_y_;
   auto& zs = sample_z_;
@@ -45,11 +45,10 @@ bool GroundPlaneFitter<PointT>::fitRansac(const pcl::Indices& sample, GroundPlan
     hypothesis.normal = (cross.z() < 0.0F ? -cross : cross) / norm;
     hypothesis.d = -hypothesis.normal.dot(pa);
     if (!withinIncline(hypothesis)) continue;  // the horizontal prior, Eq. 4
-    const float nx = hypothesis.normal.x(), ny = hypothesis.normal.y(), nz = hypothesis.normal.z();
-    const float d = hypothesis.d;
-    std::size_t count = 0;
-    for (std::size_t k = 0; k < n; ++k)
-      count += std::abs(nx * xs[k] + ny * ys[k] + nz * zs[k] + d) <= h_ground ? 1 : 0;
+    // Only a count above the best replaces it, so a hypothesis may stop as soon as it
+    // cannot get there: the same winner as scoring every one to the end.
+    const std::size_t count =
+        countInliersAbove(xs.data(), ys.data(), zs.data(), n, hypothesis, h_ground, best_count);
     if (count > best_count) {
       best_count = count;
       plane = hypothesis;
