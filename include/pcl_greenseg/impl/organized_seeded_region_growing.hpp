@@ -71,12 +71,22 @@ void OrganizedSeededRegionGrowing<PointT>::linkGridNeighbours() {
       bool border = (at[-fw - 1] == 0) | (at[-fw] == 0) | (at[-fw + 1] == 0) | (at[-1] == 0) |
                     (at[1] == 0) | (at[fw - 1] == 0) | (at[fw] == 0) | (at[fw + 1] == 0);
       const Eigen::Vector3f p = cloud[i].getVector3fMap();
+      // join(i, j) with i's root found once: a root stays a root until it is linked, and
+      // linking the larger root under the smaller leaves the same roots in any order.
+      pcl::index_t root_i = -1;
       for (int k = 0; k < 4; ++k) {
         if (at[forward_framed[k]] != 1) continue;
         const pcl::index_t j = i + forward_cloud[k];
         if (organized_detail::squaredDistance(cloud[j].getVector3fMap(), p) < r2 &&
             stepAllowed(i, j)) {
-          join(i, j);
+          if (root_i < 0) root_i = find(i);
+          const pcl::index_t root_j = find(j);
+          if (root_j < root_i) {
+            parent_[root_i] = root_j;
+            root_i = root_j;
+          } else if (root_i < root_j) {
+            parent_[root_j] = root_i;
+          }
         } else {
           border = true;
           border_[j] = 1;
