@@ -72,6 +72,7 @@ add_library(pcl_greenseg
   src/organized_projection.cpp
   src/neighbourhood_bracket.cpp
   src/sphere_tile_grid.cpp
+  src/thread_team.cpp
   src/organized_local_surface_estimation.cpp
   src/organized_seeded_region_growing.cpp
   src/label_fuser.cpp

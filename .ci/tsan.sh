@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
-# The tests that run threads (runThreads, -frame_threads on the ray-cast scene and on a real
-# frame, pcl_greenseg -threads) under ThreadSanitizer, in their own build dir (default
-# build-tsan/). Any report fails. .ci/tsan.supp silences PCL's libOpenNI2 only, which unlocks
-# a destroyed mutex at exit.
+# The tests that run threads (runThreads, ThreadTeam, -frame_threads on the ray-cast scene
+# and on a real frame, pcl_greenseg -threads) under ThreadSanitizer, in their own build dir
+# (default build-tsan/). Any report fails. .ci/tsan.supp silences PCL's libOpenNI2 only,
+# which unlocks a destroyed mutex at exit.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${1:-$root/build-tsan}
@@ -14,4 +14,4 @@ cmake --build "$build" -j "$(nproc)" --target test_thread_team test_organized_pa
   test_real_data test_batch_resume tool_pcl_greenseg
 cd "$build"
 ctest --output-on-failure -j "$(nproc)" \
-  -R '^(ThreadTeam\.|OrganizedLocalSurfaceEstimation\.ThreadsGive|RealData\.FrameThreads|BatchResume\.Threads)'
+  -R '^(RunThreads\.|ThreadTeam\.|OrganizedLocalSurfaceEstimation\.ThreadsGive|RealData\.FrameThreads|BatchResume\.Threads)'

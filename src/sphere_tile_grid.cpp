@@ -163,7 +163,7 @@ void SphereTileGrid::reset(int width, int height, const Eigen::Vector3f& origin)
   zs_.assign(n, kFar);
 }
 
-void SphereTileGrid::build(std::size_t threads) {
+void SphereTileGrid::build(std::size_t threads, ThreadTeam* team) {
   const int tiles_across = (width_ + kTile - 1) / kTile;
   const int tiles_down = (height_ + kTile - 1) / kTile;
   resetGrid(tiles_, tiles_across, tiles_down);
@@ -182,7 +182,7 @@ void SphereTileGrid::build(std::size_t threads) {
   Boxes& quad = quads_.boxes;
   const Eigen::Vector3d origin = origin_.cast<double>();
   const int across = tiles_.across, supers_across = supers_.across;
-  runThreads(bands, [&](std::size_t t) {
+  const auto band = [&](std::size_t t) {
     const int ty0 = superRow(t) * kSuper, ty1 = std::min(tiles_down, superRow(t + 1) * kSuper);
     for (int v = ty0 * kTile; v < std::min(height_, ty1 * kTile); ++v) {
       const std::size_t row = static_cast<std::size_t>(v / kTile) * tiles_.across;
@@ -209,7 +209,11 @@ void SphereTileGrid::build(std::size_t threads) {
       const std::size_t ty = k / across, tx = k % across;
       return ty / kSuper * supers_across + tx / kSuper;
     });
-  });
+  };
+  if (team)
+    team->run(bands, band);
+  else
+    runThreads(bands, band);
 }
 
 template <typename Parent>

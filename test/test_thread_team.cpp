@@ -1,8 +1,10 @@
-// runThreads: every share runs exactly once, on as many threads as it could start, and a
-// share's exception reaches the caller only after the others have finished.
+// runThreads and ThreadTeam: every share runs exactly once, on as many threads as could be
+// started, and a share's exception reaches the caller only after the others have finished;
+// a ThreadTeam keeps its workers from call to call.
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <iterator>
 #include <stdexcept>
 #include <thread>
 #include <vector>
@@ -12,7 +14,7 @@
 namespace pcl_greenseg::test {
 namespace {
 
-TEST(ThreadTeam, EveryShareRunsOnceAndShareZeroOnTheCaller) {
+TEST(RunThreads, EveryShareRunsOnceAndShareZeroOnTheCaller) {
   for (const std::size_t count : {std::size_t{0}, std::size_t{1}, std::size_t{5}}) {
     std::vector<std::atomic<int>> runs(count);
     std::thread::id zero;
@@ -27,7 +29,7 @@ TEST(ThreadTeam, EveryShareRunsOnceAndShareZeroOnTheCaller) {
   }
 }
 
-TEST(ThreadTeam, SharesBeyondTheTeamRunOnTheCaller) {
+TEST(RunThreads, SharesBeyondTheTeamRunOnTheCaller) {
   const std::size_t count = kMaxThreadTeam + 44;
   std::vector<std::atomic<int>> runs(count);
   std::atomic<std::size_t> on_caller{0};
@@ -40,7 +42,7 @@ TEST(ThreadTeam, SharesBeyondTheTeamRunOnTheCaller) {
   EXPECT_GE(on_caller.load(), 45U);  // share 0 and the 44 past the team at least
 }
 
-TEST(ThreadTeam, AnExceptionComesBackAfterEveryShareFinished) {
+TEST(RunThreads, AnExceptionComesBackAfterEveryShareFinished) {
   std::atomic<int> finished{0};
   const auto work = [&](std::size_t t) {
     if (t == 2) throw std::runtime_error("share 2");
@@ -54,6 +56,80 @@ TEST(ThreadTeam, AnExceptionComesBackAfterEveryShareFinished) {
     EXPECT_STREQ(error.what(), "share 2");  // the lowest failing share's
   }
   EXPECT_EQ(finished.load(), 4);
+}
+
+TEST(ThreadTeam, EveryShareOfEveryCallRunsOnceOnWorkersItKeeps) {
+  ThreadTeam team;
+  const auto caller = std::this_thread::get_id();
+  // Growing, shrinking and growing again: workers are started only past the most so far.
+  const std::size_t counts[] = {0, 1, 3, 2, 5, 1, 5, 4, 2, 5};
+  const std::size_t workers_after[] = {0, 0, 2, 2, 4, 4, 4, 4, 4, 4};
+  for (std::size_t c = 0; c < std::size(counts); ++c) {
+    const std::size_t count = counts[c];
+    std::vector<std::atomic<int>> runs(count);
+    std::vector<std::thread::id> ids(count);
+    team.run(count, [&](std::size_t t) {
+      ++runs[t];
+      ids[t] = std::this_thread::get_id();
+    });
+    for (std::size_t t = 0; t < count; ++t)
+      EXPECT_EQ(runs[t].load(), 1) << "share " << t << " of call " << c;
+    if (count > 0) {
+      EXPECT_EQ(ids[0], caller);
+    }
+    for (std::size_t t = 1; t < count; ++t) EXPECT_NE(ids[t], caller) << "share " << t;
+    EXPECT_EQ(team.workers(), workers_after[c]) << "after call " << c;
+  }
+}
+
+TEST(ThreadTeam, AnExceptionComesBackAfterEveryShareFinishedAndTheTeamCarriesOn) {
+  ThreadTeam team;
+  std::atomic<int> finished{0};
+  const auto work = [&](std::size_t t) {
+    if (t == 2) throw std::runtime_error("share 2");
+    if (t == 3) throw std::logic_error("share 3");
+    ++finished;
+  };
+  try {
+    team.run(6, work);
+    FAIL() << "no exception";
+  } catch (const std::runtime_error& error) {
+    EXPECT_STREQ(error.what(), "share 2");  // the lowest failing share's
+  }
+  EXPECT_EQ(finished.load(), 4);
+  // The failure is not carried into the next call.
+  std::atomic<int> runs{0};
+  team.run(6, [&](std::size_t) { ++runs; });
+  EXPECT_EQ(runs.load(), 6);
+}
+
+TEST(ThreadTeam, ACopyHasWorkersOfItsOwn) {
+  ThreadTeam team;
+  team.run(3, [](std::size_t) {});
+  ASSERT_EQ(team.workers(), 2U);
+  ThreadTeam copy(team);
+  EXPECT_EQ(copy.workers(), 0U);
+  std::atomic<int> runs{0};
+  copy.run(2, [&](std::size_t) { ++runs; });
+  team.run(3, [&](std::size_t) { ++runs; });
+  EXPECT_EQ(runs.load(), 5);
+  EXPECT_EQ(copy.workers(), 1U);
+  EXPECT_EQ(team.workers(), 2U);
+}
+
+TEST(ThreadTeam, SharesBeyondTheTeamRunOnTheCaller) {
+  ThreadTeam team;
+  const std::size_t count = kMaxThreadTeam + 44;
+  std::vector<std::atomic<int>> runs(count);
+  std::atomic<std::size_t> on_caller{0};
+  const auto caller = std::this_thread::get_id();
+  team.run(count, [&](std::size_t t) {
+    ++runs[t];
+    if (std::this_thread::get_id() == caller) ++on_caller;
+  });
+  for (std::size_t t = 0; t < count; ++t) ASSERT_EQ(runs[t].load(), 1) << t;
+  EXPECT_GE(on_caller.load(), 45U);
+  EXPECT_LE(team.workers(), kMaxThreadTeam - 1);
 }
 
 }  // namespace

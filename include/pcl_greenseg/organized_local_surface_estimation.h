@@ -11,6 +11,7 @@
 #include "pcl_greenseg/neighbourhood_bracket.h"
 #include "pcl_greenseg/organized_projection.h"
 #include "pcl_greenseg/sphere_tile_grid.h"
+#include "pcl_greenseg/thread_team.h"
 
 namespace pcl_greenseg {
 
@@ -44,7 +45,8 @@ namespace pcl_greenseg {
 /// 4. Exact pass for the rest: the straddling quads' pixels tested one by one with FLANN's
 ///    arithmetic; with the inside quads' moments that is the kd-tree's sphere exactly.
 ///
-/// Work buffers persist between calls: processing frames of one size allocates nothing.
+/// Work buffers and worker threads persist between calls: processing frames of one size
+/// allocates nothing and starts no thread.
 template <typename PointT>
 class OrganizedLocalSurfaceEstimation : public pcl::Feature<PointT, pcl::Normal> {
  public:
@@ -172,6 +174,7 @@ class OrganizedLocalSurfaceEstimation : public pcl::Feature<PointT, pcl::Normal>
   std::vector<std::vector<std::pair<pcl::index_t, std::size_t>>> run_pending_;  ///< per run
   std::vector<SphereTileGrid::Scratch> scratches_;                              ///< one per thread
   std::vector<std::size_t> thread_exact_;  ///< exact-pass points per thread
+  ThreadTeam team_;                        ///< the frame's worker threads, kept for the next frame
   std::vector<std::size_t> tile_starts_, tile_fill_;
   NeighbourhoodBracket bracket_{NeighbourhoodBracket::Thresholds()};
   Eigen::Vector3f origin_ = Eigen::Vector3f::Zero();

@@ -9,6 +9,8 @@
 
 namespace pcl_greenseg {
 
+class ThreadTeam;
+
 /// The points of an organized cloud in 4 x 4 pixel tiles and 16 x 16 super-tiles, each
 /// with its bounding box and raw moments, to gather the moments of the sphere of Eq. 10
 /// around a point without visiting most of its points: a tile wholly inside or wholly
@@ -40,8 +42,8 @@ class SphereTileGrid {
     xs_[at] = q.x(), ys_[at] = q.y(), zs_[at] = q.z();
   }
   /// Builds the tiles from the points set since reset(), on up to `threads` threads (the
-  /// same tiles whatever the number).
-  void build(std::size_t threads = 1);
+  /// same tiles whatever the number): those of `team` when given, else threads of its own.
+  void build(std::size_t threads = 1, ThreadTeam* team = nullptr);
 
   class Scratch;
 

@@ -2,10 +2,13 @@
 
 #include <algorithm>
 #include <array>
+#include <condition_variable>
 #include <cstddef>
 #include <exception>
+#include <mutex>
 #include <system_error>
 #include <thread>
+#include <vector>
 
 namespace pcl_greenseg {
 
@@ -43,5 +46,53 @@ void runThreads(std::size_t count, const Work& work) {
   for (const auto& failure : failures)
     if (failure) std::rethrow_exception(failure);
 }
+
+/// runThreads with its worker threads kept between calls, for work that comes again and
+/// again (every frame of a stream): a call starts only the workers no earlier call has, so a
+/// stream of calls of one size starts no thread and allocates nothing. Same contract as
+/// runThreads: work(0) on the caller, shares a worker cannot take run on the caller, the
+/// lowest failing share's exception rethrown once every share has finished. One caller at a
+/// time. A copy starts with no workers of its own (an object that owns a team stays copyable,
+/// and its copies never share threads).
+class ThreadTeam {
+ public:
+  ThreadTeam() = default;
+  ThreadTeam(const ThreadTeam& /*other*/) {}
+  /// Assignment keeps this team's own workers: nothing is taken from the other, so self
+  /// assignment needs no care either.
+  // NOLINTBEGIN(bugprone-unhandled-self-assignment)
+  // cppcheck-suppress operatorEqVarError
+  ThreadTeam& operator=(const ThreadTeam& /*other*/) { return *this; }
+  // NOLINTEND(bugprone-unhandled-self-assignment)
+  ~ThreadTeam();
+
+  template <typename Work>
+  void run(std::size_t count, const Work& work) {
+    dispatch(
+        count, [](const void* w, std::size_t t) { (*static_cast<const Work*>(w))(t); }, &work);
+  }
+
+  /// Worker threads started so far (the caller is not one).
+  std::size_t workers() const;
+
+ private:
+  using Invoke = void (*)(const void* work, std::size_t share);
+
+  void dispatch(std::size_t count, Invoke invoke, const void* work);
+  /// Worker `index` takes share index + 1 of every call that has one for it.
+  void serve(std::size_t index, std::size_t generation);
+  void runShare(std::size_t share);
+
+  mutable std::mutex mutex_;
+  std::condition_variable wake_, finished_;
+  std::vector<std::thread> workers_;
+  std::size_t generation_ = 0;  ///< calls so far: a worker's cue
+  std::size_t helpers_ = 0;     ///< workers with a share in this call
+  std::size_t unfinished_ = 0;  ///< of those, still running
+  bool stopping_ = false;
+  Invoke invoke_ = nullptr;
+  const void* work_ = nullptr;
+  std::array<std::exception_ptr, kMaxThreadTeam> failures_;
+};
 
 }  // namespace pcl_greenseg

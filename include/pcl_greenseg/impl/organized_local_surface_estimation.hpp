@@ -100,7 +100,7 @@ bool OrganizedLocalSurfaceEstimation<PointT>::initCompute() {
   grid_.reset(static_cast<int>(cloud.width), static_cast<int>(cloud.height), origin_);
   for (std::size_t i = 0; i < cloud.size(); ++i)
     if (valid_[i]) grid_.setPoint(i, cloud[i].getVector3fMap());
-  grid_.build(threadCount());
+  grid_.build(threadCount(), &team_);
   NeighbourhoodBracket::Thresholds thresholds;
   thresholds.n_neighbors = decisions_.n_neighbors;
   thresholds.rho_min = decisions_.rho_min;
@@ -138,7 +138,7 @@ void OrganizedLocalSurfaceEstimation<PointT>::buildMomentTables() {
   extents.assign(threads, 1e-3F);
   counts.assign(threads, 0);
   const auto band = [height, threads](std::size_t t) { return height * t / threads; };
-  runThreads(threads, [&](std::size_t t) {
+  team_.run(threads, [&](std::size_t t) {
     for (std::size_t i = band(t) * width; i < band(t + 1) * width; ++i) {
       if (!valid_[i]) continue;
       extents[t] =
@@ -157,7 +157,7 @@ void OrganizedLocalSurfaceEstimation<PointT>::buildMomentTables() {
   moments_.resize((height + 1) * stride);
   std::fill(moments_.begin(), moments_.begin() + static_cast<std::ptrdiff_t>(stride), 0);
   // Each band as if the image began at its first row (table row 0, all zeros, above it).
-  runThreads(threads, [&](std::size_t t) {
+  team_.run(threads, [&](std::size_t t) {
     for (std::size_t v = band(t); v < band(t + 1); ++v) {
       std::int64_t row[kChannels] = {};
       const std::int64_t* above = moments_.data() + (v == band(t) ? 0 : v * stride);
@@ -189,7 +189,7 @@ void OrganizedLocalSurfaceEstimation<PointT>::buildMomentTables() {
       offsets[t * stride + k] = offsets[(t - 1) * stride + k] + last[k];
   }
   const std::size_t first = band(1), rows = height - first;
-  runThreads(threads, [&](std::size_t t) {
+  team_.run(threads, [&](std::size_t t) {
     for (std::size_t v = first + rows * t / threads; v < first + rows * (t + 1) / threads; ++v) {
       std::size_t owner = 1;
       while (band(owner + 1) <= v) ++owner;
@@ -460,7 +460,7 @@ void OrganizedLocalSurfaceEstimation<PointT>::estimateAll(Write write) {
   } else {
     if (run_pending_.size() < runs) run_pending_.resize(runs);
     std::atomic<std::size_t> next{0};
-    runThreads(threads, [&](std::size_t) {
+    team_.run(threads, [&](std::size_t) {
       for (std::size_t run = next++; run < runs; run = next++)
         estimateBoxes(run * kPointsPerRun, std::min(n, (run + 1) * kPointsPerRun),
                       run_pending_[run], write);
@@ -491,7 +491,7 @@ void OrganizedLocalSurfaceEstimation<PointT>::estimateAll(Write write) {
   constexpr std::size_t kTilesPerRun = 16;
   std::atomic<std::size_t> next_run{0};
   thread_exact_.assign(threads, 0);
-  runThreads(threads, [&](std::size_t thread) {
+  team_.run(threads, [&](std::size_t thread) {
     for (std::size_t run = next_run++; run * kTilesPerRun < tiles; run = next_run++)
       for (std::size_t t = run * kTilesPerRun; t < std::min(tiles, (run + 1) * kTilesPerRun); ++t)
         settleTile(t, scratches_[thread], thread_exact_[thread], write);
