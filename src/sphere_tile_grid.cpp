@@ -234,6 +234,16 @@ void SphereTileGrid::mergeInto(const Grid& children, Grid& parents, std::size_t 
   }
 }
 
+void SphereTileGrid::Scratch::reserveLike(const Scratch& other) {
+  const std::size_t n = other.open_quad_.size();
+  if (open_quad_.size() < n) {
+    open_.grow(n);
+    open_quad_.resize(n);
+    open_corner_.resize(n);
+  }
+  straddling_.reserve(other.straddling_.capacity());
+}
+
 void SphereTileGrid::classifyGroup(Scratch& s, const Eigen::Vector3f& lo, const Eigen::Vector3f& hi,
                                    float r2, int u0, int v0, int u1, int v1) const {
   std::fill(s.group_inside_, s.group_inside_ + kChannels, 0.0);

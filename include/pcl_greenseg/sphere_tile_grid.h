@@ -110,6 +110,14 @@ class SphereTileGrid {
   /// queries: threads query one grid at once, each with its own Scratch. Buffers only grow.
   class Scratch {
     friend class SphereTileGrid;
+
+   public:
+    /// Grows every buffer to at least the size of `other`'s: scratches that share a
+    /// stream's windows between threads then stop allocating together, whichever thread
+    /// met the largest window.
+    void reserveLike(const Scratch& other);
+
+   private:
     double group_inside_[kChannels] = {};
     double group_open_[kChannels] = {};
     Boxes open_;

@@ -497,6 +497,11 @@ void OrganizedLocalSurfaceEstimation<PointT>::estimateAll(Write write) {
         settleTile(t, scratches_[thread], thread_exact_[thread], write);
   });
   for (const auto count : thread_exact_) exact_count_ += count;
+  // Which thread meets the largest window changes from frame to frame: every scratch gets
+  // the room of the largest so far, in the frame that met it, so a stream stops allocating
+  // once it has.
+  for (std::size_t t = 1; t < threads; ++t) scratches_[0].reserveLike(scratches_[t]);
+  for (std::size_t t = 1; t < threads; ++t) scratches_[t].reserveLike(scratches_[0]);
 }
 
 template <typename PointT>
