@@ -14,6 +14,41 @@
 namespace pcl_greenseg::test {
 namespace {
 
+// kMaxThreadTeam + 44 shares through `run`: each runs once, share 0 and the 44 past the
+// team at least on the caller.
+template <typename Run>
+void expectSharesBeyondTheTeamOnTheCaller(const Run& run) {
+  const std::size_t count = kMaxThreadTeam + 44;
+  std::vector<std::atomic<int>> runs(count);
+  std::atomic<std::size_t> on_caller{0};
+  const auto caller = std::this_thread::get_id();
+  run(count, [&](std::size_t t) {
+    ++runs[t];
+    if (std::this_thread::get_id() == caller) ++on_caller;
+  });
+  for (std::size_t t = 0; t < count; ++t) ASSERT_EQ(runs[t].load(), 1) << t;
+  EXPECT_GE(on_caller.load(), 45U);
+}
+
+// Six shares through `run`, shares 2 and 3 throwing: share 2's exception comes back, after
+// the other four have finished.
+template <typename Run>
+void expectTheLowestFailureAfterTheRest(const Run& run) {
+  std::atomic<int> finished{0};
+  const auto work = [&](std::size_t t) {
+    if (t == 2) throw std::runtime_error("share 2");
+    if (t == 3) throw std::logic_error("share 3");
+    ++finished;
+  };
+  try {
+    run(6, work);
+    FAIL() << "no exception";
+  } catch (const std::runtime_error& error) {
+    EXPECT_STREQ(error.what(), "share 2");
+  }
+  EXPECT_EQ(finished.load(), 4);
+}
+
 TEST(RunThreads, EveryShareRunsOnceAndShareZeroOnTheCaller) {
   for (const std::size_t count : {std::size_t{0}, std::size_t{1}, std::size_t{5}}) {
     std::vector<std::atomic<int>> runs(count);
@@ -30,32 +65,13 @@ TEST(RunThreads, EveryShareRunsOnceAndShareZeroOnTheCaller) {
 }
 
 TEST(RunThreads, SharesBeyondTheTeamRunOnTheCaller) {
-  const std::size_t count = kMaxThreadTeam + 44;
-  std::vector<std::atomic<int>> runs(count);
-  std::atomic<std::size_t> on_caller{0};
-  const auto caller = std::this_thread::get_id();
-  runThreads(count, [&](std::size_t t) {
-    ++runs[t];
-    if (std::this_thread::get_id() == caller) ++on_caller;
-  });
-  for (std::size_t t = 0; t < count; ++t) ASSERT_EQ(runs[t].load(), 1) << t;
-  EXPECT_GE(on_caller.load(), 45U);  // share 0 and the 44 past the team at least
+  expectSharesBeyondTheTeamOnTheCaller(
+      [](std::size_t count, const auto& work) { runThreads(count, work); });
 }
 
 TEST(RunThreads, AnExceptionComesBackAfterEveryShareFinished) {
-  std::atomic<int> finished{0};
-  const auto work = [&](std::size_t t) {
-    if (t == 2) throw std::runtime_error("share 2");
-    if (t == 3) throw std::logic_error("share 3");
-    ++finished;
-  };
-  try {
-    runThreads(6, work);
-    FAIL() << "no exception";
-  } catch (const std::runtime_error& error) {
-    EXPECT_STREQ(error.what(), "share 2");  // the lowest failing share's
-  }
-  EXPECT_EQ(finished.load(), 4);
+  expectTheLowestFailureAfterTheRest(
+      [](std::size_t count, const auto& work) { runThreads(count, work); });
 }
 
 TEST(ThreadTeam, EveryShareOfEveryCallRunsOnceOnWorkersItKeeps) {
@@ -84,19 +100,8 @@ TEST(ThreadTeam, EveryShareOfEveryCallRunsOnceOnWorkersItKeeps) {
 
 TEST(ThreadTeam, AnExceptionComesBackAfterEveryShareFinishedAndTheTeamCarriesOn) {
   ThreadTeam team;
-  std::atomic<int> finished{0};
-  const auto work = [&](std::size_t t) {
-    if (t == 2) throw std::runtime_error("share 2");
-    if (t == 3) throw std::logic_error("share 3");
-    ++finished;
-  };
-  try {
-    team.run(6, work);
-    FAIL() << "no exception";
-  } catch (const std::runtime_error& error) {
-    EXPECT_STREQ(error.what(), "share 2");  // the lowest failing share's
-  }
-  EXPECT_EQ(finished.load(), 4);
+  expectTheLowestFailureAfterTheRest(
+      [&team](std::size_t count, const auto& work) { team.run(count, work); });
   // The failure is not carried into the next call.
   std::atomic<int> runs{0};
   team.run(6, [&](std::size_t) { ++runs; });
@@ -119,16 +124,8 @@ TEST(ThreadTeam, ACopyHasWorkersOfItsOwn) {
 
 TEST(ThreadTeam, SharesBeyondTheTeamRunOnTheCaller) {
   ThreadTeam team;
-  const std::size_t count = kMaxThreadTeam + 44;
-  std::vector<std::atomic<int>> runs(count);
-  std::atomic<std::size_t> on_caller{0};
-  const auto caller = std::this_thread::get_id();
-  team.run(count, [&](std::size_t t) {
-    ++runs[t];
-    if (std::this_thread::get_id() == caller) ++on_caller;
-  });
-  for (std::size_t t = 0; t < count; ++t) ASSERT_EQ(runs[t].load(), 1) << t;
-  EXPECT_GE(on_caller.load(), 45U);
+  expectSharesBeyondTheTeamOnTheCaller(
+      [&team](std::size_t count, const auto& work) { team.run(count, work); });
   EXPECT_LE(team.workers(), kMaxThreadTeam - 1);
 }
 
