@@ -1,5 +1,8 @@
 #include "pcl_greenseg/thread_team.h"
 
+#include <algorithm>
+#include <system_error>
+
 namespace pcl_greenseg {
 
 ThreadTeam::~ThreadTeam() {
