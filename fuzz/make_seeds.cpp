@@ -1,7 +1,7 @@
 // Writes the seed corpora of the fuzz targets (fuzz/corpus/<target>/) from the real data:
 // small crops of the real depth and colour images, PCD frames and the D435 recording,
 // re-encoded in every variant the readers support, plus the first bytes of real files.
-// Usage: fuzz_make_seeds SHARED_DATA_DIR REPO_DIR OUT_DIR (scripts/fuzz.sh -seeds runs it).
+// Usage: fuzz_make_seeds REPO_DIR OUT_DIR (scripts/fuzz.sh -seeds runs it); reads REPO_DIR/data.
 
 #include <png.h>
 #include <tiffio.h>
@@ -100,15 +100,15 @@ Bytes writePng(const void* pixels, std::uint32_t w, std::uint32_t h, int bit_dep
   return fileBytes(path);
 }
 
-void pngSeeds(const fs::path& shared) {
+void pngSeeds(const fs::path& bundled) {
   const std::pair<const char*, const char*> depths[] = {
       {"realsense_d435/Depth_0_0_z16.png", "d435"},
-      {"rgbd_floors/tum_office_depth.png", "tum"},
-      {"rgbd_floors/nyu_dining_rawdepth.png", "nyu"}};
+      {"rgbd/tum_office_depth.png", "tum"},
+      {"rgbd/nyu_dining_rawdepth.png", "nyu"}};
   for (const auto& [file, name] : depths) {
     pcl_greenseg::DepthImage image;
     std::string error;
-    check(pcl_greenseg::loadDepthImage((shared / file).string(), image, error), error);
+    check(pcl_greenseg::loadDepthImage((bundled / file).string(), image, error), error);
     const auto pixels = crop(image.data, image.width, 1, image.width / 2, image.height / 2, 24, 18);
     save("depth_png", std::string(name) + "_24x18.png",
          writePng(pixels.data(), 24, 18, 16, PNG_COLOR_TYPE_GRAY, 1, false));
@@ -117,7 +117,7 @@ void pngSeeds(const fs::path& shared) {
   }
   pcl_greenseg::ColorImage color;
   std::string error;
-  check(pcl_greenseg::loadColorImage((shared / "realsense_d435/Color_0_0_rgb.png").string(), color,
+  check(pcl_greenseg::loadColorImage((bundled / "realsense_d435/Color_0_0_rgb.png").string(), color,
                                      error),
         error);
   const auto rgb = crop(color.rgb, color.width, 3, color.width / 2, color.height / 2, 16, 12);
@@ -127,7 +127,7 @@ void pngSeeds(const fs::path& shared) {
   for (std::size_t i = 0; i < rgb.size(); i += 3) grey.push_back(rgb[i + 1]);
   save("depth_png", "d435_grey8_16x12.png",
        writePng(grey.data(), 16, 12, 8, PNG_COLOR_TYPE_GRAY, 1, false));
-  copyHead("depth_png", "tum_depth_head1k.png", shared / "rgbd_floors/tum_office_depth.png", 1024);
+  copyHead("depth_png", "tum_depth_head1k.png", bundled / "rgbd/tum_office_depth.png", 1024);
 }
 
 // ---- TIFF -----------------------------------------------------------------------------
@@ -170,8 +170,8 @@ Bytes writeTiff(const void* pixels, std::uint32_t w, std::uint32_t h, int bits, 
   return fileBytes(path);
 }
 
-void tiffSeeds(const fs::path& shared) {
-  const fs::path folder = shared / "pcl_floor/tiff";
+void tiffSeeds(const fs::path& bundled) {
+  const fs::path folder = bundled / "pcl_floor/tiff";
   const std::string base = (folder / "frame_20121214T142255.814212").string();
   pcl_greenseg::DepthImage depth;
   std::string error;
@@ -196,13 +196,13 @@ void tiffSeeds(const fs::path& shared) {
 
 // ---- text formats ---------------------------------------------------------------------
 
-void textSeeds(const fs::path& shared, const fs::path& repo) {
+void textSeeds(const fs::path& bundled, const fs::path& repo) {
   for (const char* file : {"intrinsics_cape_ir.json", "intrinsics_d435_640x480.json",
                            "intrinsics_nyu_crop.json", "intrinsics_tum_fr1.json"})
     copyHead("intrinsics", file, repo / "config" / file, 4096);
-  copyHead("intrinsics", "pcl_floor_intrinsics.xml", shared / "pcl_floor/tiff/intrinsics.xml",
+  copyHead("intrinsics", "pcl_floor_intrinsics.xml", bundled / "pcl_floor/tiff/intrinsics.xml",
            4096);
-  copyHead("intrinsics", "cape_tunnel_calib.xml", shared / "rgbd_floors/cape_tunnel_calib.xml",
+  copyHead("intrinsics", "cape_tunnel_calib.xml", bundled / "rgbd/cape_tunnel_calib.xml",
            4096);
   // ROS camera_info YAML with the D435's values (config/intrinsics_d435_640x480.json).
   saveText("intrinsics", "d435_camera_info.yaml",
@@ -313,8 +313,8 @@ void pipelineSeeds(const fs::path& repo) {
 
 // ---- bags -----------------------------------------------------------------------------
 
-void bagSeeds(const fs::path& shared) {
-  const std::string real = (shared / "realsense_d435/single_depth_color_640x480.bag").string();
+void bagSeeds(const fs::path& bundled) {
+  const std::string real = (bundled / "realsense_d435/single_depth_color_640x480.bag").string();
   pcl_greenseg::RealSenseBag bag;
   std::string error;
   check(bag.open(real, error), error);
@@ -396,20 +396,20 @@ void bagSeeds(const fs::path& shared) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 4) {
-    std::cerr << "usage: fuzz_make_seeds SHARED_DATA_DIR REPO_DIR OUT_DIR\n";
+  if (argc != 3) {
+    std::cerr << "usage: fuzz_make_seeds REPO_DIR OUT_DIR\n";
     return 2;
   }
   try {
-    const fs::path shared = argv[1], repo = argv[2];
-    g_out = argv[3];
+    const fs::path repo = argv[1], bundled = repo / "data";
+    g_out = argv[2];
     fs::create_directories(g_out);
-    pngSeeds(shared);
-    tiffSeeds(shared);
-    textSeeds(shared, repo);
+    pngSeeds(bundled);
+    tiffSeeds(bundled);
+    textSeeds(bundled, repo);
     pcdSeeds(repo);
     pipelineSeeds(repo);
-    bagSeeds(shared);
+    bagSeeds(bundled);
   } catch (const std::exception& e) {
     std::cerr << "fuzz_make_seeds: " << e.what() << "\n";
     return 1;

@@ -12,11 +12,12 @@
 # errors, and the scores of the three mounts. OUT_DIR keeps extrinsics_estimated.txt (a
 # drop-in for EXTRINSICS= of evaluate_mosd.sh), extrinsics_nominal.txt, estimates.jsonl and
 # one evaluate_mosd.sh folder (eval_<mount>_<variant>) per mount and variant.
-# Env: BUILD (default build), DATA (default ../shared/data/mosd_learn).
+# Env: BUILD (default build), DATA (the mOSD frames; default the two in data/mosd),
+# EXTRINSICS (the calibrated mounts compared with). Full dataset: scripts/mosd_dataset.sh.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${BUILD:-$root/build}
-data=${DATA:-$root/../shared/data/mosd_learn}
+source "$root/scripts/mosd_dataset.sh" "$root"
 out=${1:-$root/out/calibrate_mosd}
 shift || true
 mkdir -p "$out"
@@ -24,7 +25,7 @@ mkdir -p "$out"
 # The nominal mount of the mOSD README: 0.59 m above the table, 38.5 deg down, no roll.
 nominal_height=0.59
 nominal_pitch=38.5
-calibrated=$data/extrinsics_calibrated.txt
+calibrated=$extrinsics
 estimated=$out/extrinsics_estimated.txt
 nominal=$out/extrinsics_nominal.txt
 

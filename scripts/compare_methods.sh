@@ -9,11 +9,12 @@
 # "nominal" (one mount for every frame: 0.59 m, 38.5 deg down, no roll; several degrees of
 # mount error, like a robot on uneven ground). Writes OUT_DIR/<setting>/<method>/ (labels),
 # <method>.jsonl (pcl_greenseg -json: times), per_frame.csv and tables.md, and prints the
-# tables. Env: BUILD (default build), DATA (default ../shared/data/mosd_learn), METHODS.
+# tables. Env: BUILD (default build), DATA (the mOSD frames; default the two in data/mosd),
+# EXTRINSICS, METHODS. Where the full dataset comes from: scripts/mosd_dataset.sh.
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 build=${BUILD:-$here/build}
-data=${DATA:-$here/../shared/data/mosd_learn}
+source "$here/scripts/mosd_dataset.sh" "$here"
 out=${1:?usage: compare_methods.sh OUT_DIR}
 # column_scan_shipped = column_scan with the package's own defaults (0.05 m, 0.4 m, 15 deg, 2 m)
 methods=${METHODS:-column_scan column_scan_shipped base greenseg sac_plane organized_multiplane}
@@ -29,11 +30,10 @@ ours=greenseg
 for tool in pcl_greenseg pcl_greenseg_eval; do
   [[ -x $build/tools/$tool ]] || { echo "compare_methods.sh: build first ($build/tools/$tool)" >&2; exit 1; }
 done
-[[ -d $data ]] || { echo "compare_methods.sh: no data folder $data" >&2; exit 1; }
 
 for setting in calibrated nominal; do
   if [[ $setting == calibrated ]]; then
-    mount=(-extrinsics_table "$data/extrinsics_calibrated.txt")
+    mount=(-extrinsics_table "$extrinsics")
   else
     mount=(-transform "$nominal")
   fi

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Every real depth recording of ../shared/data through the full pipeline, each with a stated
+# Every bundled real depth recording (data/) through the full pipeline, each with a stated
 # mount, rendered as a label image next to its colour image:
 #   out/depth_scenes/<scene>.png  (colour | GreenSeg labels)
 # Mounts: TUM and NYU estimated from their floors (data/rgbd/*.extrinsics.yaml), the
@@ -8,7 +8,6 @@
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${BUILD_DIR:-$root/build}
-shared=${SHARED:-$root/../shared/data}
 tools=$build/tools
 out=$root/out/depth_scenes
 mkdir -p "$out"
@@ -24,12 +23,12 @@ scene tum_office "$root/data/rgbd/tum_office_color.png" \
 scene nyu_dining "$root/data/rgbd/nyu_dining_color.png" \
   -depth "$root/data/rgbd/nyu_dining_rawdepth.png" -intrinsics "$root/config/intrinsics_nyu_crop.json" \
   -extrinsics_file "$root/data/rgbd/nyu_dining.extrinsics.yaml"
-floor=$shared/pcl_floor/tiff
+floor=$root/data/pcl_floor/tiff
 scene pcl_floor_tiff "$floor/frame_20121214T142255.814212_rgb.tiff" \
   -depth "$floor/frame_20121214T142255.814212_depth.tiff" -intrinsics "$floor/intrinsics.xml" \
   -extrinsics 0,0,0.706,-3.9,46.3,0
 "$tools/pcl_greenseg" -bag "$root/data/realsense_d435/single_depth_color_640x480.bag" \
   -output_dir "$out/d435" -extrinsics_file "$root/data/realsense_d435/extrinsics_paper_mount.yaml"
 "$tools/pcl_greenseg_label_image" "$out/d435/frame_000000.pcd" "$out/d435.png" \
-  -rgb "$shared/realsense_d435/Color_0_0_rgb.png"
+  -rgb "$root/data/realsense_d435/Color_0_0_rgb.png"
 echo "label images: $out/*.png"

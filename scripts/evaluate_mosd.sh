@@ -4,13 +4,13 @@
 #
 #   scripts/evaluate_mosd.sh OUT_DIR [pcl_greenseg options...]
 #
-# Env: BUILD (default build), DATA (default ../shared/data/mosd_learn),
-#      EXTRINSICS (default $DATA/extrinsics_calibrated.txt).
+# Env: BUILD (default build), DATA (the mOSD frames; default the two in data/mosd),
+#      EXTRINSICS (default: the calibrated mounts of all 45 learn frames). Where the full
+#      dataset comes from, and the defaults: scripts/mosd_dataset.sh.
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 build=${BUILD:-$here/build}
-data=${DATA:-$here/../shared/data/mosd_learn}
-extrinsics=${EXTRINSICS:-$data/extrinsics_calibrated.txt}
+source "$here/scripts/mosd_dataset.sh" "$here"
 out=${1:?usage: evaluate_mosd.sh OUT_DIR [pcl_greenseg options...]}
 shift
 mkdir -p "$out/labels"

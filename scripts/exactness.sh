@@ -1,6 +1,5 @@
 #!/usr/bin/env bash
-# Organized fast path vs kd-tree reference path on every real organized frame of
-# ../shared/data (issue 4): each frame goes through pcl_greenseg twice, -search organized and
+# Organized fast path vs kd-tree reference path on every real organized frame (issue 4): each frame goes through pcl_greenseg twice, -search organized and
 # -search kdtree, with the same mount, and pcl_greenseg_eval compares the two label clouds
 # (the kd-tree output as "truth", truth map greenseg: its label-0 points, never processed,
 # are left out, so the agreement is over the valid points). The bar: agreement >= 99.5 % and
@@ -11,20 +10,28 @@
 # Prints one markdown table row per frame on stdout (progress on stderr); a frame that fails
 # is reported in its row and the run goes on. Exit status 1 when a frame errors or misses the
 # bar. OUT_DIR keeps both label clouds, the -json summaries and the eval output per frame.
-# Env: BUILD (default build; BUILD_DIR is read too, as depth_scenes.sh does),
-#      SHARED (default ../shared/data).
+# Frames: the mOSD frames of DATA (default the two in data/mosd; the full dataset and its
+# mounts: scripts/mosd_dataset.sh) and every bundled real frame of data/ (pcl_floor and its
+# TIFFs, office1, TUM, NYU, CAPE, the D435 bag and PNG). PCL_TEST (a checkout's test/ folder
+# of https://github.com/PointCloudLibrary/pcl, which holds five_people.pcd) adds that frame.
+# Env: BUILD (default build; BUILD_DIR is read too, as depth_scenes.sh does), DATA,
+#      EXTRINSICS, PCL_TEST.
 set -uo pipefail  # no -e: one failing frame must not end the run
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${BUILD:-${BUILD_DIR:-$root/build}}
-shared=${SHARED:-$root/../shared/data}
+source "$root/scripts/mosd_dataset.sh" "$root"
 tools=$build/tools
 out=${1:-$root/out/exactness}
 mkdir -p "$out"
 status=0
 
 # The two bars of issue 4, as fractions.
-min_agreement=0.995
-min_ground_iou=0.995
+min_agreement=${MIN_AGREEMENT:-0.995}
+min_ground_iou=${MIN_GROUND_IOU:-0.995}
+# The two -search paths compared: CANDIDATE against REFERENCE ("truth"). The lattice path's
+# bars (issue 18): CANDIDATE=lattice REFERENCE=organized MIN_AGREEMENT=0.99 MIN_GROUND_IOU=0.99.
+candidate=${CANDIDATE:-organized}
+reference=${REFERENCE:-kdtree}
 
 # A scalar of a compact one-line JSON object (pcl_greenseg -json): "key":value. The keys
 # read here are unique in the summary ("total" only occurs in timings_ms).
@@ -46,7 +53,7 @@ floor_table=$root/data/pcl_floor/extrinsics_estimated.txt
 floor_transform=$(awk '$1 == "frame_20121214T142255.814212.pcd" {
   printf "%s", $2; for (i = 3; i <= 13; ++i) printf ",%s", $i }' "$floor_table")
 
-echo "| frame | mount | valid points | agreement % | ground IoU | organized exact_points | organized ms | kd-tree ms | result |"
+echo "| frame | mount | valid points | agreement % | ground IoU | $candidate exact_points | $candidate ms | $reference ms | result |"
 echo "|---|---|---|---|---|---|---|---|---|"
 
 # Compares one frame's two outputs and prints its row.
@@ -69,7 +76,7 @@ row() {
   for key in rho_candidates kappa_candidates region; do
     org_count=$(json_value "$key" "$org_json")
     kd_count=$(json_value "$key" "$kd_json")
-    [ "$org_count" = "$kd_count" ] || stages="$stages; $key $org_count (organized) vs $kd_count"
+    [ "$org_count" = "$kd_count" ] || stages="$stages; $key $org_count ($candidate) vs $kd_count"
   done
   if ! "$tools/pcl_greenseg_eval" "$org_pcd" "$kd_pcd" -truth_map greenseg \
     -csv "$base.eval.csv" >"$base.eval.txt" 2>"$base.eval.err"; then
@@ -84,7 +91,7 @@ row() {
   disagree=$(awk '/^agreement:/ { gsub(/\(/, ""); print $5 - $3 }' "$base.eval.txt")
   local verdict
   verdict=$(awk -F, -v search="$search" -v plane="$plane" -v valid="$valid" \
-    -v other="$org_valid" -v disagree="$disagree" -v min_a="$min_agreement" \
+    -v other="$org_valid" -v disagree="$disagree" -v candidate="$candidate" -v min_a="$min_agreement" \
     -v min_iou="$min_ground_iou" '
     $1 == "all" && $2 == "ground" {
       agreement = $10; iou = $9; ground = $3 + $5; ground_org = $3 + $4
@@ -97,16 +104,16 @@ row() {
       } else {
         i = sprintf("%.6f", iou)
         if (iou + 0 < min_iou + 0) pass = 0
-        note = note sprintf("; ground %d (kd-tree), %d (organized)", ground, ground_org)
+        note = note sprintf("; ground %d (reference), %d (candidate)", ground, ground_org)
       }
       if (plane == "false" && search == "") {
         # No plane within max_incline: no verification, both paths stop after Eqs. 1-8.
         note = note "; no plane found: verification not run on either path"
-      } else if (search != "organized") {
+      } else if (search != candidate) {
         pass = 0
-        note = note "; organized run took \"" search "\""
+        note = note "; " candidate " run took \"" search "\""
       }
-      if (valid != other) { pass = 0; note = note "; organized valid points: " other }
+      if (valid != other) { pass = 0; note = note "; candidate valid points: " other }
       printf "%s|%s|%s|%s\n", a, i, pass ? "pass" : "FAIL", note
     }' "$base.eval.csv")
   local agreement iou pass note
@@ -123,7 +130,7 @@ frame() {
   local base=$out/$name
   mkdir -p "$(dirname "$base")"
   echo "[exactness] $name" >&2
-  for search in organized kdtree; do
+  for search in "$candidate" "$reference"; do
     if ! "$tools/pcl_greenseg" "$@" "$base.$search.pcd" -search "$search" -json \
       >"$base.$search.json" 2>"$base.$search.err"; then
       echo "| $name | $mount | | | | | | | error ($search): $(first_error "$base.$search.err") |"
@@ -131,8 +138,8 @@ frame() {
       return
     fi
   done
-  row "$name" "$mount" "$base.organized.pcd" "$base.kdtree.pcd" \
-    "$(tail -n 1 "$base.organized.json")" "$(tail -n 1 "$base.kdtree.json")"
+  row "$name" "$mount" "$base.$candidate.pcd" "$base.$reference.pcd" \
+    "$(tail -n 1 "$base.$candidate.json")" "$(tail -n 1 "$base.$reference.json")"
 }
 
 # A recording: both runs write every frame into a folder, one JSON line per frame in frame
@@ -144,7 +151,7 @@ recording() {
   local base=$out/$name
   mkdir -p "$(dirname "$base")"
   echo "[exactness] $name" >&2
-  for search in organized kdtree; do
+  for search in "$candidate" "$reference"; do
     rm -rf "$base.$search"
     if ! "$tools/pcl_greenseg" "$@" -output_dir "$base.$search" -search "$search" -json \
       >"$base.$search.json" 2>"$base.$search.err"; then
@@ -154,48 +161,49 @@ recording() {
     fi
   done
   local k=0 pcd
-  for pcd in "$base.organized"/*.pcd; do
+  for pcd in "$base.$candidate"/*.pcd; do
     k=$((k + 1))
     local frame_name
     frame_name=$(basename "$pcd" .pcd)
-    row "$name/$frame_name" "$mount" "$pcd" "$base.kdtree/$frame_name.pcd" \
-      "$(sed -n "${k}p" "$base.organized.json")" "$(sed -n "${k}p" "$base.kdtree.json")"
+    row "$name/$frame_name" "$mount" "$pcd" "$base.$reference/$frame_name.pcd" \
+      "$(sed -n "${k}p" "$base.$candidate.json")" "$(sed -n "${k}p" "$base.$reference.json")"
   done
 }
 
-mosd=$shared/mosd_learn
-for pcd in $(printf '%s\n' "$mosd"/learn*.pcd | sort -V); do
-  frame "$(basename "$pcd" .pcd)" "calibrated (mosd_learn/extrinsics_calibrated.txt)" \
-    "$pcd" -extrinsics_table "$mosd/extrinsics_calibrated.txt"
+for pcd in $(printf '%s\n' "$data"/learn*.pcd | sort -V); do
+  frame "$(basename "$pcd" .pcd)" "calibrated ($(basename "$extrinsics"))" \
+    "$pcd" -extrinsics_table "$extrinsics"
 done
 
-floor=$shared/pcl_floor
+floor=$root/data/pcl_floor
 frame pcl_floor/frame_20121214T142255.814212 "estimated from its floor (extrinsics_estimated.txt)" \
   "$floor/frame_20121214T142255.814212.pcd" -extrinsics_table "$floor_table"
 for stem in frame_20121214T142256.068683 frame_20121214T142256.332395; do
   frame "pcl_floor/$stem" "the first frame's (extrinsics_estimated.txt; same camera, 0.25/0.5 s later)" \
-    "$floor/$stem.pcd" -transform "$floor_transform"
+    "$floor/sequence/$stem.pcd" -transform "$floor_transform"
 done
 # five_people: the floor plane PCL's own people-detection test sets for this cloud
 # (test/people: ground_coeffs -0.0103586, 0.997011, 0.0765573, -1.26614 in the optical
 # frame), as a mount: 1.266 m up, 4.4 deg down. Its floor starts about 2.3 m away, so at the
 # Table 2 range (3 m) almost none is in view; a second run keeps 6 m.
-five_people=0.000795,-0.076553,0.997065,0,-0.999946,-0.010389,0,0,0.010359,-0.997011,-0.076557,1.266140
-frame pcl_floor/five_people "PCL people test's floor plane (1.27 m, 4.4 deg down)" \
-  "$floor/five_people.pcd" -transform "$five_people"
-frame pcl_floor/five_people_6m "same, -max_distance_filtered 6 (floor in range)" \
-  "$floor/five_people.pcd" -transform "$five_people" -max_distance_filtered 6
+if [[ -n ${PCL_TEST:-} ]]; then
+  five_people=0.000795,-0.076553,0.997065,0,-0.999946,-0.010389,0,0,0.010359,-0.997011,-0.076557,1.266140
+  frame pcl_floor/five_people "PCL people test's floor plane (1.27 m, 4.4 deg down)" \
+    "$PCL_TEST/five_people.pcd" -transform "$five_people"
+  frame pcl_floor/five_people_6m "same, -max_distance_filtered 6 (floor in range)" \
+    "$PCL_TEST/five_people.pcd" -transform "$five_people" -max_distance_filtered 6
+fi
 # office1: levelled on its dominant plane within max_incline (base stage, refit until the
 # plane is level): 0.867 m up, 3.6 deg down. The pcl_floor mount (46 deg down) finds 14
 # ground points here.
 office1=-0.002190,-0.062773,0.998025,0,-0.999231,-0.038935,-0.004642,0,0.039150,-0.997268,-0.062639,0.867179
 frame pcl_floor/office1 "levelled on its floor here (0.867 m, 3.6 deg down)" \
-  "$floor/office1.pcd" -transform "$office1"
+  "$root/data/pcl_office/office1.pcd" -transform "$office1"
 frame pcl_floor/tiff_frame_20121214T142255.814212 "0.706 m, 46.3 deg down, roll -3.9 (as depth_scenes.sh)" \
   -depth "$floor/tiff/frame_20121214T142255.814212_depth.tiff" \
   -intrinsics "$floor/tiff/intrinsics.xml" -extrinsics 0,0,0.706,-3.9,46.3,0
 
-rgbd=$shared/rgbd_floors
+rgbd=$root/data/rgbd
 frame tum_office "estimated from its floor (data/rgbd/tum_office.extrinsics.yaml)" \
   -depth "$rgbd/tum_office_depth.png" -intrinsics "$root/config/intrinsics_tum_fr1.json" \
   -extrinsics_file "$root/data/rgbd/tum_office.extrinsics.yaml"
@@ -207,7 +215,7 @@ frame cape_tunnel "paper's mount $paper_mount (own mount unknown)" \
   -depth "$rgbd/cape_tunnel_depth.png" -intrinsics "$root/config/intrinsics_cape_ir.json" \
   -extrinsics "$paper_mount"
 
-d435=$shared/realsense_d435
+d435=$root/data/realsense_d435
 recording d435_bag "paper's mount (data/realsense_d435/extrinsics_paper_mount.yaml)" \
   -bag "$d435/single_depth_color_640x480.bag" \
   -extrinsics_file "$root/data/realsense_d435/extrinsics_paper_mount.yaml"

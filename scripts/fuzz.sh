@@ -5,7 +5,7 @@
 # leaking, timing-out and out-of-memory inputs are kept in $FUZZ_OUT/<target>/.
 #   scripts/fuzz.sh [SECONDS]          FUZZ_BUILD (build-fuzz), FUZZ_OUT (out/fuzz),
 #                                      FUZZ_TARGETS ("depth_png pcd ..." to run only those)
-#   scripts/fuzz.sh -seeds             rewrites fuzz/corpus/ from ../shared/data and data/
+#   scripts/fuzz.sh -seeds             rewrites fuzz/corpus/ from the real files of data/
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${FUZZ_BUILD:-$root/build-fuzz}
@@ -34,7 +34,7 @@ CC=clang CXX=clang++ cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebI
 if [ "${1:-}" = "-seeds" ]; then
   cmake --build "$build" -j2 --target fuzz_make_seeds
   rm -rf "$root/fuzz/corpus"
-  ASAN_OPTIONS=detect_leaks=0 "$build/fuzz/fuzz_make_seeds" "$root/../shared/data" "$root" \
+  ASAN_OPTIONS=detect_leaks=0 "$build/fuzz/fuzz_make_seeds" "$root" \
     "$root/fuzz/corpus"
   du -sh "$root/fuzz/corpus"
   exit 0

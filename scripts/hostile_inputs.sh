@@ -13,7 +13,6 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 build=${1:-${BUILD_DIR:-$root/build}}
 bin=$build/tools
 data=$root/data
-shared=$root/../shared/data
 for tool in pcl_greenseg pcl_greenseg_depth2pcd pcl_greenseg_eval pcl_greenseg_calibrate \
   pcl_greenseg_simulate pcl_greenseg_ground_truth; do
   [[ -x $bin/$tool ]] || { echo "hostile_inputs.sh: $bin/$tool is not built" >&2; exit 2; }
@@ -37,8 +36,11 @@ bag=$data/realsense_d435/single_depth_color_640x480.bag
 png=$data/rgbd/tum_office_depth.png
 color_png=$data/rgbd/tum_office_color.png   # 8-bit RGB
 K=$root/config/intrinsics_tum_fr1.json
-tiff=$shared/pcl_floor/tiff/frame_20121214T142255.814212_depth.tiff
-tiff_k=$shared/pcl_floor/tiff/intrinsics.xml
+tiff=$data/pcl_floor/tiff/frame_20121214T142255.814212_depth.tiff
+tiff_k=$data/pcl_floor/tiff/intrinsics.xml
+for file in "$pcd" "$bag" "$png" "$color_png" "$K" "$tiff" "$tiff_k"; do
+  [[ -f $file ]] || { echo "hostile_inputs.sh: missing data file $file" >&2; exit 2; }
+done
 
 half() { head -c $(($(stat -c %s "$1") / 2)) "$1" >"$2"; }
 # Overwrites `count` bytes at `offset` with 0x5a (deterministic corruption).
@@ -64,7 +66,7 @@ for _ in $(seq 50); do echo "0 0 0" >>"$in/wrongsize.pcd"; done
 } >"$in/inf.pcd"
 dd if="$bag" of="$in/random.pcd" bs=4096 skip=100 count=1 status=none   # LZ4 bytes: noise
 half "$png" "$in/truncated.png"
-if [[ -f $tiff ]]; then half "$tiff" "$in/truncated.tiff"; fi
+half "$tiff" "$in/truncated.tiff"
 half "$bag" "$in/truncated.bag"
 head -c $(($(stat -c %s "$bag") * 4 / 5)) "$bag" >"$in/cut80.bag"   # inside the second chunk
 # The recording's first chunk (offset 4117, 747730 bytes) holds depth frame 0, the second one
@@ -241,11 +243,7 @@ row fail "depth: missing file" pcl_greenseg -depth "$in/missing.png" -intrinsics
 row fail "depth: empty file" pcl_greenseg -depth "$in/empty.pcd" -intrinsics "$K" @OUT@
 row fail "depth: directory" pcl_greenseg -depth "$in/dir.pcd" -intrinsics "$K" @OUT@
 row fail "depth: truncated PNG" pcl_greenseg -depth "$in/truncated.png" -intrinsics "$K" @OUT@
-if [[ -f $tiff ]]; then
-  row fail "depth: truncated TIFF" pcl_greenseg -depth "$in/truncated.tiff" -intrinsics "$tiff_k" @OUT@
-else
-  skip "depth: truncated TIFF" pcl_greenseg "no TIFF in ../shared/data"
-fi
+row fail "depth: truncated TIFF" pcl_greenseg -depth "$in/truncated.tiff" -intrinsics "$tiff_k" @OUT@
 row fail "depth: 8-bit PNG as depth" pcl_greenseg -depth "$color_png" -intrinsics "$K" @OUT@
 row fail "depth: image 640x480, intrinsics 320x240" pcl_greenseg -depth "$png" -intrinsics "$in/k_320x240.json" @OUT@
 row fail "depth: intrinsics file is a PCD" pcl_greenseg -depth "$png" -intrinsics "$pcd" @OUT@

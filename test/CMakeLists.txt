@@ -1,9 +1,8 @@
 include(GoogleTest)
 
-# Real data lives beside the checkout (../shared/data) on developer and CI machines;
-# small fixtures copied into the project live in data/.
+# Every file a test reads is in the project's own data/ (data/README.md: provenance, licence):
+# a clone passes its suite with nothing beside it.
 set(PCL_GREENSEG_TEST_DATA_DIR "${PROJECT_SOURCE_DIR}/data")
-get_filename_component(PCL_GREENSEG_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" ABSOLUTE)
 
 function(greenseg_add_test name)
   add_executable(${name} ${ARGN})
@@ -11,7 +10,6 @@ function(greenseg_add_test name)
   target_compile_options(${name} PRIVATE ${PCL_GREENSEG_WARNINGS})
   target_compile_definitions(${name} PRIVATE
     PCL_GREENSEG_TEST_DATA_DIR="${PCL_GREENSEG_TEST_DATA_DIR}"
-    PCL_GREENSEG_SHARED_DATA_DIR="${PCL_GREENSEG_SHARED_DATA_DIR}"
     PCL_GREENSEG_TOOLS_DIR="${PROJECT_BINARY_DIR}/tools")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()

@@ -23,10 +23,10 @@ using pcl_greenseg::loadDepthImage;
 
 namespace {
 
-const std::string kShared = PCL_GREENSEG_SHARED_DATA_DIR;
-const std::string kD435Depth = kShared + "/realsense_d435/Depth_0_0_z16.png";
-const std::string kD435Color = kShared + "/realsense_d435/Color_0_0_rgb.png";
-const std::string kPclFloorTiff = kShared + "/pcl_floor/tiff/frame_20121214T142255.814212";
+const std::string kData = PCL_GREENSEG_TEST_DATA_DIR;
+const std::string kD435Depth = kData + "/realsense_d435/Depth_0_0_z16.png";
+const std::string kD435Color = kData + "/realsense_d435/Color_0_0_rgb.png";
+const std::string kPclFloorTiff = kData + "/pcl_floor/tiff/frame_20121214T142255.814212";
 
 bool contains(const std::string& text, const std::string& part) {
   return text.find(part) != std::string::npos;
@@ -242,9 +242,9 @@ TEST_F(DepthImages, RealDepthPngs) {
   };
   const Expected expected[] = {
       {kD435Depth, 640, 480, 0.001},
-      {kShared + "/rgbd_floors/tum_office_depth.png", 640, 480, 1.0 / 5000.0},
-      {kShared + "/rgbd_floors/nyu_dining_rawdepth.png", 560, 425, 0.001},
-      {kShared + "/rgbd_floors/cape_tunnel_depth.png", 640, 480, 0.001},
+      {kData + "/rgbd/tum_office_depth.png", 640, 480, 1.0 / 5000.0},
+      {kData + "/rgbd/nyu_dining_rawdepth.png", 560, 425, 0.001},
+      {kData + "/rgbd/cape_tunnel_depth.png", 640, 480, 0.001},
   };
   for (const Expected& e : expected) {
     DepthImage image;
@@ -269,7 +269,7 @@ TEST_F(DepthImages, RealDepthPngs) {
 TEST_F(DepthImages, PclFloorTiffs) {
   for (const char* frame : {"frame_20121214T142255.814212", "frame_20121214T142256.068683",
                             "frame_20121214T142256.332395"}) {
-    const std::string file = kShared + "/pcl_floor/tiff/" + frame + "_depth.tiff";
+    const std::string file = kData + "/pcl_floor/tiff/" + frame + "_depth.tiff";
     DepthImage image;
     std::string error;
     ASSERT_TRUE(loadDepthImage(file, image, error)) << error;

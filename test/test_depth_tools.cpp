@@ -9,11 +9,10 @@
 namespace pcl_greenseg::test {
 namespace {
 
-const std::string kShared = PCL_GREENSEG_SHARED_DATA_DIR;
 const std::string kData = PCL_GREENSEG_TEST_DATA_DIR;
 const std::string kConfig = std::string(PCL_GREENSEG_TEST_DATA_DIR) + "/../config";
 const std::string kBag = kData + "/realsense_d435/single_depth_color_640x480.bag";
-const std::string kD435Png = kShared + "/realsense_d435/Depth_0_0_z16.png";
+const std::string kD435Png = kData + "/realsense_d435/Depth_0_0_z16.png";
 
 class DepthTools : public ToolTest {};
 
@@ -149,7 +148,7 @@ TEST_F(DepthTools, BrokenDepthInputsFailWithOneLineAndNoOutput) {
   expectFailure({"-depth", kD435Png});                               // no intrinsics
   expectFailure({"-depth", path("missing.png"), "-intrinsics", k});  // missing file
   expectFailure(
-      {"-depth", kShared + "/realsense_d435/Color_0_0_rgb.png", "-intrinsics", k});  // colour
+      {"-depth", kData + "/realsense_d435/Color_0_0_rgb.png", "-intrinsics", k});  // colour
   expectFailure(
       {"-depth", kData + "/rgbd/nyu_dining_rawdepth.png", "-intrinsics", k});  // 560x425 vs 640x480
   expectFailure({"-depth", kD435Png, "-intrinsics", k, "-stride", "0"});

@@ -188,12 +188,13 @@ TEST_F(ExtrinsicsFiles, SaveLoadRoundTripsExactly) {
 }
 
 TEST(Extrinsics, LoadsTheCalibratedMosdTable) {
-  const std::string path = PCL_GREENSEG_SHARED_DATA_DIR "/mosd_learn/extrinsics_calibrated.txt";
-  if (!fs::exists(path)) GTEST_SKIP() << path << " is not available";
+  // All 45 mOSD learn frames' mounts, as shared/data/mosd_learn holds them.
+  const std::string path = PCL_GREENSEG_TEST_DATA_DIR "/mosd/extrinsics_calibrated_all.txt";
+  ASSERT_TRUE(fs::exists(path)) << "missing data file " << path;
   std::map<std::string, Extrinsics> table;
   std::string error;
   ASSERT_TRUE(loadExtrinsicsTable(path, table, error)) << error;
-  EXPECT_EQ(table.size(), 13U);
+  EXPECT_EQ(table.size(), 45U);
   ASSERT_EQ(table.count("learn0.pcd"), 1U);
   const Extrinsics& learn0 = table.at("learn0.pcd");
   EXPECT_EQ(learn0.translation().z(), 0.612619);

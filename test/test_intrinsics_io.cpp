@@ -16,7 +16,7 @@ using pcl_greenseg::loadIntrinsics;
 namespace {
 
 const std::string kConfig = std::string(PCL_GREENSEG_TEST_DATA_DIR) + "/../config/";
-const std::string kShared = PCL_GREENSEG_SHARED_DATA_DIR;
+const std::string kData = PCL_GREENSEG_TEST_DATA_DIR;
 
 bool contains(const std::string& text, const std::string& part) {
   return text.find(part) != std::string::npos;
@@ -250,7 +250,7 @@ TEST_F(IntrinsicsFiles, MissingFile) {
 }
 
 TEST_F(IntrinsicsFiles, CapeOpenCvStorage) {
-  const std::string path = kShared + "/rgbd_floors/cape_tunnel_calib.xml";
+  const std::string path = kData + "/rgbd/cape_tunnel_calib.xml";
   CameraIntrinsics k;
   std::string error;
   // The file has no image size.
@@ -291,7 +291,7 @@ TEST_F(IntrinsicsFiles, OpenCvCalibrationSampleXml) {
 }
 
 TEST_F(IntrinsicsFiles, PclIntrinsicsXml) {
-  const std::string path = kShared + "/pcl_floor/tiff/intrinsics.xml";
+  const std::string path = kData + "/pcl_floor/tiff/intrinsics.xml";
   CameraIntrinsics k;
   std::string error;
   ASSERT_TRUE(loadIntrinsics(path, 640, 480, k, error)) << error;

@@ -244,7 +244,7 @@ TEST(MountCalibrationRealData, ThePriorStaysAroundTheInitialGuess) {
   // finds the floor just inside the prior, its tight refit 30.15 deg from the guess's up:
   // re-centring the prior there would let it walk on, so it is refused; from a level guess
   // the same floor is accepted.
-  const std::string path = std::string(PCL_GREENSEG_SHARED_DATA_DIR) + "/pcl_floor/office1.pcd";
+  const std::string path = std::string(PCL_GREENSEG_TEST_DATA_DIR) + "/pcl_office/office1.pcd";
   PCDCloud file;
   Cloud cloud;
   std::string error;

@@ -139,8 +139,8 @@ TEST_F(PcdIo, EmptyCloudRoundTrips) {
 }
 
 TEST_F(PcdIo, LoadsTheRealMosdFrame) {
-  const std::string path = PCL_GREENSEG_SHARED_DATA_DIR "/mosd_learn/learn0.pcd";
-  if (!fs::exists(path)) GTEST_SKIP() << path << " is not available";
+  const std::string path = PCL_GREENSEG_TEST_DATA_DIR "/mosd/learn0.pcd";
+  ASSERT_TRUE(fs::exists(path)) << "missing data file " << path;
   PCDCloud cloud;
   std::string error;
   ASSERT_TRUE(loadPCD(path, cloud, error)) << error;

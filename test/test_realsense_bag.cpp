@@ -18,7 +18,7 @@ using pcl_greenseg::RealSenseBag;
 
 namespace {
 
-const std::string kData = std::string(PCL_GREENSEG_SHARED_DATA_DIR) + "/realsense_d435/";
+const std::string kData = std::string(PCL_GREENSEG_TEST_DATA_DIR) + "/realsense_d435/";
 const std::string kRealBag = kData + "single_depth_color_640x480.bag";
 constexpr std::uint64_t kFirstChunk = 4117;
 constexpr std::uint64_t kSecondChunk = 756751;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <string>
 
 #include <pcl/io/pcd_io.h>
@@ -19,9 +20,11 @@ using pcl_greenseg::RealSenseDepthAdapter;
 
 namespace {
 
-const std::string kShared = PCL_GREENSEG_SHARED_DATA_DIR;
+namespace fs = std::filesystem;
+
+const std::string kData = PCL_GREENSEG_TEST_DATA_DIR;
 const std::string kConfig = std::string(PCL_GREENSEG_TEST_DATA_DIR) + "/../config/";
-const std::string kD435Depth = kShared + "/realsense_d435/Depth_0_0_z16.png";
+const std::string kD435Depth = kData + "/realsense_d435/Depth_0_0_z16.png";
 
 DepthImage loadDepth(const std::string& path) {
   DepthImage image;
@@ -68,11 +71,11 @@ TEST(RealSenseDepthAdapter, ReproducesTheIntrinsicsOnEveryRealDepthImage) {
   };
   const Case cases[] = {
       {kD435Depth, kConfig + "intrinsics_d435_640x480.json"},
-      {kShared + "/rgbd_floors/tum_office_depth.png", kConfig + "intrinsics_tum_fr1.json"},
-      {kShared + "/rgbd_floors/nyu_dining_rawdepth.png", kConfig + "intrinsics_nyu_crop.json"},
-      {kShared + "/rgbd_floors/cape_tunnel_depth.png", kConfig + "intrinsics_cape_ir.json"},
-      {kShared + "/pcl_floor/tiff/frame_20121214T142255.814212_depth.tiff",
-       kShared + "/pcl_floor/tiff/intrinsics.xml"},
+      {kData + "/rgbd/tum_office_depth.png", kConfig + "intrinsics_tum_fr1.json"},
+      {kData + "/rgbd/nyu_dining_rawdepth.png", kConfig + "intrinsics_nyu_crop.json"},
+      {kData + "/rgbd/cape_tunnel_depth.png", kConfig + "intrinsics_cape_ir.json"},
+      {kData + "/pcl_floor/tiff/frame_20121214T142255.814212_depth.tiff",
+       kData + "/pcl_floor/tiff/intrinsics.xml"},
   };
   for (const Case& c : cases) {
     const DepthImage depth = loadDepth(c.depth);
@@ -89,7 +92,7 @@ TEST(RealSenseDepthAdapter, ReproducesTheIntrinsicsOnEveryRealDepthImage) {
     EXPECT_EQ(valid, nonZero(depth)) << c.depth;  // every depth, and only depth, is a point
     EXPECT_LT(worst, 1e-3) << c.depth;
     std::printf("%s: %zu points, largest reprojection error %.2e px\n",
-                c.depth.substr(kShared.size() + 1).c_str(), valid, worst);
+                c.depth.substr(kData.size() + 1).c_str(), valid, worst);
     // z is the depth value times the scale, exactly as a float.
     for (std::size_t i = 0; i < depth.data.size(); ++i) {
       if (depth.data[i] == 0) continue;
@@ -100,13 +103,16 @@ TEST(RealSenseDepthAdapter, ReproducesTheIntrinsicsOnEveryRealDepthImage) {
 
 TEST(RealSenseDepthAdapter, MatchesThePclFloorOrganizedPcds) {
   // PCL's floor frames as 16-bit TIFFs (mm) and as the organized clouds PCL shipped with them.
-  const CameraIntrinsics k = loadK(kShared + "/pcl_floor/tiff/intrinsics.xml", 640, 480);
+  const CameraIntrinsics k = loadK(kData + "/pcl_floor/tiff/intrinsics.xml", 640, 480);
   RealSenseDepthAdapter adapter(k);
-  for (const char* frame : {"frame_20121214T142255.814212", "frame_20121214T142256.068683",
-                            "frame_20121214T142256.332395"}) {
-    const DepthImage depth = loadDepth(kShared + "/pcl_floor/tiff/" + frame + "_depth.tiff");
+  // The first frame is the demo's (data/pcl_floor), the two after it are in data/pcl_floor/sequence.
+  for (const char* frame : {"frame_20121214T142255.814212", "sequence/frame_20121214T142256.068683",
+                            "sequence/frame_20121214T142256.332395"}) {
+    const std::string name = fs::path(frame).filename().string();
+    const DepthImage depth = loadDepth(kData + "/pcl_floor/tiff/" + name + "_depth.tiff");
+    const std::string pcd = kData + "/pcl_floor/" + frame + ".pcd";
     pcl::PointCloud<pcl::PointXYZ> reference;
-    ASSERT_EQ(pcl::io::loadPCDFile(kShared + "/pcl_floor/" + frame + ".pcd", reference), 0);
+    ASSERT_EQ(pcl::io::loadPCDFile(pcd, reference), 0) << "cannot read " << pcd;
     ASSERT_EQ(reference.width, 640U);
     ASSERT_EQ(reference.height, 480U);
     pcl::PointCloud<pcl::PointXYZ> cloud;
@@ -285,7 +291,7 @@ TEST(RealSenseDepthAdapter, ColourOfTheSamePixel) {
   ColorImage color;
   std::string error;
   ASSERT_TRUE(
-      pcl_greenseg::loadColorImage(kShared + "/realsense_d435/Color_0_0_rgb.png", color, error))
+      pcl_greenseg::loadColorImage(kData + "/realsense_d435/Color_0_0_rgb.png", color, error))
       << error;
   RealSenseDepthAdapter adapter(loadK(kConfig + "intrinsics_d435_640x480.json"));
   adapter.setStride(2);

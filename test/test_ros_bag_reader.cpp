@@ -17,7 +17,7 @@ using pcl_greenseg::RosBagReader;
 namespace {
 
 const std::string kRealBag =
-    std::string(PCL_GREENSEG_SHARED_DATA_DIR) + "/realsense_d435/single_depth_color_640x480.bag";
+    std::string(PCL_GREENSEG_TEST_DATA_DIR) + "/realsense_d435/single_depth_color_640x480.bag";
 const std::string kDepthTopic = "/device_0/sensor_0/Depth_0/image/data";
 /// The fixture's layout, as its records say: two LZ4 chunks and 135 messages.
 constexpr std::uint64_t kFirstChunk = 4117;

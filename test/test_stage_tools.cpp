@@ -225,8 +225,8 @@ TEST_F(StageTools, PlaneShortOfTheFixedPointIsWarnedAboutAndCanBePassedOn) {
 }
 
 TEST_F(StageTools, FixtureIsLearn0SubsampledByFour) {
-  const std::string source = std::string(PCL_GREENSEG_SHARED_DATA_DIR) + "/mosd_learn/learn0.pcd";
-  if (!fs::exists(source)) GTEST_SKIP() << source << " is not here";
+  const std::string source = std::string(PCL_GREENSEG_TEST_DATA_DIR) + "/mosd/learn0.pcd";
+  ASSERT_TRUE(fs::exists(source)) << "missing data file " << source;
   pcl::PCLPointCloud2 full, small;
   ASSERT_EQ(pcl::io::loadPCDFile(source, full), 0);
   ASSERT_EQ(pcl::io::loadPCDFile(kFixture, small), 0);
