@@ -74,6 +74,9 @@ add_library(pcl_greenseg
   src/sphere_tile_grid.cpp
   src/thread_team.cpp
   src/organized_local_surface_estimation.cpp
+  src/lattice_local_surface_estimation.cpp
+  src/voxel_local_surface_estimation.cpp
+  src/voxel_seeded_region_growing.cpp
   src/organized_seeded_region_growing.cpp
   src/label_fuser.cpp
   src/greenseg_pipeline.cpp

@@ -11,6 +11,7 @@
 #include "pcl_greenseg/ground_plane_fitter.h"
 #include "pcl_greenseg/impl/greenseg_pipeline.hpp"
 #include "pcl_greenseg/label_fuser.h"
+#include "pcl_greenseg/lattice_local_surface_estimation.h"
 #include "pcl_greenseg/local_surface_estimation.h"
 #include "pcl_greenseg/normal_consistency_filter.h"
 #include "pcl_greenseg/organized_local_surface_estimation.h"
@@ -20,6 +21,8 @@
 #include "pcl_greenseg/range_filter.h"
 #include "pcl_greenseg/sac_plane_ground_segmentation.h"
 #include "pcl_greenseg/seeded_region_growing.h"
+#include "pcl_greenseg/voxel_local_surface_estimation.h"
+#include "pcl_greenseg/voxel_seeded_region_growing.h"
 
 namespace pcl_greenseg {
 
@@ -126,6 +129,9 @@ struct GreenSegPipeline::Workspace {
   pcl::ModelCoefficients coefficients;
   OrganizedProjection projection;
   OrganizedLocalSurfaceEstimation<Point> organized_surface;
+  LatticeLocalSurfaceEstimation<Point> lattice_surface;
+  VoxelLocalSurfaceEstimation<Point> voxel_surface;
+  VoxelSeededRegionGrowing<Point> voxel_growing;
   OrganizedSeededRegionGrowing<Point> organized_growing;
   NormalConsistencyFilter<Point> rho_filter;
   CurvatureFilter<Point> kappa_filter;
@@ -178,15 +184,33 @@ void GreenSegPipeline::setParameters(const GreenSegParameters& parameters) {
 bool GreenSegPipeline::chooseOrganized(GreenSegResult& result) const {
   auto& ws = *workspace_;
   result.search_note.clear();
-  if (parameters_.search == SearchMethod::kKdTree) return false;
+  if (parameters_.search == SearchMethod::kKdTree || parameters_.search == SearchMethod::kVoxel)
+    return false;
   // The camera's pose in the cloud's frame: the Eq. 1 extrinsics, else the stated camera
   // pose, else the cloud is taken to be in the camera frame.
   const Eigen::Isometry3f camera =
       extrinsics_ ? *extrinsics_ : camera_pose_.value_or(Eigen::Isometry3f::Identity());
   std::string why;
   if (ws.projection.fit(*result.cloud, *ws.valid, camera, &why)) return true;
-  if (parameters_.search == SearchMethod::kOrganized)
-    throw std::runtime_error("search organized: " + why);
+  // Nobody said where the camera was: an organized cloud already in base_link (a written
+  // result, a ROS cloud) carries it in its VIEWPOINT, or else in its pixel grid itself.
+  if (!extrinsics_ && !camera_pose_) {
+    const auto& cloud = *result.cloud;
+    Eigen::Isometry3f viewpoint = Eigen::Isometry3f::Identity();
+    viewpoint.linear() = cloud.sensor_orientation_.normalized().toRotationMatrix();
+    viewpoint.translation() = cloud.sensor_origin_.head<3>();
+    std::string ignored;
+    if (!viewpoint.isApprox(Eigen::Isometry3f::Identity()) &&
+        ws.projection.fit(cloud, *ws.valid, viewpoint, &ignored))
+      return true;
+    Eigen::Isometry3f measured;
+    if (OrganizedProjection::estimateCameraPose(cloud, *ws.valid, measured) &&
+        ws.projection.fit(cloud, *ws.valid, measured, &ignored))
+      return true;
+  }
+  if (parameters_.search == SearchMethod::kOrganized ||
+      parameters_.search == SearchMethod::kLattice)
+    throw std::runtime_error("search " + toString(parameters_.search) + ": " + why);
   result.search_note = why;
   return false;
 }
@@ -254,6 +278,7 @@ void GreenSegPipeline::run(GreenSegResult& result, double transform_ms) const {
 
   // Eqs. 3-8.
   ws.fitter.setParameters(p);
+  ws.fitter.setRefineOnSample(p.search == SearchMethod::kLattice);
   ws.fitter.setInputCloud(cloud);
   ws.fitter.setIndices(ws.valid);
   result.plane_found = ws.fitter.segment(ws.inliers, ws.coefficients);
@@ -271,7 +296,10 @@ void GreenSegPipeline::run(GreenSegResult& result, double transform_ms) const {
       if ((*cloud)[i].label == toValue(Label::kObstacle)) result.obstacle_indices.push_back(i);
   } else {
     const bool organized = chooseOrganized(result);
-    result.search = organized ? "organized" : "kdtree";
+    if (organized)
+      result.search = p.search == SearchMethod::kLattice ? "lattice" : "organized";
+    else
+      result.search = p.search == SearchMethod::kKdTree ? "kdtree" : "voxel";
     clock.lap("projection");
     verify(result, organized);  // times its own stages
     StageClock fusion_clock(result);
@@ -326,7 +354,19 @@ void GreenSegPipeline::verify(GreenSegResult& result, bool organized) const {
   const auto& p = parameters_;
   StageClock clock(result);
   // Eqs. 10-12, 15 over the base ground, neighbourhoods from P_valid.
-  if (organized) {
+  if (organized && p.search == SearchMethod::kLattice) {
+    auto& surface = ws.lattice_surface;
+    LatticeLocalSurfaceEstimation<Point>::Decisions decisions;
+    decisions.n_neighbors = p.n_neighbors;
+    decisions.rho_min = static_cast<float>(p.rho_min);
+    decisions.kappa_max = static_cast<float>(p.kappa_max);
+    decisions.kappa_noise = static_cast<float>(p.kappa_noise);
+    surface.setDecisions(decisions);
+    surface.setProjection(ws.projection);
+    surface.setGroundPlane(result.plane);
+    estimateSurface(surface, ws, p, result);
+    result.exact_points = surface.getSampledCount();
+  } else if (organized) {
     auto& surface = ws.organized_surface;
     OrganizedLocalSurfaceEstimation<Point>::Decisions decisions;
     decisions.n_neighbors = p.n_neighbors;
@@ -339,6 +379,10 @@ void GreenSegPipeline::verify(GreenSegResult& result, bool organized) const {
     surface.setGroundPlane(result.plane);
     estimateSurface(surface, ws, p, result);
     result.exact_points = surface.getExactCount();
+  } else if (p.search != SearchMethod::kKdTree) {  // voxel, or auto without a pixel grid
+    auto& surface = ws.voxel_surface;
+    surface.setMinNeighbours(p.n_neighbors);
+    estimateSurface(surface, ws, p, result);
   } else {
     LocalSurfaceEstimation<Point> surface;  // the reference: a kd-tree per frame
     surface.setMinNeighbours(p.n_neighbors);
@@ -353,6 +397,11 @@ void GreenSegPipeline::verify(GreenSegResult& result, bool organized) const {
   if (organized) {  // Eqs. 17-19
     ws.organized_growing.setProjection(ws.projection);
     growRegion(ws.organized_growing, ws, p, result);
+  } else if (p.search != SearchMethod::kKdTree) {
+    // Voxels of r_g / 2.5 (2 cm at Table 2's r_g) for the joins: about twelve in a disk of
+    // r_g, where 1 cm voxels would have eighty to search.
+    ws.voxel_growing.setVoxelSize(static_cast<float>(p.r_growing / 2.5));
+    growRegion(ws.voxel_growing, ws, p, result);
   } else {
     SeededRegionGrowing<Point> growing;
     growRegion(growing, ws, p, result);

@@ -22,5 +22,9 @@ template bool OrganizedProjection::fit<pcl::PointXYZL>(const pcl::PointCloud<pcl
 template bool OrganizedProjection::fit<pcl::PointXYZRGBL>(const pcl::PointCloud<pcl::PointXYZRGBL>&,
                                                           const pcl::Indices&,
                                                           const Eigen::Isometry3f&, std::string*);
+template bool OrganizedProjection::estimateCameraPose<pcl::PointXYZL>(
+    const pcl::PointCloud<pcl::PointXYZL>&, const pcl::Indices&, Eigen::Isometry3f&);
+template bool OrganizedProjection::estimateCameraPose<pcl::PointXYZRGBL>(
+    const pcl::PointCloud<pcl::PointXYZRGBL>&, const pcl::Indices&, Eigen::Isometry3f&);
 
 }  // namespace pcl_greenseg

@@ -74,6 +74,10 @@ std::string toString(SearchMethod method) {
       return "organized";
     case SearchMethod::kKdTree:
       return "kdtree";
+    case SearchMethod::kLattice:
+      return "lattice";
+    case SearchMethod::kVoxel:
+      return "voxel";
     case SearchMethod::kAuto:
       break;
   }
@@ -124,6 +128,10 @@ bool fromString(const std::string& text, SearchMethod& out) {
     out = SearchMethod::kOrganized;
   else if (text == "kdtree")
     out = SearchMethod::kKdTree;
+  else if (text == "lattice")
+    out = SearchMethod::kLattice;
+  else if (text == "voxel")
+    out = SearchMethod::kVoxel;
   else
     return false;
   return true;

@@ -133,8 +133,9 @@ const Field kFields[] = {
     {"max_step", &P::max_step, "[m] largest |delta_i - delta_j| of one Eq. 18 link; 0 = no limit"},
     {"kappa_noise", &P::kappa_noise, "rejected ground above this kappa becomes noise"},
     {"search", &P::search,
-     "neighbours for Eqs. 10-19: image grid (organized) or kd-tree (the exact reference)",
-     "auto | organized | kdtree"},
+     "neighbours for Eqs. 10-19: image grid (organized, exact), its lattice (real time), kd-tree "
+     "(the reference) or 1 cm voxels (fast, any cloud)",
+     "auto | organized | kdtree | lattice | voxel"},
     {"frame_threads", &P::frame_threads,
      "threads for the organized neighbourhoods of one frame (0 = all; same labels)"},
 };

@@ -81,6 +81,10 @@ endforeach()
 greenseg_add_test(test_organized_exactness test_organized_exactness.cpp)
 # The organized fast path against the kd-tree reference on ray-cast depth images (issue 4).
 greenseg_add_test(test_organized_path test_organized_path.cpp)
+# The lattice path (-search lattice) against the exact organized path (issue 18).
+greenseg_add_test(test_lattice_path test_lattice_path.cpp)
+# The voxel path (-search voxel) against the kd-tree reference (issue 18).
+greenseg_add_test(test_voxel_path test_voxel_path.cpp)
 # The bounds that settle a label from a bracket of the sphere (issue 4).
 greenseg_add_test(test_neighbourhood_bracket test_neighbourhood_bracket.cpp)
 greenseg_add_test(test_sphere_tile_grid test_sphere_tile_grid.cpp)

@@ -284,8 +284,59 @@ TEST(OrganizedPipeline, OrganizedSearchNeedsAPixelGrid) {
   scene.camera.height = 1;
   EXPECT_THROW(runPipeline(scene, SearchMethod::kOrganized), std::runtime_error);
   const GreenSegResult fallback = runPipeline(scene, SearchMethod::kAuto);
-  EXPECT_EQ(fallback.search, "kdtree");
+  EXPECT_EQ(fallback.search, "voxel");
   EXPECT_EQ(fallback.search_note, "the cloud is not organized");
+}
+
+TEST(OrganizedProjection, EstimatesTheCameraPoseOfACloudInBaseLink) {
+  const DepthScene scene = renderScene(0.002F);
+  Cloud base;
+  pcl::transformPointCloud(scene.camera, base, scene.mount);
+  pcl::Indices valid;
+  for (std::size_t i = 0; i < base.size(); ++i)
+    if (std::isfinite(base[i].z)) valid.push_back(static_cast<pcl::index_t>(i));
+  Eigen::Isometry3f pose;
+  ASSERT_TRUE(OrganizedProjection::estimateCameraPose(base, valid, pose));
+  EXPECT_LT((pose.translation() - scene.mount.translation()).norm(), 0.01F);
+  const Eigen::AngleAxisf error(pose.linear().transpose() * scene.mount.linear());
+  EXPECT_LT(error.angle(), 0.5F * 3.14159265F / 180.0F);
+  OrganizedProjection projection;
+  ASSERT_TRUE(projection.fit(base, valid, pose));
+  EXPECT_NEAR(projection.fx(), kF, 1.0F);
+  EXPECT_NEAR(projection.cx(), kCx, 1.0F);
+  // A mirrored grid (columns reversed) is no camera image: whatever pose the DLT returns,
+  // no pinhole fits it.
+  Cloud mirrored = base;
+  for (int v = 0; v < kHeight; ++v)
+    for (int u = 0; u < kWidth; ++u) mirrored.at(u, v) = base.at(kWidth - 1 - u, v);
+  pcl::Indices mirrored_valid;
+  for (std::size_t i = 0; i < mirrored.size(); ++i)
+    if (std::isfinite(mirrored[i].z)) mirrored_valid.push_back(static_cast<pcl::index_t>(i));
+  Eigen::Isometry3f mirrored_pose = Eigen::Isometry3f::Identity();
+  OrganizedProjection::estimateCameraPose(mirrored, mirrored_valid, mirrored_pose);
+  EXPECT_FALSE(OrganizedProjection().fit(mirrored, mirrored_valid, mirrored_pose));
+}
+
+TEST(OrganizedPipeline, ACloudInBaseLinkTakesTheOrganizedPath) {
+  // Without extrinsics or a camera pose, from its VIEWPOINT or from its pixel grid: the
+  // organized path, with the kd-tree reference's labels.
+  const DepthScene scene = renderScene(0.002F);
+  Cloud base;
+  pcl::transformPointCloud(scene.camera, base, scene.mount);
+  Cloud with_viewpoint = base;
+  with_viewpoint.sensor_origin_.head<3>() = scene.mount.translation();
+  with_viewpoint.sensor_orientation_ = Eigen::Quaternionf(scene.mount.linear());
+  for (const Cloud* cloud : {&base, &with_viewpoint}) {
+    GreenSegResult organized, reference;
+    GreenSegParameters parameters;
+    GreenSegPipeline(parameters).compute(*cloud, organized);
+    ASSERT_EQ(organized.search, "organized") << organized.search_note;
+    parameters.search = SearchMethod::kKdTree;
+    GreenSegPipeline(parameters).compute(*cloud, reference);
+    ASSERT_GT(organized.region_points, 10000U);
+    for (std::size_t i = 0; i < reference.cloud->size(); ++i)
+      ASSERT_EQ((*organized.cloud)[i].label, (*reference.cloud)[i].label) << i;
+  }
 }
 
 TEST(OrganizedPipeline, OnePipelineGivesTheSameLabelsFrameAfterFrame) {

@@ -264,5 +264,24 @@ TEST_F(PclGreenSegTool, MethodErrorsAreOneLine) {
   EXPECT_FALSE(fs::exists(path("out/flat.pcd")));
 }
 
+TEST_F(PclGreenSegTool, TheSlowerPathIsSaidOnceWithWhy) {
+  // An unorganized cloud takes the voxel path: one note on stderr, why and the cost.
+  const ToolRun flat = greenseg({path("scene.pcd"), path("out/flat.pcd")});
+  ASSERT_EQ(flat.status, 0) << flat.err;
+  const auto lines = linesOf(flat.err);
+  std::size_t notes = 0;
+  for (const std::string& line : lines) {
+    if (line.find("note:") == std::string::npos) continue;
+    ++notes;
+    EXPECT_NE(line.find("the voxel path"), std::string::npos) << line;
+    EXPECT_NE(line.find("the cloud is not organized"), std::string::npos) << line;
+  }
+  EXPECT_EQ(notes, 1U) << flat.err;
+  // The organized fixture takes the organized path: nothing to say.
+  const ToolRun organized = greenseg({kFixture, path("out/organized.pcd")});
+  ASSERT_EQ(organized.status, 0) << organized.err;
+  EXPECT_EQ(organized.err.find("note:"), std::string::npos) << organized.err;
+}
+
 }  // namespace
 }  // namespace pcl_greenseg::test

@@ -34,7 +34,7 @@ target_link_libraries(tool_pcl_greenseg_ground_truth PRIVATE nlohmann_json::nloh
 # for this executable only (heap per frame), so it is compiled into it, not into a library.
 greenseg_add_tool(pcl_greenseg_bench pcl_greenseg_bench.cpp bench_memory.cpp frame_resampler.cpp
   naive_pcl_baseline.cpp)
-target_link_libraries(tool_pcl_greenseg_bench PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(tool_pcl_greenseg_bench PRIVATE nlohmann_json::nlohmann_json pcl_greenseg_sim)
 target_compile_definitions(tool_pcl_greenseg_bench PRIVATE
   PCL_GREENSEG_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 greenseg_add_tool(pcl_greenseg_simulate pcl_greenseg_simulate.cpp)

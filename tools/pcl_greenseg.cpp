@@ -107,6 +107,14 @@ Outcome segmentAndWrite(const Settings& settings, const gs::GreenSegPipeline& pi
       return Outcome::kNotWritten;
     }
   }
+  if (!result.search_note.empty()) {
+    // Once a run: the slower path is the same choice for every frame of a batch.
+    static std::atomic<bool> told{false};
+    if (!told.exchange(true))
+      std::cerr << "pcl_greenseg: note: " << name << ": no pixel grid, so the voxel path "
+                << "(about 1.5x the organized path's time at 640x480; -search kdtree for the "
+                << "exact reference, 50-100x): " << result.search_note << std::endl;
+  }
   const std::string line = settings.json ? result.summaryJson() : name + ": " + result.summary();
   const std::lock_guard<std::mutex> lock(outputMutex());
   std::cout << line << std::endl;

@@ -31,6 +31,7 @@
 #include "frame_resampler.h"
 #include "naive_pcl_baseline.h"
 #include "pcl_greenseg/parameters_io.h"
+#include "pcl_greenseg/sim/simulation.h"
 #include "tool_common.h"
 
 namespace gs = pcl_greenseg;
@@ -162,6 +163,7 @@ struct Settings {
   int repeat = 15;
   int reference_repeat = 1;
   bool skip_slow = false;
+  bool greenhouse = false;  ///< -greenhouse: rows on a simulated frame of each trajectory
   bool json = false;
   int frame_threads = 1;  ///< -frame_threads: an extra organized row with that many threads
 };
@@ -171,6 +173,7 @@ struct FrameFacts {
   SizedFrame* frame = nullptr;
   std::size_t valid = 0, base_ground = 0, exact = 0;
   std::optional<std::size_t> labels_differing;  ///< organized vs kd-tree reference
+  std::size_t lattice_differing = 0;            ///< lattice vs organized
 };
 
 /// Long runs say what they are doing, on stderr (stdout holds the tables or the JSON).
@@ -201,18 +204,54 @@ Row pipelineRow(const Settings& settings, const SizedFrame& frame, gs::SearchMet
   pipeline.compute(*frame.camera, result);
   pipeline.setMethod(gs::Method::kGreenSeg);
   const std::int64_t held = setup.heldAbove();
-  std::string name = search == gs::SearchMethod::kOrganized ? "organized" : "kdtree reference";
+  std::string name =
+      search == gs::SearchMethod::kKdTree ? "kdtree reference" : gs::toString(search);
   if (frame_threads != 1) name += ", frame_threads " + std::to_string(frame_threads);
   Row row = timeFrames(name, frames, result.valid_points, [&](Laps& laps) {
     pipeline.compute(*frame.camera, result);
     copyLaps(result, laps);
   });
-  const std::string expected = search == gs::SearchMethod::kOrganized ? "organized" : "kdtree";
+  const std::string expected = gs::toString(search);
   if (result.search != expected && result.base_ground_points > 0)
     throw std::runtime_error(frame.size.text() + ": the pipeline took the " + result.search +
                              " path, not " + expected);
   row.held_bytes = held;
   return row;
+}
+
+/// The paper's scenes: the simulated D435 frame 5 s into each trajectory (848x480, noon,
+/// seed 1, docs/simulator.md) on its own mount, organized and lattice rows, labelled
+/// "848x480 greenhouse <trajectory>".
+void greenhouseRows(const Settings& settings, std::vector<Row>& rows) {
+  namespace sim = pcl_greenseg::sim;
+  using Kind = sim::Trajectory::Kind;
+  for (const Kind kind : {Kind::kCorridor, Kind::kRows, Kind::kTurn, Kind::kChange}) {
+    sim::SimulationOptions options;
+    options.trajectory = kind;
+    options.frames = 51;
+    const sim::Simulation simulation(sim::SceneDescription(), options);
+    SizedFrame frame;
+    frame.size = Size{848, 480};
+    simulation.renderFrame(50, *frame.camera);
+    Settings scene_settings = settings;
+    scene_settings.mount = simulation.mount().cast<float>();
+    const std::string label = "848x480 greenhouse " + sim::Trajectory::toString(kind);
+    gs::GreenSegResult organized, lattice;
+    for (const gs::SearchMethod search :
+         {gs::SearchMethod::kOrganized, gs::SearchMethod::kLattice}) {
+      std::cerr << kTool << ": " << label << ' ' << gs::toString(search) << std::endl;
+      gs::GreenSegResult& result = search == gs::SearchMethod::kLattice ? lattice : organized;
+      Row row = pipelineRow(scene_settings, frame, search, gs::Method::kGreenSeg, settings.repeat,
+                            result);
+      row.size = label;
+      rows.push_back(std::move(row));
+    }
+    std::size_t differing = 0;
+    for (std::size_t i = 0; i < lattice.cloud->size(); ++i)
+      differing += (*lattice.cloud)[i].label != (*organized.cloud)[i].label ? 1 : 0;
+    std::cerr << kTool << ": " << label << ": " << differing << " of " << organized.valid_points
+              << " valid points labelled differently by the lattice" << std::endl;
+  }
 }
 
 /// The naive PCL route: Base (Eqs. 1-8, this library), then pcl::NormalEstimation radius r
@@ -383,6 +422,8 @@ struct Ratios {
   double covariance = kNaN;  ///< organized local_surface / IntegralImage COVARIANCE_MATRIX
   double gradient = kNaN;    ///< organized local_surface / IntegralImage AVERAGE_3D_GRADIENT
   double floor = kNaN;       ///< organized total / floor
+  double lattice = kNaN;     ///< organized total / lattice total
+  double voxel = kNaN;       ///< kd-tree reference total / voxel total
 };
 
 Ratios ratiosOf(const std::vector<Row>& rows, const std::string& size) {
@@ -400,6 +441,8 @@ Ratios ratiosOf(const std::vector<Row>& rows, const std::string& size) {
   r.covariance = over(local, total("IntegralImage COVARIANCE_MATRIX"));
   r.gradient = over(local, total("IntegralImage AVERAGE_3D_GRADIENT"));
   r.floor = over(total("organized"), total("floor (read depth, write label)"));
+  r.lattice = over(total("organized"), total("lattice"));
+  r.voxel = over(total("kdtree reference"), total("voxel"));
   return r;
 }
 
@@ -416,15 +459,16 @@ void printTables(std::ostream& out, const Settings& settings, const std::vector<
       << "outside the stage laps; heap per frame (worst timed frame): peak above the level "
       << "before the frame and allocations; heap held = buffers kept after the warm-up\n\n";
 
-  out << "| size | points | valid | base ground | exact pass | labels organized != kdtree | fx "
-         "| fy | cx | cy |\n|---|---|---|---|---|---|---|---|---|---|\n";
+  out << "| size | points | valid | base ground | exact pass | labels organized != kdtree | "
+         "labels lattice != organized | fx | fy | cx | cy |\n"
+         "|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const FrameFacts& f : facts) {
     const auto& d = f.frame->depth;
     out << "| " << f.frame->size.text() << (f.frame->real ? " (real)" : "") << " | "
         << f.frame->camera->size() << " | " << f.valid << " | " << f.base_ground << " | " << f.exact
         << " | " << (f.labels_differing ? std::to_string(*f.labels_differing) : std::string("-"))
-        << " | " << number(d.fx) << " | " << number(d.fy) << " | " << number(d.cx) << " | "
-        << number(d.cy) << " |\n";
+        << " | " << f.lattice_differing << " | " << number(d.fx) << " | " << number(d.fy) << " | "
+        << number(d.cx) << " | " << number(d.cy) << " |\n";
   }
 
   out << "\n| size | path | frames |";
@@ -445,11 +489,13 @@ void printTables(std::ostream& out, const Settings& settings, const std::vector<
 
   out << "\n| size | kdtree reference / organized | naive PCL / organized | organized "
          "local_surface / IntegralImage COVARIANCE_MATRIX | organized local_surface / "
-         "IntegralImage AVERAGE_3D_GRADIENT | organized / floor |\n|---|---|---|---|---|---|\n";
+         "IntegralImage AVERAGE_3D_GRADIENT | organized / floor | organized / lattice | kdtree "
+         "reference / voxel |\n|---|---|---|---|---|---|---|---|\n";
   for (const FrameFacts& f : facts) {
     const Ratios r = ratiosOf(rows, f.frame->size.text());
     out << "| " << r.size << " | " << times(r.reference) << " | " << times(r.naive) << " | "
-        << times(r.covariance) << " | " << times(r.gradient) << " | " << times(r.floor) << " |\n";
+        << times(r.covariance) << " | " << times(r.gradient) << " | " << times(r.floor) << " | "
+        << times(r.lattice) << " | " << times(r.voxel) << " |\n";
   }
 }
 
@@ -481,6 +527,7 @@ void printJson(std::ostream& out, const Settings& settings, const std::vector<Fr
          {"exact_points", f.exact},
          {"labels_differing", f.labels_differing ? nlohmann::ordered_json(*f.labels_differing)
                                                  : nlohmann::ordered_json()},
+         {"lattice_labels_differing", f.lattice_differing},
          {"intrinsics", {{"fx", d.fx}, {"fy", d.fy}, {"cx", d.cx}, {"cy", d.cy}}}});
   }
   json["rows"] = nlohmann::ordered_json::array();
@@ -509,7 +556,9 @@ void printJson(std::ostream& out, const Settings& settings, const std::vector<Fr
          {"naive_pcl_over_organized", finite(r.naive)},
          {"local_surface_over_integral_covariance", finite(r.covariance)},
          {"local_surface_over_integral_average_3d_gradient", finite(r.gradient)},
-         {"organized_over_floor", finite(r.floor)}});
+         {"organized_over_floor", finite(r.floor)},
+         {"organized_over_lattice", finite(r.lattice)},
+         {"kdtree_reference_over_voxel", finite(r.voxel)}});
   }
   out << json.dump(2) << std::endl;
 }
@@ -525,6 +574,9 @@ std::vector<tools::OptionSpec> options() {
       {"-repeat", "N", "timed frames per row (organized, integral images, floor)", "15"},
       {"-reference_repeat", "N", "timed frames of the kd-tree reference row (seconds each)", "1"},
       {"-skip_slow", "", "skip the kd-tree reference and naive PCL rows", ""},
+      {"-greenhouse", "",
+       "add organized and lattice rows on a simulated 848x480 greenhouse frame of each trajectory",
+       ""},
       {"-json", "", "print the measurements as one JSON object instead of the tables", ""},
   };
   list = tools::join(list, tools::extrinsicsOptions());
@@ -609,6 +661,7 @@ int run(int argc, char** argv) {
   Settings settings;
   settings.input = arguments.value("-input").value_or(kDefaultInput);
   settings.skip_slow = arguments.has("-skip_slow");
+  settings.greenhouse = arguments.has("-greenhouse");
   settings.json = arguments.has("-json");
   if (!parseSizes(arguments.value("-sizes").value_or("424x240,640x480,848x480,1280x720"),
                   settings.sizes, error) ||
@@ -670,6 +723,18 @@ int run(int argc, char** argv) {
                                    std::to_string(settings.frame_threads) +
                                    " labelled a point differently");
     }
+    progress(size, "lattice", settings.repeat);
+    gs::GreenSegResult lattice;
+    size_rows.push_back(pipelineRow(settings, frame, gs::SearchMethod::kLattice,
+                                    gs::Method::kGreenSeg, settings.repeat, lattice));
+    std::size_t lattice_differing = 0;
+    for (std::size_t i = 0; i < lattice.cloud->size(); ++i)
+      lattice_differing += (*lattice.cloud)[i].label != (*organized.cloud)[i].label ? 1 : 0;
+    fact.lattice_differing = lattice_differing;
+    progress(size, "voxel", settings.repeat);
+    gs::GreenSegResult voxel;
+    size_rows.push_back(pipelineRow(settings, frame, gs::SearchMethod::kVoxel,
+                                    gs::Method::kGreenSeg, settings.repeat, voxel));
     progress(size, "IntegralImageNormalEstimation", settings.repeat);
     size_rows.push_back(integralRow(frame, IntegralNormals::COVARIANCE_MATRIX,
                                     "IntegralImage COVARIANCE_MATRIX", settings.repeat,
@@ -695,6 +760,7 @@ int run(int argc, char** argv) {
     }
     facts.push_back(fact);
   }
+  if (settings.greenhouse) greenhouseRows(settings, rows);
   if (settings.json)
     printJson(std::cout, settings, facts, rows);
   else

@@ -41,8 +41,9 @@ std::string methodNames();
 ///
 /// Neighbourhoods (parameter `search`): organized input with a pinhole pixel grid takes the
 /// organized fast path (OrganizedLocalSurfaceEstimation, OrganizedSeededRegionGrowing),
-/// anything else the kd-tree reference path. The pipeline keeps its work buffers between
-/// frames, so one pipeline object serves one thread; copies get buffers of their own.
+/// anything else the voxel path (VoxelLocalSurfaceEstimation, VoxelSeededRegionGrowing);
+/// search = kdtree is the exact reference for any cloud. The pipeline keeps its work buffers
+/// between frames, so one pipeline object serves one thread; copies get buffers of their own.
 class GreenSegPipeline {
  public:
   explicit GreenSegPipeline(const GreenSegParameters& parameters = GreenSegParameters(),

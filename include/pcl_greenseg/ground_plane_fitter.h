@@ -43,6 +43,10 @@ class GroundPlaneFitter : public pcl::PCLBase<PointT> {
   void setMethod(PlaneMethod method) { parameters_.plane_method = method; }
   void setHeightReference(HeightReference reference) { parameters_.height_reference = reference; }
   void setRansacSeed(std::uint32_t seed) { parameters_.ransac_seed = seed; }
+  /// Eq. 7 iterated on the subsample of the initial fit, then refitted once on all points
+  /// (the real-time path): two passes over the frame instead of two per refit. Off by
+  /// default: then the refits run on all points to their fixed point.
+  void setRefineOnSample(bool on_sample) { refine_on_sample_ = on_sample; }
 
   /// Fits and refines the plane. `inliers` = P_ground^(0) = {|delta| <= h_ground} under the
   /// refined plane; `coefficients` = (n_x, n_y, n_z, d). Returns false (no inliers, empty
@@ -74,6 +78,7 @@ class GroundPlaneFitter : public pcl::PCLBase<PointT> {
   GreenSegParameters parameters_;
   GroundPlane plane_;
   bool plane_found_ = false;
+  bool refine_on_sample_ = false;
   std::vector<float> sample_x_, sample_y_, sample_z_;  ///< RANSAC scratch, kept between frames
   pcl::Indices finite_, sample_, previous_;            ///< segment() scratch, likewise
 };

@@ -29,6 +29,16 @@ class OrganizedProjection {
   bool fit(const pcl::PointCloud<PointT>& cloud, const pcl::Indices& valid,
            const Eigen::Isometry3f& camera_to_cloud, std::string* why = nullptr);
 
+  /// The camera's pose in the cloud's frame, measured from the organized cloud itself: the
+  /// pinhole projection P = K [R | t] that maps every valid point to its pixel (a DLT on a
+  /// fixed stride of the valid points, normalised as Hartley's), taken apart into K and
+  /// the rigid pose. For organized clouds already brought out of the camera frame (a
+  /// cloud in base_link) whose camera pose nobody stated. False when the points admit no
+  /// such projection; fit() with the pose then checks every point.
+  template <typename PointT>
+  static bool estimateCameraPose(const pcl::PointCloud<PointT>& cloud, const pcl::Indices& valid,
+                                 Eigen::Isometry3f& camera_to_cloud);
+
   /// Half widths (pixels) of the window around p's pixel that contains the projection of
   /// every point q with |q - p| <= radius. p in the cloud's frame. Returns false when the
   /// sphere reaches behind the camera (then the whole image is the window).

@@ -31,9 +31,16 @@ enum class SeedRule {
 
 /// Where the neighbourhood work (Eqs. 10-12, 15 and 17-19) finds its neighbours.
 enum class SearchMethod {
-  kAuto,       ///< kOrganized for organized pinhole clouds, kKdTree otherwise
+  kAuto,       ///< kOrganized for organized pinhole clouds, kVoxel otherwise
   kOrganized,  ///< the image grid of an organized cloud (the fast path)
   kKdTree,     ///< a kd-tree over P_valid: the exact sphere of Eq. 10 (the reference path)
+  /// the image grid, normals estimated per lattice cell (LatticeLocalSurfaceEstimation):
+  /// the real-time path, whose contract is its measured agreement, not bit-exactness
+  kLattice,
+  /// 1 cm voxels of P_valid and of the candidates (VoxelLocalSurfaceEstimation,
+  /// VoxelSeededRegionGrowing): the fast path for clouds without a pixel grid, by measured
+  /// agreement with the kd-tree reference
+  kVoxel,
 };
 
 /// What happens to base ground rejected by the verification stage (Eq. 21, "obstacle or

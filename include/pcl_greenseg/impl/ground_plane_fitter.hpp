@@ -121,16 +121,26 @@ bool GroundPlaneFitter<PointT>::segment(pcl::PointIndices& inliers,
     // exactly the least-squares plane of the final ground set, so anyone can recompute it
     // from the labels (the stage tools do, and warn when it did not converge).
     const auto h_ground = static_cast<float>(parameters_.max_surface_height);
+    const pcl::Indices& refit_set = refine_on_sample_ ? sample : finite;
     Eigen::Vector3d inlier_sum;
-    planeInliers(*input_, finite, plane, h_ground, inliers.indices, &inlier_sum);
     auto& previous = previous_;
+    // The refits swap the two sets: both get the room of every point, so a stream of
+    // frames allocates nothing whichever of them ends up holding the final set.
+    inliers.indices.reserve(finite.size());
+    previous.reserve(finite.size());
+    planeInliers(*input_, refit_set, plane, h_ground, inliers.indices, &inlier_sum);
     bool refined = true;
     for (int iteration = 0; iteration < parameters_.plane_refinement_iterations; ++iteration) {
       refined = fitPlaneLeastSquares(*input_, inliers.indices, plane, &inlier_sum);
       if (!refined) break;
       previous.swap(inliers.indices);
-      planeInliers(*input_, finite, plane, h_ground, inliers.indices, &inlier_sum);
+      planeInliers(*input_, refit_set, plane, h_ground, inliers.indices, &inlier_sum);
       if (inliers.indices == previous) break;
+    }
+    if (refined && refine_on_sample_ && &refit_set != &finite) {  // once on every point
+      planeInliers(*input_, finite, plane, h_ground, inliers.indices, &inlier_sum);
+      refined = fitPlaneLeastSquares(*input_, inliers.indices, plane, &inlier_sum);
+      if (refined) planeInliers(*input_, finite, plane, h_ground, inliers.indices, &inlier_sum);
     }
     plane_found_ = refined && withinIncline(plane) && !inliers.indices.empty();
   }

@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include <Eigen/Eigenvalues>
+#include <Eigen/QR>
+
 #include "pcl_greenseg/organized_projection.h"
 
 namespace pcl_greenseg {
@@ -58,6 +61,92 @@ bool OrganizedProjection::fit(const pcl::PointCloud<PointT>& cloud, const pcl::I
   residual_ = worst;
   if (!(worst <= kMaxResidualPx)) return fail("the points do not follow one pinhole projection");
   valid_ = true;
+  return true;
+}
+
+template <typename PointT>
+bool OrganizedProjection::estimateCameraPose(const pcl::PointCloud<PointT>& cloud,
+                                             const pcl::Indices& valid,
+                                             Eigen::Isometry3f& camera_to_cloud) {
+  if (cloud.height <= 1 || cloud.width <= 1 || valid.size() < 16) return false;
+  const auto width = static_cast<pcl::index_t>(cloud.width);
+  const auto pixelOf = [width](pcl::index_t i) {
+    const pcl::index_t row = i / width;  // the pixel grid: integer division on purpose
+    return Eigen::Vector2d(static_cast<double>(i % width), static_cast<double>(row));
+  };
+  const std::size_t stride = std::max<std::size_t>(1, valid.size() / 4096);
+  // Hartley normalisation: points and pixels centred and scaled to unit spread, so that
+  // the 12 x 12 normal equations are well conditioned.
+  Eigen::Vector3d mean_x = Eigen::Vector3d::Zero();
+  Eigen::Vector2d mean_u = Eigen::Vector2d::Zero();
+  std::size_t n = 0;
+  for (std::size_t k = 0; k < valid.size(); k += stride) {
+    const pcl::index_t i = valid[k];
+    mean_x += cloud[i].getVector3fMap().template cast<double>();
+    mean_u += pixelOf(i);
+    ++n;
+  }
+  mean_x /= static_cast<double>(n);
+  mean_u /= static_cast<double>(n);
+  double spread_x = 0.0, spread_u = 0.0;
+  for (std::size_t k = 0; k < valid.size(); k += stride) {
+    const pcl::index_t i = valid[k];
+    spread_x += (cloud[i].getVector3fMap().template cast<double>() - mean_x).norm();
+    spread_u += (pixelOf(i) - mean_u).norm();
+  }
+  if (!(spread_x > 0.0 && spread_u > 0.0)) return false;
+  const double sx = std::sqrt(3.0) * static_cast<double>(n) / spread_x;
+  const double su = std::sqrt(2.0) * static_cast<double>(n) / spread_u;
+  Eigen::Matrix<double, 12, 12> normal = Eigen::Matrix<double, 12, 12>::Zero();
+  for (std::size_t k = 0; k < valid.size(); k += stride) {
+    const pcl::index_t i = valid[k];
+    const Eigen::Vector3d x = (cloud[i].getVector3fMap().template cast<double>() - mean_x) * sx;
+    const Eigen::Vector2d u = (pixelOf(i) - mean_u) * su;
+    Eigen::Matrix<double, 12, 1> a, b;
+    a << x, 1.0, 0.0, 0.0, 0.0, 0.0, -u.x() * x, -u.x();
+    b << 0.0, 0.0, 0.0, 0.0, x, 1.0, -u.y() * x, -u.y();
+    normal.noalias() += a * a.transpose() + b * b.transpose();
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 12, 12>> solver(normal);
+  if (solver.info() != Eigen::Success) return false;
+  const Eigen::Matrix<double, 12, 1> p = solver.eigenvectors().col(0);
+  Eigen::Matrix<double, 3, 4> projection;
+  projection << p.segment<4>(0).transpose(), p.segment<4>(4).transpose(),
+      p.segment<4>(8).transpose();
+  // Undo the normalisation: P = T_u^-1 P_n T_x.
+  Eigen::Matrix3d t_u_inv = Eigen::Matrix3d::Identity();
+  t_u_inv(0, 0) = t_u_inv(1, 1) = 1.0 / su;
+  t_u_inv.block<2, 1>(0, 2) = mean_u;
+  Eigen::Matrix4d t_x = Eigen::Matrix4d::Identity();
+  t_x.block<3, 3>(0, 0) *= sx;
+  t_x.block<3, 1>(0, 3) = -sx * mean_x;
+  projection = t_u_inv * projection * t_x;
+  Eigen::Matrix3d m = projection.leftCols<3>();
+  Eigen::Vector3d m4 = projection.col(3);
+  if (m.determinant() < 0.0) {  // P is known up to scale, sign included
+    m = -m;
+    m4 = -m4;
+  }
+  if (!(std::abs(m.determinant()) > 0.0)) return false;
+  // RQ decomposition M = K R (K upper triangular, positive diagonal; R a rotation), from
+  // the QR decomposition of the row-reversed transpose.
+  Eigen::Matrix3d flip = Eigen::Matrix3d::Zero();
+  flip(0, 2) = flip(1, 1) = flip(2, 0) = 1.0;
+  const Eigen::HouseholderQR<Eigen::Matrix3d> qr((flip * m).transpose());
+  const Eigen::Matrix3d q = qr.householderQ();
+  const Eigen::Matrix3d upper = qr.matrixQR().triangularView<Eigen::Upper>();
+  Eigen::Matrix3d k = flip * upper.transpose() * flip;
+  Eigen::Matrix3d rotation = flip * q.transpose();
+  const Eigen::Vector3d signs(k(0, 0) < 0.0 ? -1.0 : 1.0, k(1, 1) < 0.0 ? -1.0 : 1.0,
+                              k(2, 2) < 0.0 ? -1.0 : 1.0);
+  k = k * signs.asDiagonal();
+  rotation = signs.asDiagonal() * rotation;
+  if (!(rotation.determinant() > 0.0)) return false;
+  const Eigen::Vector3d centre = -m.inverse() * m4;
+  if (!centre.allFinite()) return false;
+  camera_to_cloud = Eigen::Isometry3f::Identity();
+  camera_to_cloud.linear() = rotation.transpose().cast<float>();  // R maps cloud to camera
+  camera_to_cloud.translation() = centre.cast<float>();
   return true;
 }
 
