@@ -77,6 +77,7 @@ add_library(pcl_greenseg
   src/lattice_local_surface_estimation.cpp
   src/voxel_local_surface_estimation.cpp
   src/voxel_seeded_region_growing.cpp
+  src/halo_surface_refinement.cpp
   src/organized_seeded_region_growing.cpp
   src/label_fuser.cpp
   src/greenseg_pipeline.cpp

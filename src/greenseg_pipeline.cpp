@@ -1,6 +1,7 @@
 #include "pcl_greenseg/greenseg_pipeline.h"
 
 #include <chrono>
+#include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <utility>
@@ -9,6 +10,7 @@
 
 #include "pcl_greenseg/curvature_filter.h"
 #include "pcl_greenseg/ground_plane_fitter.h"
+#include "pcl_greenseg/halo_surface_refinement.h"
 #include "pcl_greenseg/impl/greenseg_pipeline.hpp"
 #include "pcl_greenseg/label_fuser.h"
 #include "pcl_greenseg/lattice_local_surface_estimation.h"
@@ -124,6 +126,8 @@ struct GreenSegPipeline::Workspace {
   pcl::IndicesPtr base_ground = pcl::make_shared<pcl::Indices>();
   pcl::IndicesPtr rho_candidates = pcl::make_shared<pcl::Indices>();
   pcl::IndicesPtr kappa_candidates = pcl::make_shared<pcl::Indices>();
+  pcl::IndicesPtr halo_points = pcl::make_shared<pcl::Indices>();
+  pcl::Indices halo_rescued;
   pcl::PointIndices inliers;
   pcl::PointIndices region;
   pcl::ModelCoefficients coefficients;
@@ -133,6 +137,7 @@ struct GreenSegPipeline::Workspace {
   VoxelLocalSurfaceEstimation<Point> voxel_surface;
   VoxelSeededRegionGrowing<Point> voxel_growing;
   OrganizedSeededRegionGrowing<Point> organized_growing;
+  HaloSurfaceRefinement<Point> halo;
   NormalConsistencyFilter<Point> rho_filter;
   CurvatureFilter<Point> kappa_filter;
   LabelFuser<Point> fuser;
@@ -391,6 +396,10 @@ void GreenSegPipeline::verify(GreenSegResult& result, bool organized) const {
   for (const auto i : *ws.base_ground)
     result.rho[i] = normalConsistency((*result.normals)[i], result.plane.normal);  // Eq. 13
   clock.lap("local_surface");
+  if (p.halo_tolerance > 0.0) {
+    findHalo(result, organized);
+    clock.lap("halo");
+  }
   filterCandidates(result);
   clock.lap("filters");
 
@@ -406,7 +415,31 @@ void GreenSegPipeline::verify(GreenSegResult& result, bool organized) const {
     SeededRegionGrowing<Point> growing;
     growRegion(growing, ws, p, result);
   }
+  if (p.halo_tolerance > 0.0) {
+    ws.halo.attach(ws.halo_rescued, ws.region);
+    result.region_points = ws.region.indices.size();
+  }
   clock.lap("region_growing");
+}
+
+void GreenSegPipeline::findHalo(GreenSegResult& result, bool organized) const {
+  auto& ws = *workspace_;
+  const auto& p = parameters_;
+  // The base ground that Eq. 14 or 16 rejects with a normal of its own (enough neighbours).
+  ws.halo_points->clear();
+  for (const auto i : *ws.base_ground) {
+    const float kappa = (*result.normals)[i].curvature;
+    if (!std::isfinite(kappa) || result.neighbours[i] < static_cast<std::uint32_t>(p.n_neighbors))
+      continue;
+    if (!(result.rho[i] >= p.rho_min) || !(kappa <= p.kappa_max)) ws.halo_points->push_back(i);
+  }
+  ws.halo.setParameters(p);
+  ws.halo.setInputCloud(result.cloud);
+  ws.halo.setIndices(ws.halo_points);
+  ws.halo.setSurfaceIndices(ws.valid);
+  ws.halo.setGroundPlane(result.plane);
+  ws.halo.setProjection(organized ? &ws.projection : nullptr);
+  ws.halo.compute(ws.halo_rescued);
 }
 
 void GreenSegPipeline::filterCandidates(GreenSegResult& result) const {

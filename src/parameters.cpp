@@ -54,9 +54,43 @@ std::string validate(const GreenSegParameters& p) {
     return describe("max_step", p.max_step, ">= 0 (0 = no limit)");
   if (!(std::isfinite(p.kappa_noise) && p.kappa_noise >= 0.0))
     return describe("kappa_noise", p.kappa_noise, ">= 0");
+  if (!(std::isfinite(p.halo_tolerance) && p.halo_tolerance >= 0.0))
+    return describe("halo_tolerance", p.halo_tolerance, ">= 0 (0 = off)");
+  if (!(std::isfinite(p.halo_clearance) && p.halo_clearance >= 0.0))
+    return describe("halo_clearance", p.halo_clearance, ">= 0");
+  if (!(std::isfinite(p.component_band) && p.component_band >= 0.0))
+    return describe("component_band", p.component_band, ">= 0 (0 = the seed's component only)");
+  if (p.min_component_points < 1)
+    return describe("min_component_points", p.min_component_points, ">= 1");
   if (p.frame_threads < 0 || p.frame_threads > 256)
     return describe("frame_threads", p.frame_threads, "in [0, 256] (0 = one per hardware thread)");
   return {};
+}
+
+GreenSegParameters profileParameters(Profile profile) {
+  GreenSegParameters p;
+  if (profile == Profile::kField) {
+    p.max_step = 0.02;        // a flat top lower than r_g is not joined through its rim
+    p.halo_tolerance = 0.01;  // the table around an object keeps its own surface
+    p.halo_clearance = 0.01;
+    // Islands of table between objects lie at the main floor's height to within the sensor
+    // noise; a raised top 5 cm or more above it does not. 300 points: a 10 cm patch at 1.5 m.
+    p.component_band = 0.02;
+    p.min_component_points = 300;
+  }
+  return p;
+}
+
+std::string toString(Profile profile) { return profile == Profile::kField ? "field" : "paper"; }
+
+bool fromString(const std::string& text, Profile& out) {
+  if (text == "paper")
+    out = Profile::kPaper;
+  else if (text == "field")
+    out = Profile::kField;
+  else
+    return false;
+  return true;
 }
 
 std::string toString(PlaneMethod method) { return method == PlaneMethod::kGpf ? "gpf" : "ransac"; }

@@ -132,6 +132,16 @@ const Field kFields[] = {
     {"seed_band", &P::seed_band, "[m] width of the xy band for seed_rule band"},
     {"max_step", &P::max_step, "[m] largest |delta_i - delta_j| of one Eq. 18 link; 0 = no limit"},
     {"kappa_noise", &P::kappa_noise, "rejected ground above this kappa becomes noise"},
+    {"halo_tolerance", &P::halo_tolerance,
+     "[m] rejected ground re-estimated from its own surface (|delta_j - delta_i| <= this); 0 = "
+     "off"},
+    {"halo_clearance", &P::halo_clearance,
+     "[m] ... unless another surface lies this close along the plane"},
+    {"component_band", &P::component_band,
+     "[m] accept every Eq. 18 component whose mean delta is this close to the largest's; 0 = the "
+     "seed's only"},
+    {"min_component_points", &P::min_component_points,
+     "smallest component accepted under component_band"},
     {"search", &P::search,
      "neighbours for Eqs. 10-19: image grid (organized, exact), its lattice (real time), kd-tree "
      "(the reference) or 1 cm voxels (fast, any cloud)",

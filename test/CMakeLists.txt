@@ -85,6 +85,8 @@ greenseg_add_test(test_organized_path test_organized_path.cpp)
 greenseg_add_test(test_lattice_path test_lattice_path.cpp)
 # The voxel path (-search voxel) against the kd-tree reference (issue 18).
 greenseg_add_test(test_voxel_path test_voxel_path.cpp)
+# The field profile's additions (halo, plane components) on built scenes (issue 19).
+greenseg_add_test(test_field_profile test_field_profile.cpp)
 # The bounds that settle a label from a bracket of the sphere (issue 4).
 greenseg_add_test(test_neighbourhood_bracket test_neighbourhood_bracket.cpp)
 greenseg_add_test(test_sphere_tile_grid test_sphere_tile_grid.cpp)

@@ -53,6 +53,10 @@ GreenSegParameters nonDefault() {
   p.seed_band = 2.5;
   p.max_step = 0.1 / 3.0;
   p.kappa_noise = 0.2;
+  p.halo_tolerance = 0.007;
+  p.halo_clearance = 0.0125;
+  p.component_band = 0.03;
+  p.min_component_points = 7;
   return p;
 }
 

@@ -121,8 +121,19 @@ bool plainToken(const std::string& text) {
 
 }  // namespace
 
+namespace {
+
+const OptionSpec kProfileOption{
+    "-profile", "paper|field",
+    "start from a parameter set: paper (Table 2, Eqs. 17-21) or field (max_step, halo, "
+    "components); -config and the flags below go on top",
+    "paper"};
+
+}  // namespace
+
 std::vector<OptionSpec> parameterOptions(const GreenSegParameters& defaults) {
   std::vector<OptionSpec> options{
+      kProfileOption,
       {"-config", "F.yaml",
        "parameters from a YAML file (the keys below), applied before the flags", ""}};
   std::vector<YamlEntry> entries;
@@ -136,6 +147,14 @@ std::vector<OptionSpec> parameterOptions(const GreenSegParameters& defaults) {
 
 bool parseParameterOptions(const Arguments& arguments, GreenSegParameters& parameters,
                            std::string& error) {
+  if (const auto profile = arguments.value("-profile")) {
+    Profile chosen = Profile::kPaper;
+    if (!fromString(*profile, chosen)) {
+      error = "option -profile '" + printable(*profile) + "': expected paper or field";
+      return false;
+    }
+    parameters = profileParameters(chosen);
+  }
   if (const auto config = arguments.value("-config")) {
     if (!loadParameters(*config, parameters, error)) return false;
   }
@@ -424,6 +443,7 @@ int runTool(const std::string& tool, int argc, char** argv, int (*run)(int, char
 std::vector<OptionSpec> stageParameterOptions(const std::vector<std::string>& keys) {
   const std::vector<OptionSpec> all = parameterOptions();
   std::vector<OptionSpec> options{
+      kProfileOption,
       {"-config", "F.yaml",
        "parameters from a YAML file (any pcl_greenseg keys; this stage reads those below)", ""}};
   for (const std::string& key : keys) {

@@ -81,6 +81,8 @@ class GreenSegPipeline {
   void run(GreenSegResult& result, double transform_ms) const;
   bool chooseOrganized(GreenSegResult& result) const;
   void filterCandidates(GreenSegResult& result) const;
+  /// halo_tolerance > 0: the rejected base ground that passes on its own surface.
+  void findHalo(GreenSegResult& result, bool organized) const;
   /// Eqs. 10-19 on the organized path or the kd-tree reference.
   void verify(GreenSegResult& result, bool organized) const;
   void fuse(GreenSegResult& result) const;

@@ -11,6 +11,7 @@
 #include "pcl_greenseg/ground_plane.h"
 #include "pcl_greenseg/organized_projection.h"
 #include "pcl_greenseg/parameters.h"
+#include "pcl_greenseg/plane_components.h"
 
 namespace pcl_greenseg {
 
@@ -82,6 +83,7 @@ class OrganizedSeededRegionGrowing : public pcl::PCLBase<PointT> {
   float max_step_ = 0.0F;
   SeedRule seed_rule_ = SeedRule::kBand;
   float seed_band_ = 0.5F;
+  PlaneComponents components_;
   pcl::index_t seed_ = -1;
   std::size_t border_count_ = 0;
 

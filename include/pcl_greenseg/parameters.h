@@ -81,11 +81,31 @@ struct GreenSegParameters {
   /// links from the floor at its foot to its rim; a step limit cuts exactly those.
   double max_step = 0.0;
   double kappa_noise = 0.25;  ///< rejected ground above this kappa becomes noise
+  /// [m] the halo (HaloSurfaceRefinement): base ground that fails Eq. 14 or 16 is estimated
+  /// again from the neighbours with |delta_j - delta_i| <= halo_tolerance; 0 = off (paper).
+  double halo_tolerance = 0.0;
+  /// [m] ... when no point of another surface lies within this distance along the plane.
+  double halo_clearance = 0.01;
+  /// [m] 0 = the paper: the region is the seed's component (Eqs. 17-19). > 0: the region is
+  /// every component of the Eq. 18 graph whose mean delta lies within component_band of the
+  /// largest component's (the floor, not a raised top) and that holds min_component_points
+  /// (PlaneComponents); the seed's component alone when none does.
+  double component_band = 0.0;
+  int min_component_points = 100;  ///< smallest component accepted under component_band
   SearchMethod search = SearchMethod::kAuto;
   /// Threads for the organized neighbourhood work of one frame (0 = one per hardware
   /// thread). The labels do not depend on it.
   int frame_threads = 1;
 };
+
+/// Named parameter sets: the paper's Table 2 and Eqs. 17-21 exactly, or this project's best.
+enum class Profile {
+  kPaper,  ///< GreenSegParameters() as it is: Table 2, the seed's component, no halo stage
+  kField,  ///< max_step, halo_tolerance and component_band on (README "Profiles")
+};
+
+/// The parameters of a profile (everything else as GreenSegParameters()).
+GreenSegParameters profileParameters(Profile profile);
 
 /// Checks ranges and consistency; returns an empty string when valid, otherwise one line
 /// naming the offending parameter.
@@ -96,10 +116,12 @@ std::string toString(HeightReference reference);
 std::string toString(DistanceReference reference);
 std::string toString(SeedRule rule);
 std::string toString(SearchMethod method);
+std::string toString(Profile profile);
 bool fromString(const std::string& text, PlaneMethod& out);
 bool fromString(const std::string& text, HeightReference& out);
 bool fromString(const std::string& text, DistanceReference& out);
 bool fromString(const std::string& text, SeedRule& out);
 bool fromString(const std::string& text, SearchMethod& out);
+bool fromString(const std::string& text, Profile& out);
 
 }  // namespace pcl_greenseg

@@ -8,6 +8,7 @@
 
 #include "pcl_greenseg/ground_plane.h"
 #include "pcl_greenseg/parameters.h"
+#include "pcl_greenseg/plane_components.h"
 
 namespace pcl_greenseg {
 
@@ -93,6 +94,7 @@ class SeededRegionGrowing : public pcl::PCLBase<PointT> {
   float max_step_ = 0.0F;
   SeedRule seed_rule_ = SeedRule::kBand;
   float seed_band_ = 0.5F;
+  PlaneComponents components_;
   pcl::index_t seed_ = -1;
 };
 

@@ -11,6 +11,7 @@
 
 #include "pcl_greenseg/ground_plane.h"
 #include "pcl_greenseg/parameters.h"
+#include "pcl_greenseg/plane_components.h"
 
 namespace pcl_greenseg {
 
@@ -50,6 +51,7 @@ class VoxelSeededRegionGrowing : public pcl::PCLBase<PointT> {
   float h_ground_ = 0.12F, rho_min_ = 0.9F, r_g_ = 0.05F, max_step_ = 0.0F;
   SeedRule seed_rule_ = SeedRule::kBand;
   float seed_band_ = 0.5F;
+  PlaneComponents components_;
   float voxel_size_ = 0.01F;
   pcl::index_t seed_ = -1;
 

@@ -18,6 +18,7 @@ void OrganizedSeededRegionGrowing<PointT>::setParameters(const GreenSegParameter
   max_step_ = static_cast<float>(parameters.max_step);
   seed_rule_ = parameters.seed_rule;
   seed_band_ = static_cast<float>(parameters.seed_band);
+  components_.setParameters(parameters);
 }
 
 template <typename PointT>
@@ -216,6 +217,21 @@ void OrganizedSeededRegionGrowing<PointT>::segment(pcl::PointIndices& region) {
 
   linkGridNeighbours();
   linkAcrossGaps();
+  if (components_.enabled()) {
+    components_.reset(n);
+    for (const auto i : members_) components_.add(static_cast<std::size_t>(find(i)), delta_[i]);
+    components_.finish();
+    bool any = false;
+    for (const auto i : members_) any = any || components_.accepted(find(i));
+    if (any) {
+      for (std::size_t i = 0; i < n; ++i)
+        if (eligible_[i] && components_.accepted(find(static_cast<pcl::index_t>(i))))
+          region.indices.push_back(static_cast<pcl::index_t>(i));
+      seed_ = closestToRobot(cloud, region.indices);
+      this->deinitCompute();
+      return;
+    }
+  }
   const pcl::index_t root = chooseRoot(closest, closest_distance);
   if (root >= 0) {
     for (std::size_t i = 0; i < n; ++i)

@@ -18,6 +18,7 @@ void SeededRegionGrowing<PointT>::setParameters(const GreenSegParameters& parame
   max_step_ = static_cast<float>(parameters.max_step);
   seed_rule_ = parameters.seed_rule;
   seed_band_ = static_cast<float>(parameters.seed_band);
+  components_.setParameters(parameters);
 }
 
 template <typename PointT>
@@ -82,6 +83,25 @@ void SeededRegionGrowing<PointT>::segment(pcl::PointIndices& region) {
   };
 
   pcl::Indices members;
+  if (components_.enabled()) {
+    // Every component, keyed by its id (in the order of its first candidate).
+    int count = 0;
+    for (const auto start : *eligible)
+      if (component[start] < 0) grow(start, count++, members);
+    components_.reset(static_cast<std::size_t>(count));
+    for (const auto i : *eligible)
+      components_.add(static_cast<std::size_t>(component[i]), delta(i));
+    components_.finish();
+    for (const auto i : *eligible)
+      if (components_.accepted(static_cast<std::size_t>(component[i]))) region.indices.push_back(i);
+    if (!region.indices.empty()) {
+      std::sort(region.indices.begin(), region.indices.end());
+      seed_ = closestToRobot(*input_, region.indices);
+      this->deinitCompute();
+      return;
+    }
+    std::fill(component.begin(), component.end(), -1);  // none on the plane: the seed rule
+  }
   if (seed_rule_ == SeedRule::kClosest) {
     grow(closest, 0, members);
     region.indices = members;

@@ -17,6 +17,7 @@ void VoxelSeededRegionGrowing<PointT>::setParameters(const GreenSegParameters& p
   max_step_ = static_cast<float>(parameters.max_step);
   seed_rule_ = parameters.seed_rule;
   seed_band_ = static_cast<float>(parameters.seed_band);
+  components_.setParameters(parameters);
 }
 
 template <typename PointT>
@@ -114,6 +115,22 @@ void VoxelSeededRegionGrowing<PointT>::segment(pcl::PointIndices& region) {
       if (max_step_ > 0.0F && std::abs(mean_delta_[v] - mean_delta_[j]) > max_step_) continue;
       const int a = find(static_cast<int>(v)), b = find(j);
       if (a != b) parent_[std::max(a, b)] = std::min(a, b);
+    }
+  }
+  if (components_.enabled()) {
+    components_.reset(parent_.size());
+    for (std::size_t k = 0; k < keyed_.size(); ++k)
+      components_.add(static_cast<std::size_t>(find(voxel_of_[k])),
+                      plane_.signedDistance(cloud[keyed_[k].second].getVector3fMap()));
+    components_.finish();
+    for (std::size_t k = 0; k < keyed_.size(); ++k)
+      if (components_.accepted(static_cast<std::size_t>(find(voxel_of_[k]))))
+        region.indices.push_back(keyed_[k].second);
+    if (!region.indices.empty()) {
+      std::sort(region.indices.begin(), region.indices.end());
+      seed_ = closestToRobot(cloud, region.indices);
+      this->deinitCompute();
+      return;
     }
   }
   float closest_distance = 0.0F;

@@ -1,0 +1,59 @@
+#pragma once
+
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "pcl_greenseg/parameters.h"
+
+namespace pcl_greenseg {
+
+/// Which components of the Eq. 18 graph are ground under component_band > 0 (the field
+/// profile): every component that holds min_component_points and whose mean delta lies
+/// within component_band of the largest component's. The largest component, not the plane
+/// itself, is the reference: Eq. 7 fits the plane to every point within h_ground, so object
+/// bottoms and low tops lift it by a centimetre or more above the floor it stands for. Eq. 19 keeps
+/// only the seed's component, so table cut into islands by objects is lost, and a low wide box top
+/// (inside h_ground, flat, nearest the robot) can become the region while the table is rejected; a
+/// test on the plane distance tells both apart. The region growers key components by any
+/// integer below the count given to reset(); all three (kd-tree, organized, voxel) use it.
+class PlaneComponents {
+ public:
+  void setParameters(const GreenSegParameters& parameters) {
+    band_ = static_cast<float>(parameters.component_band);
+    min_points_ = static_cast<std::uint32_t>(parameters.min_component_points);
+  }
+  /// Off (band 0): the paper's single seeded component.
+  bool enabled() const { return band_ > 0.0F; }
+
+  void reset(std::size_t key_count) {
+    count_.assign(key_count, 0);
+    sum_.assign(key_count, 0.0);
+  }
+  void add(std::size_t key, float delta) {
+    ++count_[key];
+    sum_[key] += delta;
+  }
+  /// After the last add(): the reference, the mean delta of the largest component (the
+  /// lowest key among equally large ones).
+  void finish() {
+    std::size_t largest = 0;
+    for (std::size_t key = 1; key < count_.size(); ++key)
+      if (count_[key] > count_[largest]) largest = key;
+    reference_ = count_.empty() || count_[largest] == 0 ? 0.0 : sum_[largest] / count_[largest];
+  }
+  bool accepted(std::size_t key) const {
+    return count_[key] >= min_points_ &&
+           std::abs(sum_[key] - reference_ * count_[key]) <= double(band_) * count_[key];
+  }
+
+ private:
+  float band_ = 0.0F;
+  std::uint32_t min_points_ = 100;
+  std::vector<std::uint32_t> count_;
+  std::vector<double> sum_;
+  double reference_ = 0.0;
+};
+
+}  // namespace pcl_greenseg

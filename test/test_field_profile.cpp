@@ -1,0 +1,162 @@
+// The field profile (issue 19) on ray-cast depth images: each of its additions labels a
+// built scene right where the paper's reading does not, and its paper value turns it off.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include <pcl/point_types.h>
+
+#include "pcl_greenseg/extrinsics.h"
+#include "pcl_greenseg/greenseg_pipeline.h"
+#include "pcl_greenseg/labels.h"
+#include "pcl_greenseg/parameters.h"
+#include "pcl_greenseg/parameters_io.h"
+#include "ray_cast_scene.h"
+
+namespace pcl_greenseg::test {
+namespace {
+
+using Cloud = pcl::PointCloud<pcl::PointXYZL>;
+
+const PinholeImage kImage{320, 240, 280.0F, 159.5F, 119.5F};
+const Eigen::Isometry3f kMount = fromXyzRpy(0.0, 0.0, 1.0, 0.0, 45.0, 0.0).cast<float>();
+
+GreenSegResult segment(const std::vector<Box>& boxes, const GreenSegParameters& parameters,
+                       SearchMethod search = SearchMethod::kOrganized) {
+  GreenSegParameters p = parameters;
+  p.search = search;
+  GreenSegPipeline pipeline(p);
+  pipeline.setExtrinsics(kMount);
+  GreenSegResult result;
+  pipeline.compute(renderDepth(kImage, kMount, boxes), result);
+  return result;
+}
+
+struct Share {
+  std::size_t points = 0, ground = 0;
+  double ground_share() const { return points ? double(ground) / double(points) : 0.0; }
+};
+
+/// Floor points (z ~ 0) in the box [x0, x1] x [y0, y1], and how many are ground.
+Share floorIn(const GreenSegResult& result, float x0, float x1, float y0, float y1) {
+  Share share;
+  for (const auto& p : *result.cloud) {
+    if (!std::isfinite(p.z) || std::abs(p.z) > 0.002F) continue;
+    if (p.x < x0 || p.x > x1 || p.y < y0 || p.y > y1) continue;
+    ++share.points;
+    if (labelFromValue(p.label) == Label::kGround) ++share.ground;
+  }
+  return share;
+}
+
+/// Points higher than 1 cm (walls and tops of the boxes) that are ground.
+std::size_t raisedGround(const GreenSegResult& result) {
+  std::size_t count = 0;
+  for (const auto& p : *result.cloud)
+    if (std::isfinite(p.z) && p.z > 0.01F && labelFromValue(p.label) == Label::kGround) ++count;
+  return count;
+}
+
+// A tall box whose front wall faces the camera: the floor 1.5-3.5 cm in front of it has the
+// wall in its 5 cm sphere.
+const std::vector<Box> kTallBox = {{{1.0F, -0.1F, 0.0F}, {1.2F, 0.1F, 0.3F}}};
+
+TEST(FieldProfile, TheFloorInFrontOfAWallIsGroundWithTheHaloStage) {
+  const GreenSegResult paper = segment(kTallBox, profileParameters(Profile::kPaper));
+  const GreenSegResult field = segment(kTallBox, profileParameters(Profile::kField));
+  GreenSegParameters no_halo = profileParameters(Profile::kField);
+  no_halo.halo_tolerance = 0.0;  // the paper's value
+  const GreenSegResult without = segment(kTallBox, no_halo);
+
+  const Share paper_halo = floorIn(paper, 0.965F, 0.985F, -0.08F, 0.08F);
+  const Share field_halo = floorIn(field, 0.965F, 0.985F, -0.08F, 0.08F);
+  const Share without_halo = floorIn(without, 0.965F, 0.985F, -0.08F, 0.08F);
+  ASSERT_GT(paper_halo.points, 50U);
+  EXPECT_LT(paper_halo.ground_share(), 0.5);
+  EXPECT_LT(without_halo.ground_share(), 0.5);
+  EXPECT_GE(field_halo.ground_share(), 0.9);
+  // The wall's foot keeps its label: the wall stands right above it (halo_clearance).
+  EXPECT_EQ(raisedGround(field), 0U);
+  EXPECT_EQ(raisedGround(paper), 0U);
+  // Open floor is ground either way.
+  EXPECT_GE(floorIn(field, 0.6F, 0.8F, -0.3F, 0.3F).ground_share(), 0.99);
+}
+
+// A wall across the whole view cuts the floor in two, and a low wide box (6 cm) stands on
+// the near side: the far floor is table the seed cannot reach, the box top a flat plane
+// inside h_ground.
+const std::vector<Box> kWallAndLowBox = {{{1.1F, -5.0F, 0.0F}, {1.15F, 5.0F, 0.25F}},
+                                         {{0.55F, 0.15F, 0.0F}, {0.75F, 0.45F, 0.06F}}};
+
+TEST(FieldProfile, FloorBeyondAWallIsGroundAndARaisedTopIsNot) {
+  const GreenSegResult paper = segment(kWallAndLowBox, profileParameters(Profile::kPaper));
+  const GreenSegResult field = segment(kWallAndLowBox, profileParameters(Profile::kField));
+  GreenSegParameters seed_only = profileParameters(Profile::kField);
+  seed_only.component_band = 0.0;  // the paper's value
+  const GreenSegResult without = segment(kWallAndLowBox, seed_only);
+
+  const Share paper_far = floorIn(paper, 1.6F, 2.3F, -0.5F, 0.5F);
+  ASSERT_GT(paper_far.points, 500U);
+  EXPECT_EQ(paper_far.ground, 0U);
+  EXPECT_EQ(floorIn(without, 1.6F, 2.3F, -0.5F, 0.5F).ground, 0U);
+  EXPECT_GE(floorIn(field, 1.6F, 2.3F, -0.5F, 0.5F).ground_share(), 0.95);
+  EXPECT_EQ(raisedGround(field), 0U);
+  EXPECT_GE(floorIn(field, 0.8F, 1.0F, -0.3F, 0.1F).ground_share(), 0.99);
+}
+
+TEST(FieldProfile, TheKdTreeAndVoxelPathsAcceptTheFarFloorToo) {
+  for (const SearchMethod search : {SearchMethod::kKdTree, SearchMethod::kVoxel}) {
+    const GreenSegResult field =
+        segment(kWallAndLowBox, profileParameters(Profile::kField), search);
+    EXPECT_GE(floorIn(field, 1.6F, 2.3F, -0.5F, 0.5F).ground_share(), 0.95) << toString(search);
+    EXPECT_EQ(raisedGround(field), 0U) << toString(search);
+  }
+}
+
+TEST(FieldProfile, SameLabelsOnEveryRun) {
+  const GreenSegParameters field = profileParameters(Profile::kField);
+  const GreenSegResult a = segment(kTallBox, field), b = segment(kTallBox, field);
+  ASSERT_EQ(a.cloud->size(), b.cloud->size());
+  for (std::size_t i = 0; i < a.cloud->size(); ++i)
+    ASSERT_EQ((*a.cloud)[i].label, (*b.cloud)[i].label);
+  EXPECT_EQ(a.cloud->width, 320U);
+  EXPECT_EQ(a.cloud->height, 240U);
+}
+
+TEST(Profiles, PaperIsTable2AndFieldTurnsOnItsAdditions) {
+  EXPECT_EQ(toYaml(profileParameters(Profile::kPaper)), toYaml(GreenSegParameters()));
+  const GreenSegParameters field = profileParameters(Profile::kField);
+  EXPECT_DOUBLE_EQ(field.max_step, 0.02);
+  EXPECT_DOUBLE_EQ(field.halo_tolerance, 0.01);
+  EXPECT_DOUBLE_EQ(field.component_band, 0.02);
+  EXPECT_EQ(validate(field), "");
+  // Only the additions differ from Table 2.
+  GreenSegParameters back = field;
+  back.max_step = 0.0;
+  back.halo_tolerance = 0.0;
+  back.component_band = 0.0;
+  back.min_component_points = GreenSegParameters().min_component_points;
+  back.halo_clearance = GreenSegParameters().halo_clearance;
+  EXPECT_EQ(toYaml(back), toYaml(GreenSegParameters()));
+  Profile parsed = Profile::kPaper;
+  EXPECT_TRUE(fromString("field", parsed));
+  EXPECT_EQ(parsed, Profile::kField);
+  EXPECT_FALSE(fromString("Field", parsed));
+  EXPECT_EQ(toString(Profile::kPaper), "paper");
+}
+
+TEST(Profiles, NegativeAdditionsAreRejected) {
+  GreenSegParameters p;
+  p.halo_tolerance = -0.01;
+  EXPECT_NE(validate(p).find("halo_tolerance"), std::string::npos);
+  p = GreenSegParameters();
+  p.component_band = std::nan("");
+  EXPECT_NE(validate(p).find("component_band"), std::string::npos);
+  p = GreenSegParameters();
+  p.min_component_points = 0;
+  EXPECT_NE(validate(p).find("min_component_points"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace pcl_greenseg::test
