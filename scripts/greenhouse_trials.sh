@@ -8,8 +8,8 @@
 #
 # Env: BUILD (default build), FRAMES (per run, default 20), SEED (default 1),
 #      RESOLUTION (default 848x480), METHODS (default "column_scan base greenseg
-#      greenseg_step"; greenseg_step = greenseg with -max_step 0.02, column_scan_shipped = the
-#      column scan with its package's defaults), and pcl_greenseg flags for every method in
+#      greenseg_step"; greenseg_step = greenseg with -max_step 0.02, greenseg_field = greenseg
+#      with -profile field, column_scan_shipped = the column scan with its package's defaults), and pcl_greenseg flags for every method in
 #      GREENSEG_FLAGS.
 # Writes OUT_DIR/runs/<trajectory>_<solar>/{sim,labels/<method>,temporal}, OUT_DIR/tables.md
 # and one frame's pictures per trajectory in OUT_DIR/pictures.
@@ -42,6 +42,7 @@ for trajectory in $trajectories; do
     for method in $methods; do
       case $method in
         greenseg_step) how=(-method greenseg -max_step 0.02) ;;
+        greenseg_field) how=(-method greenseg -profile field) ;;
         column_scan_shipped) how=(-method column_scan -column_scan_defaults shipped) ;;
         *) how=(-method "$method") ;;
       esac

@@ -60,6 +60,8 @@ std::string validate(const GreenSegParameters& p) {
     return describe("halo_clearance", p.halo_clearance, ">= 0");
   if (!(std::isfinite(p.component_band) && p.component_band >= 0.0))
     return describe("component_band", p.component_band, ">= 0 (0 = the seed's component only)");
+  if (!(std::isfinite(p.gap_height) && p.gap_height >= 0.0))
+    return describe("gap_height", p.gap_height, ">= 0 (0 = off)");
   if (p.min_component_points < 1)
     return describe("min_component_points", p.min_component_points, ">= 1");
   if (p.frame_threads < 0 || p.frame_threads > 256)
@@ -74,9 +76,12 @@ GreenSegParameters profileParameters(Profile profile) {
     p.halo_tolerance = 0.01;  // the table around an object keeps its own surface
     p.halo_clearance = 0.01;
     // Islands of table between objects lie at the main floor's height to within the sensor
-    // noise; a raised top 5 cm or more above it does not. 300 points: a 10 cm patch at 1.5 m.
+    // noise; a raised top 5 cm or more above it does not. 2000 points: about 20 x 20 cm of
+    // table seen obliquely at 1.5 m by a VGA camera, a patch a robot could use; the table
+    // seen through an open ring or cup is less.
     p.component_band = 0.02;
-    p.min_component_points = 300;
+    p.min_component_points = 2000;
+    p.gap_height = 0.02;  // as max_step: what the robot cannot tell from the floor
   }
   return p;
 }

@@ -105,6 +105,98 @@ TEST(FieldProfile, FloorBeyondAWallIsGroundAndARaisedTopIsNot) {
   EXPECT_GE(floorIn(field, 0.8F, 1.0F, -0.3F, 0.1F).ground_share(), 0.99);
 }
 
+/// 16 boxes in a 4 x 4 grid with 8-10 cm strips of table between them, every other one a low
+/// wide box (5-12 cm), and in front a 6 cm slab wider than the view, nearer the camera than
+/// any free table: its top is the candidate closest to the robot.
+std::vector<Box> clutter() {
+  std::vector<Box> boxes;
+  const float heights[4] = {0.25F, 0.05F, 0.18F, 0.12F};
+  for (int row = 0; row < 4; ++row)
+    for (int column = 0; column < 4; ++column) {
+      const float x0 = 0.95F + 0.28F * row, y0 = -0.56F + 0.28F * column;
+      const float h = heights[(row + column) % 4];
+      boxes.push_back({{x0, y0, 0.0F}, {x0 + 0.19F, y0 + 0.2F, h}});
+    }
+  boxes.push_back({{0.3F, -3.0F, 0.0F}, {0.72F, 3.0F, 0.06F}});
+  return boxes;
+}
+
+/// Floor points outside every box footprint (by `margin`) and how many are ground.
+Share freeFloor(const GreenSegResult& result, const std::vector<Box>& boxes, float margin) {
+  Share share;
+  for (const auto& p : *result.cloud) {
+    if (!std::isfinite(p.z) || std::abs(p.z) > 0.002F || labelFromValue(p.label) == Label::kUnknown)
+      continue;
+    bool near_box = false;
+    for (const Box& b : boxes)
+      near_box = near_box || (p.x > b.lo.x() - margin && p.x < b.hi.x() + margin &&
+                              p.y > b.lo.y() - margin && p.y < b.hi.y() + margin);
+    if (near_box) continue;
+    ++share.points;
+    if (labelFromValue(p.label) == Label::kGround) ++share.ground;
+  }
+  return share;
+}
+
+TEST(FieldProfile, ClutterWithStripsOfTableAndASlabNearTheCamera) {
+  const std::vector<Box> boxes = clutter();
+  const GreenSegResult paper = segment(boxes, profileParameters(Profile::kPaper));
+  const GreenSegResult field = segment(boxes, profileParameters(Profile::kField));
+  // The visible table: every processed floor point, and the table beyond the halo.
+  const Share paper_all = freeFloor(paper, boxes, 0.0F), field_all = freeFloor(field, boxes, 0.0F);
+  ASSERT_GT(field_all.points, 5000U);
+  EXPECT_GE(field_all.ground_share(), 0.9) << field_all.ground << " of " << field_all.points;
+  EXPECT_LT(paper_all.ground_share(), 0.1);  // the slab top is the region: 0 of 30k
+  // No point of a raised top is ground, and no wall point above max_step.
+  std::size_t top_points = 0, top_ground = 0, wall_ground = 0;
+  for (const auto& p : *field.cloud) {
+    if (!std::isfinite(p.z)) continue;
+    const bool ground = labelFromValue(p.label) == Label::kGround;
+    for (const Box& b : boxes) {
+      if (p.x < b.lo.x() - 0.002F || p.x > b.hi.x() + 0.002F || p.y < b.lo.y() - 0.002F ||
+          p.y > b.hi.y() + 0.002F || p.z < 0.01F)
+        continue;
+      if (std::abs(p.z - b.hi.z()) < 0.002F) {
+        ++top_points;
+        top_ground += ground;
+      } else if (p.z > 0.02F) {
+        wall_ground += ground;
+      }
+    }
+  }
+  EXPECT_GT(top_points, 10000U);
+  EXPECT_EQ(top_ground, 0U);
+  EXPECT_EQ(wall_ground, 0U);
+}
+
+// An open box 3.5 cm high with thin walls and a floor 1 cm above the table: across its front
+// wall the first floor point seen inside is within r_g of the table in front of it.
+const std::vector<Box> kOpenBox = {{{1.0F, -0.1F, 0.0F}, {1.005F, 0.1F, 0.035F}},
+                                   {{1.195F, -0.1F, 0.0F}, {1.2F, 0.1F, 0.035F}},
+                                   {{1.0F, -0.1F, 0.0F}, {1.2F, -0.095F, 0.035F}},
+                                   {{1.0F, 0.095F, 0.0F}, {1.2F, 0.1F, 0.035F}},
+                                   {{1.005F, -0.095F, 0.0F}, {1.195F, 0.095F, 0.01F}}};
+
+TEST(FieldProfile, TheFloorOfAnOpenBoxIsNotJoinedAcrossItsWall) {
+  const auto insideGround = [](const GreenSegResult& result) {
+    Share share;
+    for (const auto& p : *result.cloud) {
+      if (!std::isfinite(p.z) || std::abs(p.z - 0.01F) > 0.002F) continue;
+      if (p.x < 1.01F || p.x > 1.19F || std::abs(p.y) > 0.09F) continue;
+      ++share.points;
+      share.ground += labelFromValue(p.label) == Label::kGround;
+    }
+    return share;
+  };
+  GreenSegParameters no_gap = profileParameters(Profile::kField);
+  no_gap.gap_height = 0.0;  // the paper's value
+  const Share joined = insideGround(segment(kOpenBox, no_gap));
+  const Share field = insideGround(segment(kOpenBox, profileParameters(Profile::kField)));
+  ASSERT_GT(field.points, 300U);
+  EXPECT_GT(joined.ground_share(), 0.5);
+  EXPECT_EQ(field.ground, 0U);
+}
+
 TEST(FieldProfile, TheKdTreeAndVoxelPathsAcceptTheFarFloorToo) {
   for (const SearchMethod search : {SearchMethod::kKdTree, SearchMethod::kVoxel}) {
     const GreenSegResult field =
@@ -138,6 +230,7 @@ TEST(Profiles, PaperIsTable2AndFieldTurnsOnItsAdditions) {
   back.component_band = 0.0;
   back.min_component_points = GreenSegParameters().min_component_points;
   back.halo_clearance = GreenSegParameters().halo_clearance;
+  back.gap_height = 0.0;
   EXPECT_EQ(toYaml(back), toYaml(GreenSegParameters()));
   Profile parsed = Profile::kPaper;
   EXPECT_TRUE(fromString("field", parsed));

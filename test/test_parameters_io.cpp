@@ -57,6 +57,7 @@ GreenSegParameters nonDefault() {
   p.halo_clearance = 0.0125;
   p.component_band = 0.03;
   p.min_component_points = 7;
+  p.gap_height = 0.015;
   return p;
 }
 

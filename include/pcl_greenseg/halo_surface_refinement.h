@@ -32,7 +32,8 @@ namespace pcl_greenseg {
 ///   - that neighbourhood passes rho_min and kappa_max.
 /// attach(): rescued points join the verified region only by chains of rescued points that
 /// start at the region (8-neighbour pixels, or within r_g without a pixel grid; links within
-/// r_g and max_step). They never link two components: the floor of an open box, 1 cm above
+/// r_g and max_step), each point within halo_tolerance of the delta of the region point its
+/// chain started from. They never link two components: the floor of an open box, 1 cm above
 /// the table, stays apart from the table however close its rescued rim comes.
 /// halo_tolerance = 0 turns the stage off (the paper). Normals and kappa are not changed:
 /// Eq. 21 still reads the Eq. 15 kappa of a point that stays rejected.
@@ -81,6 +82,7 @@ class HaloSurfaceRefinement : public pcl::PCLBase<PointT> {
   std::vector<std::uint8_t> in_surface_;  ///< organized: per point, 1 = in P_valid
   std::vector<std::uint8_t> state_;       ///< attach: 0 other, 1 rescued, 2 region
   std::vector<pcl::index_t> queue_;
+  std::vector<float> origin_;  ///< attach: delta of the region point a chain started from
   pcl::Indices found_;
   std::vector<float> distances_;
   typename pcl::search::KdTree<PointT>::Ptr tree_;

@@ -69,6 +69,9 @@ class OrganizedSeededRegionGrowing : public pcl::PCLBase<PointT> {
   void linkGridNeighbours();
   void linkAcrossGaps();
   pcl::index_t chooseRoot(pcl::index_t closest, float closest_distance);
+  /// gap_height > 0: true when the image line from i to j crosses a valid point more than
+  /// gap_height above both (the wall of a bowl between its floor and the table outside).
+  bool crossesRaisedSurface(pcl::index_t i, pcl::index_t j) const;
   /// The step condition of a link i -> j (always true without a limit).
   bool stepAllowed(pcl::index_t i, pcl::index_t j) const {
     return max_step_ <= 0.0F || std::abs(delta_[i] - delta_[j]) <= max_step_;
@@ -81,6 +84,7 @@ class OrganizedSeededRegionGrowing : public pcl::PCLBase<PointT> {
   float rho_min_ = 0.9F;
   float r_g_ = 0.05F;
   float max_step_ = 0.0F;
+  float gap_height_ = 0.0F;
   SeedRule seed_rule_ = SeedRule::kBand;
   float seed_band_ = 0.5F;
   PlaneComponents components_;

@@ -1,8 +1,10 @@
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "pcl_greenseg/parameters.h"
@@ -11,9 +13,10 @@ namespace pcl_greenseg {
 
 /// Which components of the Eq. 18 graph are ground under component_band > 0 (the field
 /// profile): every component that holds min_component_points and whose mean delta lies
-/// within component_band of the largest component's. The largest component, not the plane
-/// itself, is the reference: Eq. 7 fits the plane to every point within h_ground, so object
-/// bottoms and low tops lift it by a centimetre or more above the floor it stands for. Eq. 19 keeps
+/// within component_band of the reference, the lowest such component: things stand on the
+/// ground, so a flat top (however large, however near the robot) lies above it. Not the
+/// plane itself: Eq. 7 fits it to every point within h_ground, so object bottoms and low
+/// tops lift it by a centimetre or more above the floor it stands for. Eq. 19 keeps
 /// only the seed's component, so table cut into islands by objects is lost, and a low wide box top
 /// (inside h_ground, flat, nearest the robot) can become the region while the table is rejected; a
 /// test on the plane distance tells both apart. The region growers key components by any
@@ -35,17 +38,15 @@ class PlaneComponents {
     ++count_[key];
     sum_[key] += delta;
   }
-  /// After the last add(): the reference, the mean delta of the largest component (the
-  /// lowest key among equally large ones).
+  /// After the last add(): the reference, the lowest mean delta of the components with
+  /// min_component_points (none: nothing is accepted).
   void finish() {
-    std::size_t largest = 0;
-    for (std::size_t key = 1; key < count_.size(); ++key)
-      if (count_[key] > count_[largest]) largest = key;
-    reference_ = count_.empty() || count_[largest] == 0 ? 0.0 : sum_[largest] / count_[largest];
+    reference_ = std::numeric_limits<double>::infinity();
+    for (std::size_t key = 0; key < count_.size(); ++key)
+      if (count_[key] >= min_points_) reference_ = std::min(reference_, sum_[key] / count_[key]);
   }
   bool accepted(std::size_t key) const {
-    return count_[key] >= min_points_ &&
-           std::abs(sum_[key] - reference_ * count_[key]) <= double(band_) * count_[key];
+    return count_[key] >= min_points_ && sum_[key] <= (reference_ + band_) * count_[key];
   }
 
  private:

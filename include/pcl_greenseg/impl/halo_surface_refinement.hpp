@@ -143,11 +143,19 @@ std::size_t HaloSurfaceRefinement<PointT>::attach(const pcl::Indices& rescued,
   for (const auto i : rescued) state_[i] = 1;
   for (const auto i : region.indices) state_[i] = 2;
   // Chains start at the region: the rescued points next to it, then theirs, breadth first.
+  // A chain stays within halo_tolerance of the delta of the region point it started from,
+  // so that it cannot climb, link by link, the curved foot of a bowl.
   queue_.clear();
+  origin_.resize(cloud.size());
+  const auto delta = [&](pcl::index_t i) {
+    return plane_.signedDistance(cloud[i].getVector3fMap());
+  };
   const int width = static_cast<int>(cloud.width), height = static_cast<int>(cloud.height);
   const auto visit = [&](pcl::index_t from, pcl::index_t j) {
-    if (state_[j] != 1 || !linked(from, j)) return;
+    if (state_[j] != 1 || !linked(from, j) || !(std::abs(delta(j) - origin_[from]) <= tolerance_))
+      return;
     state_[j] = 3;  // rescued and attached
+    origin_[j] = origin_[from];
     queue_.push_back(j);
   };
   const auto neighbours = [&](pcl::index_t i) {
@@ -167,22 +175,28 @@ std::size_t HaloSurfaceRefinement<PointT>::attach(const pcl::Indices& rescued,
   // rescued side, which is the smaller set).
   for (const auto r : rescued) {
     if (state_[r] != 1) continue;
-    bool touches = false;
+    pcl::index_t touched = -1;  // the first region point it links to
+    const float delta_r = delta(r);
+    const auto touches = [&](pcl::index_t j) {
+      return state_[j] == 2 && linked(r, j) && std::abs(delta_r - delta(j)) <= tolerance_;
+    };
     if (organized_) {
       const int u = r % width, v = r / width;
-      for (int dv = -1; dv <= 1 && !touches; ++dv)
-        for (int du = -1; du <= 1 && !touches; ++du) {
+      for (int dv = -1; dv <= 1 && touched < 0; ++dv)
+        for (int du = -1; du <= 1 && touched < 0; ++du) {
           const int x = u + du, y = v + dv;
           if (x < 0 || y < 0 || x >= width || y >= height) continue;
           const pcl::index_t j = y * width + x;
-          touches = state_[j] == 2 && linked(r, j);
+          if (touches(j)) touched = j;
         }
     } else {
       tree_->radiusSearch(cloud[r], r_g_, found_, distances_);
-      for (const auto j : found_) touches = touches || (state_[j] == 2 && linked(r, j));
+      for (const auto j : found_)
+        if (touched < 0 && touches(j)) touched = j;
     }
-    if (touches) {
+    if (touched >= 0) {
       state_[r] = 3;
+      origin_[r] = delta(touched);
       queue_.push_back(r);
     }
   }

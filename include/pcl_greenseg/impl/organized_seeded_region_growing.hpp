@@ -19,6 +19,25 @@ void OrganizedSeededRegionGrowing<PointT>::setParameters(const GreenSegParameter
   seed_rule_ = parameters.seed_rule;
   seed_band_ = static_cast<float>(parameters.seed_band);
   components_.setParameters(parameters);
+  gap_height_ = static_cast<float>(parameters.gap_height);
+}
+
+template <typename PointT>
+bool OrganizedSeededRegionGrowing<PointT>::crossesRaisedSurface(pcl::index_t i,
+                                                                pcl::index_t j) const {
+  const auto& cloud = *input_;
+  const int width = static_cast<int>(cloud.width);
+  const int u0 = i % width, v0 = i / width, u1 = j % width, v1 = j / width;
+  const float limit = std::max(delta_[i], delta_[j]) + gap_height_;
+  // The pixels strictly between, one per step along the longer axis.
+  const int steps = std::max(std::abs(u1 - u0), std::abs(v1 - v0));
+  for (int k = 1; k < steps; ++k) {
+    const int u = u0 + static_cast<int>(std::lround(double(u1 - u0) * k / steps));
+    const int v = v0 + static_cast<int>(std::lround(double(v1 - v0) * k / steps));
+    const Eigen::Vector3f q = cloud[static_cast<std::size_t>(v) * width + u].getVector3fMap();
+    if (q.allFinite() && plane_.signedDistance(q) > limit) return true;
+  }
+  return false;
 }
 
 template <typename PointT>
@@ -130,7 +149,8 @@ void OrganizedSeededRegionGrowing<PointT>::linkAcrossGaps() {
       for (auto it = std::lower_bound(first, last, u0); it != last && *it <= u1; ++it) {
         const pcl::index_t j = y * width + *it;
         if (organized_detail::squaredDistance(cloud[j].getVector3fMap(), p) < r2 &&
-            stepAllowed(i, j))
+            stepAllowed(i, j) &&
+            (gap_height_ <= 0.0F || find(i) == find(j) || !crossesRaisedSurface(i, j)))
           join(i, j);
       }
     }
