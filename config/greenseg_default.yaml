@@ -34,7 +34,7 @@ max_step: 0.0                       # [m] largest |delta_i - delta_j| of one Eq.
 kappa_noise: 0.25                   # rejected ground above this kappa becomes noise
 halo_tolerance: 0.0                 # [m] rejected ground re-estimated from its own surface (|delta_j - delta_i| <= this); 0 = off
 halo_clearance: 0.01                # [m] ... unless another surface lies this close along the plane
-component_band: 0.0                 # [m] accept every Eq. 18 component whose mean delta is this close to the lowest's; 0 = the seed's only
+component_band: 0.0                 # [m] accept every Eq. 18 component whose mean delta is this close to the lowest large one's; 0 = the seed's only
 gap_height: 0.0                     # [m] organized: no Eq. 18 link across a gap that holds a point this far above both ends; 0 = off
 min_component_points: 100           # smallest component accepted under component_band
 search: auto                        # auto | organized | kdtree | lattice | voxel: neighbours for Eqs. 10-19: image grid (organized, exact), its lattice (real time), kd-tree (the reference) or 1 cm voxels (fast, any cloud)

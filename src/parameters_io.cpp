@@ -138,7 +138,8 @@ const Field kFields[] = {
     {"halo_clearance", &P::halo_clearance,
      "[m] ... unless another surface lies this close along the plane"},
     {"component_band", &P::component_band,
-     "[m] accept every Eq. 18 component whose mean delta is this close to the lowest's; 0 = the "
+     "[m] accept every Eq. 18 component whose mean delta is this close to the lowest large one's; "
+     "0 = the "
      "seed's only"},
     {"gap_height", &P::gap_height,
      "[m] organized: no Eq. 18 link across a gap that holds a point this far above both ends; 0 = "

@@ -88,14 +88,14 @@ struct GreenSegParameters {
   double halo_clearance = 0.01;
   /// [m] 0 = the paper: the region is the seed's component (Eqs. 17-19). > 0: the region is
   /// every component of the Eq. 18 graph with min_component_points whose mean delta lies
-  /// within component_band of the lowest such component's (the floor, not a raised top)
+  /// within component_band of the lowest large one's (the floor, not a raised top)
   /// (PlaneComponents); the seed's component alone when none does.
   double component_band = 0.0;
-  int min_component_points = 100;
+  int min_component_points = 100;  ///< smallest component accepted under component_band
   /// [m] 0 = the paper. > 0 (organized path): an Eq. 18 link across a gap in the image is
   /// refused when the pixels between hold a point more than gap_height above both ends: the
   /// floor of a bowl is within r_g of the table outside, across its wall.
-  double gap_height = 0.0;  ///< smallest component accepted under component_band
+  double gap_height = 0.0;
   SearchMethod search = SearchMethod::kAuto;
   /// Threads for the organized neighbourhood work of one frame (0 = one per hardware
   /// thread). The labels do not depend on it.

@@ -13,14 +13,15 @@ namespace pcl_greenseg {
 
 /// Which components of the Eq. 18 graph are ground under component_band > 0 (the field
 /// profile): every component that holds min_component_points and whose mean delta lies
-/// within component_band of the reference, the lowest such component: things stand on the
-/// ground, so a flat top (however large, however near the robot) lies above it. Not the
-/// plane itself: Eq. 7 fits it to every point within h_ground, so object bottoms and low
-/// tops lift it by a centimetre or more above the floor it stands for. Eq. 19 keeps
-/// only the seed's component, so table cut into islands by objects is lost, and a low wide box top
-/// (inside h_ground, flat, nearest the robot) can become the region while the table is rejected; a
-/// test on the plane distance tells both apart. The region growers key components by any
-/// integer below the count given to reset(); all three (kd-tree, organized, voxel) use it.
+/// within component_band of the reference: the lowest mean delta among the large
+/// components (at least a quarter of the largest's points). Things stand on the ground, so a
+/// flat top lies above the floor however large it is and however near the robot (a slab in
+/// front of the camera can even hold more points than the table, and the plane can be fitted
+/// to it); a quarter of the largest keeps the small pieces of a furrow on tilled ground from
+/// becoming the reference. Not delta = 0 itself: Eq. 7 fits the plane to every point within
+/// h_ground, so object bottoms and low tops lift it by a centimetre or more above the floor.
+/// The region growers key components by any integer below the count given to reset(); all
+/// three (kd-tree, organized, voxel) use it.
 class PlaneComponents {
  public:
   void setParameters(const GreenSegParameters& parameters) {
@@ -38,15 +39,19 @@ class PlaneComponents {
     ++count_[key];
     sum_[key] += delta;
   }
-  /// After the last add(): the reference, the lowest mean delta of the components with
-  /// min_component_points (none: nothing is accepted).
+  /// After the last add(): the reference, the lowest mean delta among the components with
+  /// min_component_points and a quarter of the largest's points (none: nothing is accepted).
   void finish() {
+    std::uint32_t largest = 0;
+    for (const auto count : count_) largest = std::max(largest, count);
+    const std::uint32_t large = std::max(min_points_, (largest + 3) / 4);
     reference_ = std::numeric_limits<double>::infinity();
     for (std::size_t key = 0; key < count_.size(); ++key)
-      if (count_[key] >= min_points_) reference_ = std::min(reference_, sum_[key] / count_[key]);
+      if (count_[key] >= large) reference_ = std::min(reference_, sum_[key] / count_[key]);
   }
   bool accepted(std::size_t key) const {
-    return count_[key] >= min_points_ && sum_[key] <= (reference_ + band_) * count_[key];
+    return count_[key] >= min_points_ &&
+           std::abs(sum_[key] - reference_ * count_[key]) <= double(band_) * count_[key];
   }
 
  private:
