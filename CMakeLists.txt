@@ -100,6 +100,11 @@ add_library(pcl_greenseg
   src/ros_bag_reader.cpp
   src/ros_messages.cpp
   src/realsense_bag.cpp
+  src/occupancy_grid.cpp
+  src/occupancy_grid_builder.cpp
+  src/rolling_costmap.cpp
+  src/map_server_io.cpp
+  src/grid_evaluation.cpp
 )
 add_library(pcl_greenseg::pcl_greenseg ALIAS pcl_greenseg)
 target_compile_features(pcl_greenseg PUBLIC cxx_std_17)

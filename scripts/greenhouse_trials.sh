@@ -27,7 +27,7 @@ trajectories="corridor rows turn change"
 solars="8 10 12 14"
 tools=$build/tools
 for tool in pcl_greenseg_simulate pcl_greenseg pcl_greenseg_eval pcl_greenseg_ground_truth \
-  pcl_greenseg_label_image; do
+  pcl_greenseg_label_image pcl_greenseg_grid_eval pcl_greenseg_costmap; do
   [[ -x $tools/$tool ]] || { echo "greenhouse_trials.sh: build first ($tools/$tool)" >&2; exit 1; }
 done
 rm -rf "$out"
@@ -72,6 +72,12 @@ spec() {  # name=dir:times for every method of a trajectory
   echo "$s"
 }
 
+grid_spec() {  # name=dir for every method of a trajectory
+  local trajectory=$1 s=""
+  for method in $methods; do s+="${s:+,}$method=$out/pooled/$trajectory/labels/$method"; done
+  echo "$s"
+}
+
 {
   echo "# Greenhouse trials: $frames frames per run, $resolution, seed $seed, 4 solar scenarios per trajectory"
   echo
@@ -92,6 +98,13 @@ spec() {  # name=dir:times for every method of a trajectory
     # Coverage: GreenSeg-labelled points that receive a temporal truth; accuracy: the exact
     # truth scored against the temporal one on the points it defines (recall of class k =
     # the share of temporal-k points that really are k).
+    # The grid a planner drives on (0.05 m, 10 m x 10 m around the robot, one frame each),
+    # against the grid of the exact labels on the same points.
+    echo "Occupancy grids against the grid of the exact truth (pcl_greenseg_grid_eval):"
+    echo
+    "$tools/pcl_greenseg_grid_eval" -truth_dir "$out/pooled/$trajectory/sim" \
+      -compare "$(grid_spec "$trajectory")"
+    echo
     echo "The temporal ground truth itself, against the exact truth:"
     echo
     echo '```'
@@ -114,5 +127,11 @@ for trajectory in $trajectories; do
   "$tools/pcl_greenseg_label_image" "$run/labels/greenseg/$frame" "$run/sim/$frame" \
     "$run/labels/column_scan/$frame" "$out/pictures/${trajectory}_top.png" \
     -top_view 0,6,-3,3,0.02 > /dev/null
+done
+# The rolling costmap of GreenSeg's labels along each 12:00 run (the last frame's map).
+for trajectory in $trajectories; do
+  run=$out/runs/${trajectory}_12
+  "$tools/pcl_greenseg_costmap" -input_dir "$run/labels/greenseg" \
+    -trajectory "$run/sim/base_trajectory.txt" -output_dir "$run/costmap" -png > /dev/null
 done
 cat "$out/tables.md"

@@ -1,5 +1,6 @@
 # Shared parsing and I/O for the thin command-line tools.
-add_library(pcl_greenseg_tool_common STATIC tool_common.cpp depth_source.cpp)
+add_library(pcl_greenseg_tool_common STATIC tool_common.cpp depth_source.cpp pose_source.cpp
+  grid_options.cpp)
 target_link_libraries(pcl_greenseg_tool_common PUBLIC pcl_greenseg)
 target_compile_options(pcl_greenseg_tool_common PRIVATE ${PCL_GREENSEG_WARNINGS})
 target_include_directories(pcl_greenseg_tool_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -29,6 +30,8 @@ greenseg_add_tool(pcl_greenseg_depth2pcd pcl_greenseg_depth2pcd.cpp)
 greenseg_add_tool(pcl_greenseg_calibrate pcl_greenseg_calibrate.cpp)
 greenseg_add_tool(pcl_greenseg_ground_truth pcl_greenseg_ground_truth.cpp)
 target_link_libraries(tool_pcl_greenseg_ground_truth PRIVATE nlohmann_json::nlohmann_json)
+greenseg_add_tool(pcl_greenseg_costmap pcl_greenseg_costmap.cpp)
+greenseg_add_tool(pcl_greenseg_grid_eval pcl_greenseg_grid_eval.cpp)
 
 # Benchmark table (issue 4): no Google Benchmark needed. bench_memory.cpp replaces malloc
 # for this executable only (heap per frame), so it is compiled into it, not into a library.

@@ -12,6 +12,7 @@
 #include <stdexcept>
 
 #include "depth_source.h"
+#include "grid_options.h"
 #include "pcl_greenseg/greenseg_pipeline.h"
 #include "pcl_greenseg/thread_team.h"
 #include "tool_common.h"
@@ -48,8 +49,13 @@ std::vector<tools::OptionSpec> options() {
        "frames finish out of order)",
        "1"},
       {"-json", "", "print the summary as one JSON object per frame on stdout", ""},
+      {"-grid", "F.yaml",
+       "one frame: also write its occupancy grid in base_link (map_server F.yaml + F.pgm, "
+       "preview F.png); sequences: pcl_greenseg_costmap",
+       ""},
       tools::labelSchemeOption(),
   };
+  list = tools::join(list, tools::gridOptions(false));
   // -rgb only matters to pcl_greenseg_depth2pcd: labelled clouds carry the label colours.
   for (const auto& option : tools::depthInputOptions())
     if (option.name != "-rgb") list.push_back(option);
@@ -64,7 +70,9 @@ struct Settings {
   gs::LabelScheme scheme = gs::LabelScheme::kGreenSeg;
   tools::ExtrinsicsSource extrinsics;
   bool json = false;
-  int threads = 1;  ///< -input_dir frames segmented at once
+  int threads = 1;        ///< -input_dir frames segmented at once
+  std::string grid_yaml;  ///< -grid: empty = no grid
+  tools::GridSettings grid;
 };
 
 gs::GreenSegPipeline makePipeline(const Settings& settings) {
@@ -82,6 +90,19 @@ std::mutex& outputMutex() {
 /// What became of one frame. A bad frame is reported and the batch goes on; an output
 /// that cannot be written stops it (every later frame would meet the same folder).
 enum class Outcome { kWritten, kBadFrame, kNotWritten };
+
+/// -grid: the labelled frame's occupancy grid, as map_server files and a preview.
+bool writeGrid(const Settings& settings, const pcl::PointCloud<pcl::PointXYZL>& labelled,
+               std::string& error) {
+  auto builder = tools::makeGridBuilder(settings.grid);
+  builder.setInputCloud(pcl::make_shared<pcl::PointCloud<pcl::PointXYZL>>(labelled));
+  gs::OccupancyGrid grid;
+  if (!builder.compute(grid)) {
+    error = settings.grid_yaml + ": cannot build the grid";
+    return false;
+  }
+  return tools::saveGridFiles(settings.grid_yaml, grid, true, error);
+}
 
 /// Segments one cloud and writes its outputs; `name` heads the summary line. `result` is
 /// reused frame after frame, so a sequence does not reallocate its buffers.
@@ -106,6 +127,11 @@ Outcome segmentAndWrite(const Settings& settings, const gs::GreenSegPipeline& pi
       std::remove(output.c_str());  // a frame is written whole or not at all
       return Outcome::kNotWritten;
     }
+  }
+  if (!settings.grid_yaml.empty() && !writeGrid(settings, *result.cloud, error)) {
+    std::remove(output.c_str());
+    if (!obstacles.empty()) std::remove(obstacles.c_str());
+    return Outcome::kNotWritten;
   }
   if (!result.search_note.empty()) {
     // Once a run: the slower path is the same choice for every frame of a batch.
@@ -378,6 +404,15 @@ int run(int argc, char** argv) {
       !tools::parseParameterOptions(arguments, settings.parameters, error) ||
       !tools::parseExtrinsicsOptions(arguments, settings.extrinsics, error))
     return tools::fail(kTool, error);
+  settings.grid.robot_height = settings.parameters.robot_height;
+  if (!tools::parseGridOptions(arguments, settings.grid, error)) return tools::fail(kTool, error);
+  if (const auto grid = arguments.value("-grid")) {
+    if (arguments.has("-input_dir") || arguments.has("-output_dir"))
+      return tools::fail(kTool, "-grid takes one frame; for sequences use pcl_greenseg_costmap");
+    if (grid->size() < 6 || grid->compare(grid->size() - 5, 5, ".yaml") != 0)
+      return tools::fail(kTool, "-grid '" + *grid + "' must name a .yaml file");
+    settings.grid_yaml = *grid;
+  }
 
   tools::installInterruptHandler();
   if (tools::hasDepthInput(arguments)) return processDepth(settings, arguments, positional);

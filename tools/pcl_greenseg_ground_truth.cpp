@@ -17,6 +17,7 @@
 #include "pcl_greenseg/parameters_io.h"
 #include "pcl_greenseg/temporal_ground_truth.h"
 #include "pcl_greenseg/tum_trajectory.h"
+#include "pose_source.h"
 #include "tool_common.h"
 
 namespace gs = pcl_greenseg;
@@ -28,12 +29,9 @@ namespace {
 constexpr const char* kTool = "pcl_greenseg_ground_truth";
 using Truth = gs::TemporalGroundTruth<pcl::PointXYZL>;
 
-const std::vector<tools::OptionSpec> kOptions = {
+const std::vector<tools::OptionSpec> kOwnOptions = {
     {"-h", "", "print this help", ""},
     {"-input_dir", "D", "labelled clouds (x y z label ..., base_link), sorted names = time", ""},
-    {"-trajectory", "T", "TUM file, one base_link pose in the world per cloud", ""},
-    {"-camera_trajectory", "F", "TUM file of camera (optical) poses, instead of -trajectory", ""},
-    {"-extrinsics_file", "E", "camera optical -> base_link, with -camera_trajectory", ""},
     {"-output_dir", "O", "truth clouds, same names, fields and organization (label 0 = undefined)",
      ""},
     {"-voxel", "m", "edge of the world voxels", "0.05"},
@@ -45,6 +43,7 @@ const std::vector<tools::OptionSpec> kOptions = {
     {"-all_points", "", "give truth to unlabelled (label 0) points too", ""},
     {"-json", "", "print one JSON object instead of one line per frame", ""},
 };
+const std::vector<tools::OptionSpec> kOptions = tools::join(kOwnOptions, tools::poseOptions());
 
 bool parsePositive(const tools::Arguments& arguments, const std::string& name, double fallback,
                    double& out, std::string& error) {
@@ -91,32 +90,6 @@ bool configure(const tools::Arguments& arguments, Truth& truth, std::string& err
   truth.setDenominator(*denominator);
   truth.setWindowEdges(*edges);
   truth.setLabelUnlabelledPoints(arguments.has("-all_points"));
-  return true;
-}
-
-/// base_link poses in the world: -trajectory, or -camera_trajectory and the mount
-/// (world_T_base = world_T_cam * inverse(base_T_cam)).
-bool loadPoses(const tools::Arguments& arguments, std::vector<Eigen::Isometry3d>& poses,
-               std::string& source, std::string& error) {
-  const auto base = arguments.value("-trajectory");
-  const auto camera = arguments.value("-camera_trajectory");
-  const auto mount = arguments.value("-extrinsics_file");
-  if (base.has_value() == camera.has_value()) {
-    error = "give either -trajectory or -camera_trajectory (with -extrinsics_file)";
-    return false;
-  }
-  if (camera.has_value() != mount.has_value()) {
-    error = "-camera_trajectory and -extrinsics_file go together";
-    return false;
-  }
-  source = base ? *base : *camera;
-  std::vector<gs::TumPose> tum;
-  if (!gs::loadTumTrajectory(source, tum, error)) return false;
-  gs::Extrinsics base_T_cam = gs::Extrinsics::Identity();
-  if (mount && !gs::loadExtrinsicsFile(*mount, base_T_cam, error)) return false;
-  poses.clear();
-  for (const gs::TumPose& pose : tum)
-    poses.push_back(mount ? pose.pose * base_T_cam.inverse() : pose.pose);
   return true;
 }
 
@@ -232,9 +205,11 @@ int run(int argc, char** argv) {
   std::vector<std::string> files;
   if (!tools::listPCDFiles(*input_dir, files, error)) return tools::fail(kTool, error);
   if (files.empty()) return tools::fail(kTool, *input_dir + ": no .pcd files");
-  std::vector<Eigen::Isometry3d> poses;
+  std::vector<gs::TumPose> tum;
   std::string trajectory;
-  if (!loadPoses(arguments, poses, trajectory, error)) return tools::fail(kTool, error);
+  if (!tools::loadBasePoses(arguments, tum, trajectory, error)) return tools::fail(kTool, error);
+  std::vector<Eigen::Isometry3d> poses(tum.size());
+  for (std::size_t k = 0; k < tum.size(); ++k) poses[k] = tum[k].pose;
   if (poses.size() != files.size())
     return tools::fail(kTool, *input_dir + " has " + std::to_string(files.size()) + " clouds but " +
                                   trajectory + " has " + std::to_string(poses.size()) + " poses");
