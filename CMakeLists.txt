@@ -13,6 +13,7 @@ endif()
 option(PCL_GREENSEG_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(PCL_GREENSEG_BUILD_TOOLS "Build the pcl_greenseg command-line tools" ON)
 option(PCL_GREENSEG_BUILD_BENCHMARKS "Build the Google Benchmark harness (bench/)" ON)
+option(PCL_GREENSEG_BUILD_PYTHON "Build the Python bindings when pybind11 and numpy are found" ON)
 option(PCL_GREENSEG_WERROR "Treat compiler warnings as errors" OFF)
 option(BUILD_SHARED_LIBS "Build libpcl_greenseg as a shared library" ON)
 
@@ -157,6 +158,13 @@ endif()
 
 if(PCL_GREENSEG_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+
+if(PCL_GREENSEG_BUILD_PYTHON AND (PCL_GREENSEG_SANITIZE OR CMAKE_CXX_FLAGS MATCHES "-fsanitize"))
+  # An instrumented module cannot be loaded into the uninstrumented python3.
+  message(STATUS "pcl_greenseg: Python bindings skipped in a sanitizer build")
+elseif(PCL_GREENSEG_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()
 
 if(PCL_GREENSEG_BUILD_TESTS)

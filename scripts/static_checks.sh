@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# clang-tidy (.clang-tidy) and cppcheck over src/ include/ tools/, exactly as CI runs them;
+# clang-tidy (.clang-tidy) and cppcheck over src/ include/ tools/ python/, exactly as CI runs them;
 # any finding fails. Usage: scripts/static_checks.sh [build-dir] (default build-tidy/: a gcc
 # configure with a compile database; nothing is compiled). TIDY=0 or CPPCHECK=0 skips one.
 set -euo pipefail
@@ -30,7 +30,7 @@ if [ "${TIDY:-1}" != 0 ]; then
   # test/ is not checked. Every warning is an error (WarningsAsErrors in .clang-tidy).
   start=$(date +%s)
   log="$build/clang-tidy.log"
-  if run-clang-tidy -quiet -j "$jobs" -p "$build" "^$root/(src|tools)/" > "$log" 2>&1; then
+  if run-clang-tidy -quiet -j "$jobs" -p "$build" "^$root/(src|tools|python)/" > "$log" 2>&1; then
     echo "clang-tidy: no findings ($(( $(date +%s) - start )) s)"
   else
     # run-clang-tidy passes --use-color itself: strip the escapes.
@@ -44,9 +44,9 @@ if [ "${CPPCHECK:-1}" != 0 ]; then
   # -I only (no compile database): PCL's headers would make cppcheck take many minutes and
   # report inside them; missingIncludeSystem is the resulting note about <pcl/...>.
   if cppcheck --enable=warning,performance,portability --inline-suppr --error-exitcode=1 \
-      --std=c++17 --language=c++ -I "$root/include" -I "$root/src" -I "$root/tools" \
+      --std=c++17 --language=c++ -I "$root/include" -I "$root/src" -I "$root/tools" -I "$root/python" \
       -j "$jobs" --quiet --suppress=missingIncludeSystem \
-      "$root/src" "$root/include" "$root/tools"; then
+      "$root/src" "$root/include" "$root/tools" "$root/python"; then
     echo "cppcheck: no findings ($(( $(date +%s) - start )) s)"
   else
     echo "cppcheck: findings above"

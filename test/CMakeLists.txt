@@ -140,3 +140,12 @@ foreach(tool pcl_greenseg pcl_greenseg_costmap pcl_greenseg_grid_eval)
     add_dependencies(test_costmap_tools tool_${tool})
   endif()
 endforeach()
+
+# The Python module (python/, issue 21): pytest on the bundled frames, against the tools.
+if(TARGET pcl_greenseg_python)
+  add_test(NAME python_bindings
+    COMMAND ${PCL_GREENSEG_PYTHON} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/python/test)
+  set_tests_properties(python_bindings PROPERTIES
+    ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;PYTHONPATH=${PCL_GREENSEG_PYTHON_DIR};PCL_GREENSEG_DATA_DIR=${PCL_GREENSEG_TEST_DATA_DIR};PCL_GREENSEG_TOOLS_DIR=${PROJECT_BINARY_DIR}/tools"
+    TIMEOUT 600)
+endif()

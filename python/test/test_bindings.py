@@ -1,0 +1,193 @@
+"""The Python module against the C++ tools on the bundled real frames (data/), its zero-copy
+views, and its refusal of bad arrays. Run by ctest (python_bindings) with PYTHONPATH set to
+the build's python/ folder and PCL_GREENSEG_DATA_DIR / PCL_GREENSEG_TOOLS_DIR set."""
+import json
+import os
+import subprocess
+
+import numpy as np
+import pytest
+
+import pcl_greenseg as gs
+
+DATA = os.environ["PCL_GREENSEG_DATA_DIR"]
+TOOLS = os.environ["PCL_GREENSEG_TOOLS_DIR"]
+LEARN0 = os.path.join(DATA, "mosd", "learn0.pcd")
+BAG = os.path.join(DATA, "realsense_d435", "single_depth_color_640x480.bag")
+PAPER_MOUNT = os.path.join(DATA, "realsense_d435", "extrinsics_paper_mount.yaml")
+
+
+def learn0_transform():
+    with open(os.path.join(DATA, "mosd", "extrinsics_calibrated.txt")) as lines:
+        for line in lines:
+            if line.startswith("learn0.pcd"):
+                return np.array([float(v) for v in line.split()[1:]]).reshape(3, 4)
+    raise AssertionError("learn0.pcd has no line in extrinsics_calibrated.txt")
+
+
+def tool(*args):
+    run = subprocess.run([os.path.join(TOOLS, args[0]), *args[1:]], capture_output=True, text=True)
+    assert run.returncode == 0, run.stderr
+    return run.stdout
+
+
+@pytest.fixture(scope="module")
+def learn0():
+    points, truth = gs.read_pcd(LEARN0)
+    return points, truth, learn0_transform()
+
+
+@pytest.mark.parametrize("profile", ["paper", "field"])
+def test_labels_match_the_tool_on_a_real_frame(tmp_path, learn0, profile):
+    points, _, transform = learn0
+    out = tmp_path / "out.pcd"
+    tool("pcl_greenseg", LEARN0, str(out), "-transform", ",".join(f"{v:.6f}" for v in transform.ravel()),
+         "-profile", profile)
+    _, tool_labels = gs.read_pcd(str(out))
+    result = gs.segment(points, transform, profile=profile)
+    assert result.labels.shape == (480, 640)
+    assert np.array_equal(result.labels, tool_labels.astype(np.uint8))
+    assert result.plane_found
+
+
+def test_keyword_parameters_are_the_tools_flags(tmp_path, learn0):
+    points, _, transform = learn0
+    out = tmp_path / "out.pcd"
+    tool("pcl_greenseg", LEARN0, str(out), "-transform", ",".join(f"{v:.6f}" for v in transform.ravel()),
+         "-max_step", "0.02", "-kappa_max", "0.04")
+    _, tool_labels = gs.read_pcd(str(out))
+    result = gs.Pipeline(extrinsics=transform, max_step=0.02, kappa_max=0.04).segment(points)
+    assert np.array_equal(result.labels, tool_labels.astype(np.uint8))
+    default = gs.segment(points, transform)
+    assert not np.array_equal(result.labels, default.labels)
+
+
+def test_a_pipeline_gives_the_same_labels_every_frame(learn0):
+    points, _, transform = learn0
+    pipeline = gs.Pipeline(extrinsics=transform)
+    first = pipeline.segment(points).labels.copy()
+    for _ in range(2):
+        assert np.array_equal(pipeline.segment(points).labels, first)
+
+
+def test_unorganized_float64_input(learn0):
+    points, _, transform = learn0
+    flat = points.reshape(-1, 3).astype(np.float64)
+    flat = np.ascontiguousarray(flat[np.isfinite(flat).all(axis=1)])
+    result = gs.segment(flat, transform)
+    assert result.labels.shape == (flat.shape[0],)
+    assert result.points.shape == (flat.shape[0], 3)
+    assert (result.labels == gs.GROUND).sum() > 0.5 * flat.shape[0]
+
+
+def test_arrays_are_views_of_the_result(learn0):
+    points, _, transform = learn0
+    result = gs.segment(points, transform)
+    for name in ("labels", "points", "normals", "kappa", "rho", "neighbours"):
+        array = getattr(result, name)
+        assert array.base is result, name
+        assert not array.flags.writeable, name
+    assert result.labels.dtype == np.uint8
+    assert result.rho.dtype == np.float32 and result.rho.shape == (480, 640)
+    assert result.normals.shape == (480, 640, 3)
+    labels = result.labels
+    del result  # the array keeps the result alive
+    assert labels.sum() > 0
+    assert set(gs.segment(points, transform).timings) >= {"ground_plane", "total"}
+
+
+def test_evaluate_gives_the_scores_of_pcl_greenseg_eval(tmp_path, learn0):
+    points, truth, transform = learn0
+    out = tmp_path / "out.pcd"
+    tool("pcl_greenseg", LEARN0, str(out), "-transform", ",".join(f"{v:.6f}" for v in transform.ravel()))
+    report = json.loads(tool("pcl_greenseg_eval", str(out), LEARN0, "-truth_map", "mosd", "-json"))
+    scores = gs.evaluate(gs.segment(points, transform).labels, truth, truth_map="mosd")
+    for name in ("ground", "obstacle"):
+        for key in ("precision", "recall", "f1", "iou", "support"):
+            assert scores[name][key] == report["classes"][name][key], (name, key)
+    for key in ("precision", "recall", "f1", "iou"):
+        assert scores["mean"][key] == report["mean"][key], key
+    assert scores["missed_obstacles"] == report["missed_obstacle_rate"]
+    assert scores["points"] == report["points"]
+    assert scores["confusion"].tolist() == report["confusion_matrix"]["rows"]
+
+
+def test_bag_frames_through_the_depth_adapter_match_the_tool(tmp_path):
+    tool("pcl_greenseg", "-bag", BAG, "-output_dir", str(tmp_path), "-extrinsics_file", PAPER_MOUNT)
+    reader = gs.BagReader(BAG)
+    mount = gs.load_extrinsics(PAPER_MOUNT)
+    pipeline = gs.Pipeline(extrinsics=mount)
+    frames = 0
+    for index, stamp, depth in reader:
+        assert depth.dtype == np.uint16 and depth.shape == (480, 640)
+        assert depth.base is not None  # the frame's own buffer, not a copy
+        result = pipeline.segment_depth(depth, reader.intrinsics)
+        _, tool_labels = gs.read_pcd(str(tmp_path / f"frame_{index:06d}.pcd"))
+        assert np.array_equal(result.labels, tool_labels.astype(np.uint8))
+        assert stamp > 0
+        frames += 1
+    assert frames == 2
+
+
+def test_depth_image_with_intrinsics_as_a_dict():
+    depth = gs.load_depth_image(os.path.join(DATA, "realsense_d435", "Depth_0_0_z16.png"))
+    k = gs.BagReader(BAG).intrinsics
+    as_dict = {"width": k.width, "height": k.height, "fx": k.fx, "fy": k.fy, "cx": k.cx, "cy": k.cy}
+    a = gs.segment_depth(depth, as_dict, gs.load_extrinsics(PAPER_MOUNT))
+    b = gs.segment_depth(depth, k, gs.load_extrinsics(PAPER_MOUNT))
+    assert np.array_equal(a.labels, b.labels)
+    wrong = dict(as_dict, width=320)
+    with pytest.raises(gs.Error, match="does not match"):
+        gs.segment_depth(depth, wrong)
+
+
+@pytest.mark.parametrize("bad, message", [
+    (np.zeros((10, 3), np.int32), "float32 or float64"),
+    (np.zeros((10, 2), np.float32), "shape"),
+    (np.zeros((4, 5, 3, 1), np.float32), "shape"),
+    (np.asfortranarray(np.zeros((10, 3), np.float32)), "C-contiguous"),
+    (np.zeros((10, 6), np.float32)[:, ::2], "C-contiguous"),
+])
+def test_bad_point_arrays_raise(bad, message):
+    with pytest.raises(gs.Error, match=message):
+        gs.segment(bad)
+
+
+@pytest.mark.parametrize("matrix, message", [
+    (np.full((4, 4), np.nan), "finite"),
+    (np.eye(3), "4x4 or 3x4"),
+    (np.diag([2.0, 1.0, 1.0, 1.0]), "rotation"),
+    (np.vstack([np.eye(4)[:3], [1, 0, 0, 1]]), "last row"),
+])
+def test_bad_extrinsics_raise(matrix, message):
+    with pytest.raises(gs.Error, match=message):
+        gs.segment(np.zeros((10, 3), np.float32), matrix)
+
+
+def test_bad_parameters_and_inputs_raise_with_the_tools_messages():
+    points = np.zeros((10, 3), np.float32)
+    with pytest.raises(gs.Error, match="unknown parameter 'bogus'"):
+        gs.segment(points, bogus=1)
+    with pytest.raises(gs.Error, match="kappa_max"):
+        gs.segment(points, kappa_max=-1.0)
+    with pytest.raises(gs.Error, match="profile"):
+        gs.segment(points, profile="fast")
+    with pytest.raises(gs.Error, match="method"):
+        gs.segment(points, method="magic")
+    with pytest.raises(gs.Error, match="uint16"):
+        gs.segment_depth(np.zeros((4, 4), np.float32), {"width": 4, "height": 4, "fx": 1, "fy": 1,
+                                                        "cx": 2, "cy": 2})
+    with pytest.raises(gs.Error):
+        gs.read_pcd("/nonexistent.pcd")
+    with pytest.raises(gs.Error):
+        gs.BagReader("/nonexistent.bag")
+    with pytest.raises(gs.Error, match="points"):
+        gs.evaluate(np.zeros(3, np.uint8), np.zeros(4, np.uint8))
+
+
+def test_degenerate_clouds_do_not_crash():
+    empty = gs.segment(np.zeros((0, 3), np.float32))
+    assert empty.labels.shape == (0,)
+    nan = gs.segment(np.full((48, 64, 3), np.nan, np.float32))
+    assert nan.labels.shape == (48, 64) and not nan.labels.any()
+    assert not nan.plane_found
