@@ -154,6 +154,7 @@ if(PCL_GREENSEG_SANITIZE AND TARGET tool_pcl_greenseg_bench)
   # It replaces malloc itself (heap per frame), which cannot share ASan's allocator; no test
   # runs it.
   set_target_properties(tool_pcl_greenseg_bench PROPERTIES EXCLUDE_FROM_ALL ON)
+  set_target_properties(tool_pcl_greenseg_soak PROPERTIES EXCLUDE_FROM_ALL ON)
 endif()
 
 if(PCL_GREENSEG_BUILD_BENCHMARKS)

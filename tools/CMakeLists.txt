@@ -41,4 +41,7 @@ target_link_libraries(tool_pcl_greenseg_bench PRIVATE nlohmann_json::nlohmann_js
 target_compile_definitions(tool_pcl_greenseg_bench PRIVATE
   PCL_GREENSEG_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 greenseg_add_tool(pcl_greenseg_simulate pcl_greenseg_simulate.cpp)
+# Soak (issue 22): counts allocations with the same malloc replacement as the bench.
+greenseg_add_tool(pcl_greenseg_soak pcl_greenseg_soak.cpp bench_memory.cpp)
+target_link_libraries(tool_pcl_greenseg_soak PRIVATE pcl_greenseg_sim)
 target_link_libraries(tool_pcl_greenseg_simulate PRIVATE pcl_greenseg_sim)
