@@ -457,7 +457,12 @@ TEST_F(RealSenseBagFiles, ALongRecordingIsReadInConstantMemory) {
       }
       EXPECT_EQ(error, "");
       EXPECT_EQ(count, 1500);
+#ifndef __SANITIZE_ADDRESS__  // ASan's quarantine holds freed blocks: RSS grows by design
       EXPECT_LT(largest - after_100, 1024.0 * 1024.0) << "pass " << pass;
+#else
+      static_cast<void>(largest);
+      static_cast<void>(after_100);
+#endif
     }
   }
 }
