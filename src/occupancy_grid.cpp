@@ -42,13 +42,17 @@ std::string validate(const GridGeometry& geometry) {
 
 OccupancyGrid makeGrid(const GridGeometry& geometry) {
   OccupancyGrid grid;
+  resetGrid(grid, geometry);
+  return grid;
+}
+
+void resetGrid(OccupancyGrid& grid, const GridGeometry& geometry) {
   grid.resolution = geometry.resolution;
   grid.origin_x = geometry.origin_x;
   grid.origin_y = geometry.origin_y;
   grid.width = static_cast<std::uint32_t>(cellsAlong(geometry.size_x, geometry.resolution));
   grid.height = static_cast<std::uint32_t>(cellsAlong(geometry.size_y, geometry.resolution));
   grid.data.assign(static_cast<std::size_t>(grid.width) * grid.height, kCellUnknown);
-  return grid;
 }
 
 void inflate(OccupancyGrid& grid, double radius) {

@@ -22,7 +22,10 @@ std::string validate(const RollingCostmapSettings& s) {
   return {};
 }
 
-RollingCostmap::RollingCostmap(const RollingCostmapSettings& settings) : settings_(settings) {}
+RollingCostmap::RollingCostmap(const RollingCostmapSettings& settings) : settings_(settings) {
+  window_ = makeGrid(windowAround(Eigen::Isometry3d::Identity()));  // the window's size
+  window_.data.clear();
+}
 
 GridGeometry RollingCostmap::windowAround(const Eigen::Isometry3d& base_in_world) const {
   GridGeometry geometry;
@@ -47,7 +50,8 @@ void RollingCostmap::moveWindow(const OccupancyGrid& observation) {
   if (shift_x == 0 && shift_y == 0) return;
   const long width = window_.width;
   const long height = window_.height;
-  std::vector<float> moved(log_odds_.size(), 0.0F);
+  std::vector<float>& moved = moved_;  // kept between frames
+  moved.assign(log_odds_.size(), 0.0F);
   for (long row = 0; row < height; ++row) {
     const long old_row = row + shift_y;
     if (old_row < 0 || old_row >= height) continue;
@@ -63,11 +67,12 @@ void RollingCostmap::moveWindow(const OccupancyGrid& observation) {
 bool RollingCostmap::integrate(const OccupancyGrid& observation, double timestamp,
                                std::string& error) {
   const double r = settings_.resolution;
-  const auto side = makeGrid(windowAround(Eigen::Isometry3d::Identity()));
   const double cells_x = observation.origin_x / r;
   const double cells_y = observation.origin_y / r;
-  if (observation.resolution != r || observation.width != side.width ||
-      observation.height != side.height || std::abs(cells_x - std::round(cells_x)) > 1e-6 ||
+  if (observation.resolution != r || observation.width != window_.width ||
+      observation.height != window_.height ||
+      observation.size() != static_cast<std::size_t>(window_.width) * window_.height ||
+      std::abs(cells_x - std::round(cells_x)) > 1e-6 ||
       std::abs(cells_y - std::round(cells_y)) > 1e-6) {
     error = "the observation is not a window of this costmap (use windowAround())";
     return false;
@@ -77,11 +82,9 @@ bool RollingCostmap::integrate(const OccupancyGrid& observation, double timestam
     return false;
   }
   if (!started_) {
-    window_ = side;
     window_.origin_x = observation.origin_x;
     window_.origin_y = observation.origin_y;
-    window_.data.clear();
-    log_odds_.assign(side.size(), 0.0F);
+    log_odds_.assign(observation.size(), 0.0F);
     started_ = true;
   } else {
     moveWindow(observation);
@@ -103,6 +106,7 @@ bool RollingCostmap::integrate(const OccupancyGrid& observation, double timestam
 }
 
 OccupancyGrid RollingCostmap::grid() const {
+  if (!started_) return {};
   OccupancyGrid out = window_;
   out.data.assign(log_odds_.size(), kCellUnknown);
   // p > t  <=>  log-odds > log(t / (1 - t)): no exp per cell.

@@ -300,6 +300,11 @@ TEST(RollingCostmap, ACellKeepsItsEvidenceWhenTheWindowMoves) {
 TEST(RollingCostmap, RefusesForeignWindowsAndTimeGoingBack) {
   RollingCostmap map(smallWindow());
   std::string error;
+  EXPECT_EQ(map.grid().size(), 0U);  // nothing integrated yet
+  EXPECT_EQ(map.grid().width, 0U);
+  OccupancyGrid short_data = observe(map, 0.0, 1, -1);
+  short_data.data.pop_back();  // width x height cells claimed, one missing
+  EXPECT_FALSE(map.integrate(short_data, 0.0, error));
   OccupancyGrid other = observe(map, 0.0, 1, -1);
   other.origin_x += 0.05;  // half a cell off the world's cells
   EXPECT_FALSE(map.integrate(other, 0.0, error));

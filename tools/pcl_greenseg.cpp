@@ -92,10 +92,10 @@ std::mutex& outputMutex() {
 enum class Outcome { kWritten, kBadFrame, kNotWritten };
 
 /// -grid: the labelled frame's occupancy grid, as map_server files and a preview.
-bool writeGrid(const Settings& settings, const pcl::PointCloud<pcl::PointXYZL>& labelled,
+bool writeGrid(const Settings& settings, const pcl::PointCloud<pcl::PointXYZL>::ConstPtr& labelled,
                std::string& error) {
   auto builder = tools::makeGridBuilder(settings.grid);
-  builder.setInputCloud(pcl::make_shared<pcl::PointCloud<pcl::PointXYZL>>(labelled));
+  builder.setInputCloud(labelled);
   gs::OccupancyGrid grid;
   if (!builder.compute(grid)) {
     error = settings.grid_yaml + ": cannot build the grid";
@@ -128,7 +128,7 @@ Outcome segmentAndWrite(const Settings& settings, const gs::GreenSegPipeline& pi
       return Outcome::kNotWritten;
     }
   }
-  if (!settings.grid_yaml.empty() && !writeGrid(settings, *result.cloud, error)) {
+  if (!settings.grid_yaml.empty() && !writeGrid(settings, result.cloud, error)) {
     std::remove(output.c_str());
     if (!obstacles.empty()) std::remove(obstacles.c_str());
     return Outcome::kNotWritten;

@@ -54,6 +54,9 @@ std::string validate(const GridGeometry& geometry);
 /// geometry must be valid.
 OccupancyGrid makeGrid(const GridGeometry& geometry);
 
+/// The same into `grid`, reusing its buffer: no allocation frame after frame.
+void resetGrid(OccupancyGrid& grid, const GridGeometry& geometry);
+
 /// Marks every cell whose centre lies within `radius` of an occupied cell's centre occupied
 /// (the robot's footprint swept around each obstacle). radius <= 0 leaves the grid as it is.
 void inflate(OccupancyGrid& grid, double radius);

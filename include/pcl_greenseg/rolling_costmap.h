@@ -57,8 +57,9 @@ class RollingCostmap {
   void moveWindow(const OccupancyGrid& observation);
 
   RollingCostmapSettings settings_;
-  OccupancyGrid window_;  ///< geometry of the current window (its data unused)
+  OccupancyGrid window_;  ///< geometry of the current window (its data unused, left empty)
   std::vector<float> log_odds_;
+  std::vector<float> moved_;  ///< moveWindow's scratch
   double last_timestamp_ = 0.0;
   bool started_ = false;
 };

@@ -31,7 +31,9 @@ bool OccupancyGridBuilder<PointT>::compute(OccupancyGrid& grid) {
     return false;
   }
   if (!this->initCompute()) return false;
-  OccupancyGrid result = makeGrid(geometry_);
+  // Every check is behind us: the grid is rebuilt in place, its buffer kept between frames.
+  resetGrid(grid, geometry_);
+  OccupancyGrid& result = grid;
   ground_counts_.assign(result.size(), 0);
   obstacle_counts_.assign(result.size(), 0);
   const Eigen::Isometry3f pose = pose_.cast<float>();
@@ -57,7 +59,6 @@ bool OccupancyGridBuilder<PointT>::compute(OccupancyGrid& grid) {
       result.data[cell] = kCellFree;
   }
   inflate(result, inflation_radius_);
-  grid = std::move(result);
   this->deinitCompute();
   return true;
 }
