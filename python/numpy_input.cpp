@@ -1,5 +1,7 @@
 #include "numpy_input.h"
 
+#include "pcl_greenseg/extrinsics.h"
+
 #include <cmath>
 #include <cstring>
 #include <string>
@@ -80,10 +82,9 @@ Eigen::Isometry3f toExtrinsics(const py::array& matrix) {
   if (!m.allFinite()) raise("extrinsics must be finite");
   if (matrix.shape(0) == 4 && (m.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).norm() > 1e-9)
     raise("extrinsics: the last row of a 4x4 transform must be 0 0 0 1");
-  const Eigen::Matrix3d r = m.topLeftCorner<3, 3>();
-  if ((r.transpose() * r - Eigen::Matrix3d::Identity()).norm() > 1e-4 ||
-      std::abs(r.determinant() - 1.0) > 1e-4)
-    raise("extrinsics: the 3x3 block is not a rotation");
+  // The check (and message) every extrinsics reader of the library applies.
+  if (const std::string problem = validateRotation(m.topLeftCorner<3, 3>()); !problem.empty())
+    raise("extrinsics: " + problem);
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
   pose.matrix() = m;
   return pose.cast<float>();

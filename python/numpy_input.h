@@ -20,7 +20,7 @@ void registerError(pybind11::module_& module);
 pcl::PointCloud<pcl::PointXYZ> toCloud(const pybind11::array& points);
 
 /// A 4x4 homogeneous or 3x4 [R|t] camera -> base_link transform: finite, last row
-/// (0, 0, 0, 1) for 4x4, R a rotation (R^T R = I and det R = 1 within 1e-4).
+/// (0, 0, 0, 1) for 4x4, R a rotation (validateRotation, as the extrinsics files).
 Eigen::Isometry3f toExtrinsics(const pybind11::array& matrix);
 
 /// An (H, W) uint16 C-contiguous depth image.

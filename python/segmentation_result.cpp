@@ -24,11 +24,19 @@ void SegmentationResult::finish(bool organized) {
 
 namespace {
 
-/// A view of `count` numbers per point, `stride` bytes apart, starting at `first`; its base
-/// is the result object, so the result lives as long as the array.
+/// What a per-point array is when the method did not compute it (base, column_scan): empty.
+template <typename T>
+py::array empty() {
+  return py::array_t<T>(py::ssize_t{0});
+}
+
+/// A read-only view of `count` numbers per point, `stride` bytes apart, starting at `first`
+/// (unused when there are no points); its base is the result object, so the result lives as
+/// long as the array. Empty when the array does not hold one entry per point (`points`).
 template <typename T>
 py::array view(const py::object& owner, const SegmentationResult& r, const void* first,
-               std::size_t stride, py::ssize_t count) {
+               std::size_t points, std::size_t stride, py::ssize_t count) {
+  if (points != r.labels.size()) return empty<T>();
   std::vector<py::ssize_t> shape = r.shape;
   std::vector<py::ssize_t> strides;
   const auto point = static_cast<py::ssize_t>(stride);
@@ -40,18 +48,10 @@ py::array view(const py::object& owner, const SegmentationResult& r, const void*
     shape.push_back(count);
     strides.push_back(static_cast<py::ssize_t>(sizeof(T)));
   }
-  py::array out(py::dtype::of<T>(), shape, strides, first, owner);
+  py::array out(py::dtype::of<T>(), shape, strides, points == 0 ? nullptr : first, owner);
   py::detail::array_proxy(out.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
   return out;
 }
-
-/// What a per-point array is when the method did not compute it (base, column_scan): empty.
-template <typename T>
-py::array empty() {
-  return py::array_t<T>(py::ssize_t{0});
-}
-
-const void* orNull(const void* p, std::size_t size) { return size == 0 ? nullptr : p; }
 
 }  // namespace
 
@@ -62,7 +62,7 @@ void bindSegmentationResult(py::module_& module) {
           "labels",
           [](const py::object& self) {
             const auto& r = self.cast<const SegmentationResult&>();
-            return view<std::uint8_t>(self, r, orNull(r.labels.data(), r.labels.size()), 1, 1);
+            return view<std::uint8_t>(self, r, r.labels.data(), r.labels.size(), 1, 1);
           },
           "uint8 labels, (H, W) or (N,): 0 unknown, 1 ground, 2 obstacle, 3 above, 4 noise")
       .def_property_readonly(
@@ -70,8 +70,7 @@ void bindSegmentationResult(py::module_& module) {
           [](const py::object& self) {
             const auto& r = self.cast<const SegmentationResult&>();
             const auto& cloud = *r.result.cloud;
-            return view<float>(self, r, orNull(cloud.data(), cloud.size()), sizeof(pcl::PointXYZL),
-                               3);
+            return view<float>(self, r, cloud.data(), cloud.size(), sizeof(pcl::PointXYZL), 3);
           },
           "float32 x y z in base_link, (H, W, 3) or (N, 3)")
       .def_property_readonly(
@@ -79,8 +78,7 @@ void bindSegmentationResult(py::module_& module) {
           [](const py::object& self) {
             const auto& r = self.cast<const SegmentationResult&>();
             const auto& n = *r.result.normals;
-            if (n.size() != r.labels.size()) return empty<float>();
-            return view<float>(self, r, orNull(n.data(), n.size()), sizeof(pcl::Normal), 3);
+            return view<float>(self, r, n.data(), n.size(), sizeof(pcl::Normal), 3);
           },
           "float32 local normals m_i (Eq. 12) of base ground, NaN elsewhere")
       .def_property_readonly(
@@ -88,17 +86,16 @@ void bindSegmentationResult(py::module_& module) {
           [](const py::object& self) {
             const auto& r = self.cast<const SegmentationResult&>();
             const auto& n = *r.result.normals;
-            if (n.size() != r.labels.size()) return empty<float>();
-            return view<float>(self, r, orNull(&n[0].curvature, n.size()), sizeof(pcl::Normal), 1);
+            const void* first = n.empty() ? nullptr : &n[0].curvature;
+            return view<float>(self, r, first, n.size(), sizeof(pcl::Normal), 1);
           },
           "float32 curvature kappa_i (Eq. 15), NaN where not computed")
       .def_property_readonly(
           "rho",
           [](const py::object& self) {
             const auto& r = self.cast<const SegmentationResult&>();
-            if (r.result.rho.size() != r.labels.size()) return empty<float>();
-            return view<float>(self, r, orNull(r.result.rho.data(), r.result.rho.size()),
-                               sizeof(float), 1);
+            const auto& rho = r.result.rho;
+            return view<float>(self, r, rho.data(), rho.size(), sizeof(float), 1);
           },
           "float32 normal consistency rho_i (Eq. 13), NaN where not computed")
       .def_property_readonly(
@@ -106,9 +103,7 @@ void bindSegmentationResult(py::module_& module) {
           [](const py::object& self) {
             const auto& r = self.cast<const SegmentationResult&>();
             const auto& n = r.result.neighbours;
-            if (n.size() != r.labels.size()) return empty<std::uint32_t>();
-            return view<std::uint32_t>(self, r, orNull(n.data(), n.size()), sizeof(std::uint32_t),
-                                       1);
+            return view<std::uint32_t>(self, r, n.data(), n.size(), sizeof(std::uint32_t), 1);
           },
           "uint32 |N_i| (Eq. 10), 0 where not computed")
       .def_property_readonly(

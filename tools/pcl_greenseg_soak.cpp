@@ -23,14 +23,14 @@ namespace tools = pcl_greenseg::tools;
 namespace {
 
 constexpr const char* kTool = "pcl_greenseg_soak";
+constexpr const char* kAllMethods = "greenseg,base,column_scan,sac_plane,organized_multiplane";
 
 std::vector<tools::OptionSpec> options() {
   return tools::join(
       {
           {"-h", "", "print this help", ""},
           {"-frames", "N", "frames per method", "10000"},
-          {"-methods", "a,b,...", "methods to soak",
-           "greenseg,base,column_scan,sac_plane,organized_multiplane"},
+          {"-methods", "a,b,...", "methods to soak", kAllMethods},
           {"-pool", "P", "distinct frames rendered (P / 4 per trajectory), streamed in a loop",
            "40"},
           {"-sample", "N", "resident memory sampled every N frames", "100"},
@@ -104,9 +104,7 @@ int run(int argc, char** argv) {
     if (!gs::sim::D435Model::parseResolution(*text, resolution))
       return tools::fail(kTool, "-resolution '" + *text + "' is not 848x480 or 640x480");
   std::vector<gs::Method> methods;
-  for (const std::string& name :
-       split(arguments.value("-methods")
-                 .value_or("greenseg,base,column_scan,sac_plane,organized_multiplane"))) {
+  for (const std::string& name : split(arguments.value("-methods").value_or(kAllMethods))) {
     gs::Method method = gs::Method::kGreenSeg;
     if (!gs::fromString(name, method))
       return tools::fail(kTool, "-methods: '" + name + "' is not one of " + gs::methodNames());
@@ -126,6 +124,7 @@ int run(int argc, char** argv) {
     double rss_start = 0.0, rss_max = 0.0;
     std::uint64_t max_allocations = 0, changed_frames = 0;
     std::vector<double> ms;
+    ms.reserve(static_cast<std::size_t>(frames));
     for (int k = 0; k < frames; ++k) {
       const std::size_t index = static_cast<std::size_t>(k) % pool.frames.size();
       const tools::HeapProbe probe;

@@ -188,6 +188,8 @@ def test_bad_parameters_and_inputs_raise_with_the_tools_messages():
 def test_degenerate_clouds_do_not_crash():
     empty = gs.segment(np.zeros((0, 3), np.float32))
     assert empty.labels.shape == (0,)
+    for name in ("points", "normals", "kappa", "rho", "neighbours"):
+        assert getattr(empty, name).size == 0, name
     nan = gs.segment(np.full((48, 64, 3), np.nan, np.float32))
     assert nan.labels.shape == (48, 64) and not nan.labels.any()
     assert not nan.plane_found
