@@ -6,6 +6,10 @@
 #   scripts/fuzz.sh [SECONDS]          FUZZ_BUILD (build-fuzz), FUZZ_OUT (out/fuzz),
 #                                      FUZZ_TARGETS ("depth_png pcd ..." to run only those)
 #   scripts/fuzz.sh -seeds             rewrites fuzz/corpus/ from the real files of data/
+#   scripts/fuzz.sh -campaign          every target to FUZZ_RUNS executions (1000000) or
+#                                      FUZZ_MAX_SECONDS (7200), whichever first, then merges the
+#                                      inputs that add coverage into fuzz/corpus/<target>/ (the
+#                                      seeds stay; libFuzzer's -merge=1 keeps only new features)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${FUZZ_BUILD:-$root/build-fuzz}
@@ -39,7 +43,13 @@ if [ "${1:-}" = "-seeds" ]; then
   du -sh "$root/fuzz/corpus"
   exit 0
 fi
-seconds=${1:-60}
+campaign=0
+if [ "${1:-}" = "-campaign" ]; then
+  campaign=1
+  limit="-runs=${FUZZ_RUNS:-1000000} -max_total_time=${FUZZ_MAX_SECONDS:-7200}"
+else
+  limit="-max_total_time=${1:-60}"
+fi
 mkdir -p "$out"
 cmake --build "$build" -j2 --target $(printf 'fuzz_%s ' $targets) >"$out/build.log" 2>&1 ||
   { tail -20 "$out/build.log" >&2; exit 1; }
@@ -53,7 +63,7 @@ for t in $targets; do
   # The committed seeds stay as they are; new inputs go to the run's own corpus folder.
   log="$work/fuzz.log"
   ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1} \
-    "$build/fuzz/fuzz_$t" "$work/corpus" "$root/fuzz/corpus/$t" -max_total_time="$seconds" \
+    "$build/fuzz/fuzz_$t" "$work/corpus" "$root/fuzz/corpus/$t" $limit \
     -timeout=10 -rss_limit_mb=2048 -max_len=65536 -print_final_stats=1 \
     -artifact_prefix="$work/artifacts/" >"$log" 2>&1 || true
   runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo 0)
@@ -62,8 +72,23 @@ for t in $targets; do
   cov=$(echo "$last" | grep -o 'cov: [0-9]*' | grep -o '[0-9]*' || echo 0)
   ft=$(echo "$last" | grep -o 'ft: [0-9]*' | grep -o '[0-9]*' || echo 0)
   crashes=$(find "$work/artifacts" -type f | wc -l)
+  seconds=$(grep -o 'Done [0-9]* runs in [0-9]* second' "$log" | grep -o 'in [0-9]*' | grep -o '[0-9]*' || echo -)
   printf '%-12s %12s %8s %8s %8s %10s\n' "$t" "${runs:-0}" "${cov:-0}" "${ft:-0}" "$crashes" "${speed:-0}"
+  printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$t" "${runs:-0}" "${cov:-0}" "${ft:-0}" "$crashes" \
+    "${speed:-0}" "${seconds:-}" >>"$out/summary.tsv"
   [ "$crashes" -eq 0 ] || status=1
+  if [ "$campaign" -eq 1 ] && [ "$crashes" -eq 0 ]; then
+    # Seeds first, so that they keep their names; the run's inputs are added only where they
+    # bring coverage the corpus did not have.
+    kept="$work/minimized"
+    rm -rf "$kept"
+    cp -r "$root/fuzz/corpus/$t" "$kept"
+    ASAN_OPTIONS=detect_leaks=0 "$build/fuzz/fuzz_$t" -merge=1 -timeout=10 -rss_limit_mb=2048 \
+      -max_len=65536 "$kept" "$work/corpus" >"$work/merge.log" 2>&1 &&
+      { rm -rf "$root/fuzz/corpus/$t"; mv "$kept" "$root/fuzz/corpus/$t"; }
+    echo "  $t: corpus $(find "$root/fuzz/corpus/$t" -type f | wc -l) files," \
+      "$(du -sk "$root/fuzz/corpus/$t" | cut -f1) KB"
+  fi
 done
 [ "$status" -eq 0 ] || echo "fuzz.sh: findings kept in $out/<target>/artifacts/ (logs: fuzz.log)" >&2
 exit $status

@@ -159,6 +159,33 @@ TEST(Simulator, FlatFloorGivesTheAnalyticDepthOfEveryPixel) {
   EXPECT_LT(floor_pixels, 848U * 480U);
 }
 
+TEST(Simulator, QuarterResolutionPixelsLookAlongTheRaysOfTheFullStream) {
+  // 424x240 is 848x480 halved: pixel (u, v) covers full-stream pixels 2u..2u+1, 2v..2v+1, so
+  // its ray is the one through their common corner (2u + 0.5, 2v + 0.5).
+  const gs::CameraIntrinsics full =
+      sim::D435Model::intrinsics(sim::D435Model::Resolution::k848x480);
+  const gs::CameraIntrinsics half =
+      sim::D435Model::intrinsics(sim::D435Model::Resolution::k424x240);
+  ASSERT_EQ(half.width, 424U);
+  ASSERT_EQ(half.height, 240U);
+  for (const auto& [u, v] : {std::pair{0, 0}, std::pair{423, 239}, std::pair{211, 119}}) {
+    EXPECT_NEAR((u - half.cx) / half.fx, (2 * u + 0.5 - full.cx) / full.fx, 1e-12);
+    EXPECT_NEAR((v - half.cy) / half.fy, (2 * v + 0.5 - full.cy) / full.fy, 1e-12);
+  }
+  sim::D435Model::Resolution parsed = sim::D435Model::Resolution::k848x480;
+  ASSERT_TRUE(sim::D435Model::parseResolution("424x240", parsed));
+  EXPECT_EQ(sim::D435Model::toString(parsed), "424x240");
+  EXPECT_FALSE(sim::D435Model::parseResolution("424x241", parsed));
+
+  sim::SimulationOptions options;
+  options.resolution = parsed;
+  const sim::Simulation simulation(cleanFlatScene(), options);
+  pcl::PointCloud<pcl::PointXYZL> cloud;
+  simulation.renderFrame(0, cloud);
+  EXPECT_EQ(cloud.width, 424U);
+  EXPECT_EQ(cloud.height, 240U);
+}
+
 TEST(Simulator, LabelsAreExactOnABuiltScene) {
   sim::SceneDescription scene = cleanFlatScene();
   scene.mount = {0.4, 0.0, 0.5, 0.0, 5.0, 0.0};  // nearly level: the bar above is in view

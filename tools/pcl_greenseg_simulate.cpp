@@ -34,7 +34,7 @@ const std::vector<tools::OptionSpec>& options() {
       {"-scene", "F.yaml", "scene description (keys of -write_scene; missing keys default)", ""},
       {"-write_scene", "F.yaml", "write the scene (default, or -scene) with every key, and stop",
        ""},
-      {"-resolution", "848x480|640x480", "D435 depth stream", "848x480"},
+      {"-resolution", "848x480|640x480|424x240", "D435 depth stream", "848x480"},
       {"-start_time", "s", "time on the trajectory of the first frame (its timestamp)", "0"},
       {"-quiet", "", "no summary line", ""},
   };
@@ -55,16 +55,17 @@ bool wholeNumber(const tools::Arguments& arguments, const std::string& name, dou
 int run(int argc, char** argv) {
   const auto& option_list = options();
   if (argc < 2 || tools::Arguments(argc, argv).has("-h")) {
-    tools::printHelp(argc < 2 ? std::cerr : std::cout, kTool,
-                     "-output_dir D [-trajectory corridor|rows|turn|change] [-solar 8|10|12|14] "
-                     "[-frames N] [-seed S] [options]",
-                     "Ray-casts the depth frames of a D435 (848x480 or 640x480, mounted at\n"
-                     "(0.4, 0, 0.5) m in base_link, 30 degrees down) on a robot driving through a\n"
-                     "Mediterranean greenhouse (paper Sec. 3.1.1), with quadratic depth noise,\n"
-                     "holes, flying pixels, multipath ghosts below the floor and glare scaled by\n"
-                     "the solar scenario, and writes every point with its exact label (1 ground,\n"
-                     "2 obstacle, 3 above, 4 noise, 0 invalid). See docs/simulator.md.",
-                     option_list);
+    tools::printHelp(
+        argc < 2 ? std::cerr : std::cout, kTool,
+        "-output_dir D [-trajectory corridor|rows|turn|change] [-solar 8|10|12|14] "
+        "[-frames N] [-seed S] [options]",
+        "Ray-casts the depth frames of a D435 (848x480, 640x480 or 424x240, mounted at\n"
+        "(0.4, 0, 0.5) m in base_link, 30 degrees down) on a robot driving through a\n"
+        "Mediterranean greenhouse (paper Sec. 3.1.1), with quadratic depth noise,\n"
+        "holes, flying pixels, multipath ghosts below the floor and glare scaled by\n"
+        "the solar scenario, and writes every point with its exact label (1 ground,\n"
+        "2 obstacle, 3 above, 4 noise, 0 invalid). See docs/simulator.md.",
+        option_list);
     return argc < 2 ? 1 : 0;
   }
   std::vector<std::string> positional;
@@ -104,8 +105,8 @@ int run(int argc, char** argv) {
   run_options.seed = static_cast<std::uint64_t>(seed);
   if (const auto text = arguments.value("-resolution"))
     if (!sim::D435Model::parseResolution(*text, run_options.resolution))
-      return tools::fail(kTool,
-                         "-resolution '" + gs::printable(*text) + "' is not 848x480 or 640x480");
+      return tools::fail(
+          kTool, "-resolution '" + gs::printable(*text) + "' is not 848x480, 640x480 or 424x240");
   if (const auto text = arguments.value("-start_time"))
     if (!gs::parseNumber(*text, run_options.start_time) || run_options.start_time < 0.0)
       return tools::fail(kTool, "-start_time '" + gs::printable(*text) + "' is not a time >= 0");

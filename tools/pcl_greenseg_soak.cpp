@@ -34,7 +34,7 @@ std::vector<tools::OptionSpec> options() {
           {"-pool", "P", "distinct frames rendered (P / 4 per trajectory), streamed in a loop",
            "40"},
           {"-sample", "N", "resident memory sampled every N frames", "100"},
-          {"-resolution", "WxH", "848x480 or 640x480", "640x480"},
+          {"-resolution", "WxH", "848x480, 640x480 or 424x240", "640x480"},
       },
       tools::parameterOptions());
 }
@@ -102,7 +102,7 @@ int run(int argc, char** argv) {
     return tools::fail(kTool, error);
   if (const auto text = arguments.value("-resolution"))
     if (!gs::sim::D435Model::parseResolution(*text, resolution))
-      return tools::fail(kTool, "-resolution '" + *text + "' is not 848x480 or 640x480");
+      return tools::fail(kTool, "-resolution '" + *text + "' is not 848x480, 640x480 or 424x240");
   std::vector<gs::Method> methods;
   for (const std::string& name : split(arguments.value("-methods").value_or(kAllMethods))) {
     gs::Method method = gs::Method::kGreenSeg;

@@ -7,13 +7,23 @@ bool D435Model::parseResolution(const std::string& text, Resolution& out) {
     out = Resolution::k848x480;
   else if (text == "640x480")
     out = Resolution::k640x480;
+  else if (text == "424x240")
+    out = Resolution::k424x240;
   else
     return false;
   return true;
 }
 
 std::string D435Model::toString(Resolution resolution) {
-  return resolution == Resolution::k848x480 ? "848x480" : "640x480";
+  switch (resolution) {
+    case Resolution::k848x480:
+      return "848x480";
+    case Resolution::k640x480:
+      return "640x480";
+    case Resolution::k424x240:
+      return "424x240";
+  }
+  return "640x480";
 }
 
 CameraIntrinsics D435Model::intrinsics(Resolution resolution) {
@@ -24,6 +34,13 @@ CameraIntrinsics D435Model::intrinsics(Resolution resolution) {
     k.fx = k.fy = 426.0;
     k.cx = 424.7;
     k.cy = 238.7;
+  } else if (resolution == Resolution::k424x240) {
+    // 1280x720 scaled by 0.33125, half of 848x480's: pixel centres map as (c + 0.5) / 2 - 0.5.
+    k.width = 424;
+    k.height = 240;
+    k.fx = k.fy = 213.0;
+    k.cx = (424.7 + 0.5) / 2.0 - 0.5;
+    k.cy = (238.7 + 0.5) / 2.0 - 0.5;
   } else {
     constexpr double kScale = 0.6 / 0.6625;
     k.width = 640;

@@ -13,13 +13,15 @@ namespace pcl_greenseg::sim {
 ///   reports 421-430 px, principal point within a few pixels of the centre);
 /// - 640x480: the same unit scaled as the firmware does (640x480 is 1280x800 cropped to
 ///   1067x800 and scaled by 0.6, 848x480 is 1280x720 scaled by 0.6625: factor 0.6 / 0.6625),
-///   principal point offsets scaled likewise: fx = fy = 385.8, cx = 320.59, cy = 238.78.
+///   principal point offsets scaled likewise: fx = fy = 385.8, cx = 320.59, cy = 238.78;
+/// - 424x240: 848x480 halved (the D435's lowest depth mode, up to 90 fps): fx = fy = 213.0,
+///   cx = 211.85, cy = 119.1.
 /// Pinhole (a D435's depth stream is rectified; librealsense reports zero distortion).
 class D435Model {
  public:
-  enum class Resolution { k848x480, k640x480 };
+  enum class Resolution { k848x480, k640x480, k424x240 };
 
-  /// "848x480" or "640x480".
+  /// "848x480", "640x480" or "424x240".
   static bool parseResolution(const std::string& text, Resolution& out);
   static std::string toString(Resolution resolution);
   static CameraIntrinsics intrinsics(Resolution resolution);
