@@ -9,7 +9,8 @@
 #   scripts/fuzz.sh -campaign          every target to FUZZ_RUNS executions (1000000) or
 #                                      FUZZ_MAX_SECONDS (7200), whichever first, then merges the
 #                                      inputs that add coverage into fuzz/corpus/<target>/ (the
-#                                      seeds stay; libFuzzer's -merge=1 keeps only new features)
+#                                      seeds stay; libFuzzer's -merge=1 keeps only new features;
+#                                      inputs of FUZZ_KEEP_BYTES (8192) or more are left out)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${FUZZ_BUILD:-$root/build-fuzz}
@@ -80,11 +81,15 @@ for t in $targets; do
   if [ "$campaign" -eq 1 ] && [ "$crashes" -eq 0 ]; then
     # Seeds first, so that they keep their names; the run's inputs are added only where they
     # bring coverage the corpus did not have.
-    kept="$work/minimized"
-    rm -rf "$kept"
+    # Inputs over FUZZ_KEEP_BYTES stay out of the repository: the corpus is kept small, and
+    # the large ones mostly differ from the small ones only in how many points they carry.
+    kept="$work/minimized" small="$work/small"
+    rm -rf "$kept" "$small"
     cp -r "$root/fuzz/corpus/$t" "$kept"
+    mkdir -p "$small"
+    find "$work/corpus" -type f -size -"${FUZZ_KEEP_BYTES:-8192}"c -exec cp {} "$small/" \;
     ASAN_OPTIONS=detect_leaks=0 "$build/fuzz/fuzz_$t" -merge=1 -timeout=10 -rss_limit_mb=2048 \
-      -max_len=65536 "$kept" "$work/corpus" >"$work/merge.log" 2>&1 &&
+      -max_len=65536 "$kept" "$small" >"$work/merge.log" 2>&1 &&
       { rm -rf "$root/fuzz/corpus/$t"; mv "$kept" "$root/fuzz/corpus/$t"; }
     echo "  $t: corpus $(find "$root/fuzz/corpus/$t" -type f | wc -l) files," \
       "$(du -sk "$root/fuzz/corpus/$t" | cut -f1) KB"
