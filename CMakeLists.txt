@@ -55,58 +55,14 @@ if(PCL_GREENSEG_SANITIZE)
   add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
 
-add_library(pcl_greenseg
-  src/labels.cpp
-  src/parameters.cpp
-  src/parameters_io.cpp
-  src/ground_plane.cpp
-  src/range_filter.cpp
-  src/ground_plane_fitter.cpp
-  src/ground_set_labels.cpp
-  src/column_scan_segmentation.cpp
-  src/sac_plane_ground_segmentation.cpp
-  src/organized_multi_plane_ground_segmentation.cpp
-  src/local_surface_estimation.cpp
-  src/normal_consistency_filter.cpp
-  src/curvature_filter.cpp
-  src/seeded_region_growing.cpp
-  src/organized_projection.cpp
-  src/neighbourhood_bracket.cpp
-  src/sphere_tile_grid.cpp
-  src/thread_team.cpp
-  src/organized_local_surface_estimation.cpp
-  src/lattice_local_surface_estimation.cpp
-  src/voxel_local_surface_estimation.cpp
-  src/voxel_seeded_region_growing.cpp
-  src/halo_surface_refinement.cpp
-  src/organized_seeded_region_growing.cpp
-  src/label_fuser.cpp
-  src/greenseg_pipeline.cpp
-  src/greenseg_result.cpp
-  src/evaluation.cpp
-  src/evaluation_report.cpp
-  src/depth_band_evaluation.cpp
-  src/pcd_io.cpp
-  src/extrinsics.cpp
-  src/tum_trajectory.cpp
-  src/temporal_ground_truth.cpp
-  src/mount_calibration.cpp
-  src/camera_intrinsics.cpp
-  src/intrinsics_io.cpp
-  src/depth_image_io.cpp
-  src/realsense_depth_adapter.cpp
-  src/bag_record_header.cpp
-  src/bag_file.cpp
-  src/bag_chunk_codec.cpp
-  src/ros_bag_reader.cpp
-  src/ros_messages.cpp
-  src/realsense_bag.cpp
-  src/occupancy_grid.cpp
-  src/occupancy_grid_builder.cpp
-  src/rolling_costmap.cpp
-  src/map_server_io.cpp
-  src/grid_evaluation.cpp
-)
+# One library, its sources listed module by module (src/<module>/CMakeLists.txt), the way
+# PCL's modules are laid out: the public headers of a module in include/pcl_greenseg/<module>/,
+# its template bodies in <module>/impl/, private helpers beside their sources.
+set(PCL_GREENSEG_MODULES common io filters features segmentation calibration evaluation mapping)
+add_library(pcl_greenseg "")
+foreach(module ${PCL_GREENSEG_MODULES})
+  add_subdirectory(src/${module})
+endforeach()
 add_library(pcl_greenseg::pcl_greenseg ALIAS pcl_greenseg)
 target_compile_features(pcl_greenseg PUBLIC cxx_std_17)
 target_compile_options(pcl_greenseg PRIVATE ${PCL_GREENSEG_WARNINGS})
@@ -127,19 +83,7 @@ target_link_libraries(pcl_greenseg PRIVATE BZip2::BZip2 ${LZ4_LIBRARY})
 target_include_directories(pcl_greenseg SYSTEM PRIVATE ${LZ4_INCLUDE_DIR})
 
 # The greenhouse D435 simulator (docs/simulator.md), a library of its own on top of the core.
-add_library(pcl_greenseg_sim
-  src/sim/scene_io.cpp src/sim/terrain.cpp src/sim/primitive.cpp src/sim/world.cpp
-  src/sim/greenhouse_builder.cpp src/sim/solar_scenario.cpp src/sim/d435_model.cpp
-  src/sim/depth_renderer.cpp src/sim/trajectory.cpp src/sim/simulation_writer.cpp
-  src/sim/simulation.cpp)
-find_package(Threads REQUIRED)  # frames are written while the next one renders
-target_link_libraries(pcl_greenseg_sim PUBLIC pcl_greenseg PRIVATE Threads::Threads)
-target_compile_options(pcl_greenseg_sim PRIVATE ${PCL_GREENSEG_WARNINGS})
-set_target_properties(pcl_greenseg_sim PROPERTIES
-  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR} POSITION_INDEPENDENT_CODE ON)
-install(TARGETS pcl_greenseg_sim EXPORT pcl_greensegTargets
-  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
-  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+add_subdirectory(src/sim)
 
 option(PCL_GREENSEG_BUILD_FUZZERS "Build the libFuzzer targets (fuzz/, clang only)" OFF)
 if(PCL_GREENSEG_BUILD_FUZZERS)

@@ -25,12 +25,12 @@
 #include <pcl/search/kdtree.h>
 #include <pcl/segmentation/region_growing.h>
 
-#include "pcl_greenseg/extrinsics.h"
-#include "pcl_greenseg/greenseg_pipeline.h"
-#include "pcl_greenseg/greenseg_result.h"
-#include "pcl_greenseg/labels.h"
-#include "pcl_greenseg/parameters.h"
-#include "pcl_greenseg/pcd_io.h"
+#include "pcl_greenseg/common/labels.h"
+#include "pcl_greenseg/common/parameters.h"
+#include "pcl_greenseg/io/extrinsics.h"
+#include "pcl_greenseg/io/pcd_io.h"
+#include "pcl_greenseg/segmentation/greenseg_pipeline.h"
+#include "pcl_greenseg/segmentation/greenseg_result.h"
 
 #include "frame_resampler.h"
 #include "naive_pcl_baseline.h"

@@ -22,8 +22,8 @@ foreach(name ${PCL_GREENSEG_FUZZERS})
                                          -fsanitize=fuzzer)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
 endforeach()
-# The codec is internal to the library (src/bag_chunk_codec.h).
-target_include_directories(fuzz_bag_chunk PRIVATE ${PROJECT_SOURCE_DIR}/src)
+# The codec is internal to the library (src/io/bag_chunk_codec.h).
+target_include_directories(fuzz_bag_chunk PRIVATE ${PROJECT_SOURCE_DIR}/src/io)
 add_custom_target(fuzzers DEPENDS ${PCL_GREENSEG_FUZZERS})
 
 # Writes the seed corpora (fuzz/corpus/) from the real data: not a fuzzer, run by hand.
@@ -31,5 +31,5 @@ add_executable(fuzz_make_seeds make_seeds.cpp)
 target_link_libraries(fuzz_make_seeds PRIVATE pcl_greenseg PNG::PNG TIFF::TIFF BZip2::BZip2
                                               ${LZ4_LIBRARY})
 target_include_directories(fuzz_make_seeds PRIVATE ${PROJECT_SOURCE_DIR}/test
-                                                   ${PROJECT_SOURCE_DIR}/src)
+                                                   ${PROJECT_SOURCE_DIR}/src/io)
 target_compile_options(fuzz_make_seeds PRIVATE ${PCL_GREENSEG_WARNINGS})

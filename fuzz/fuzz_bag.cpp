@@ -1,10 +1,10 @@
 // RealSense .bag recordings: RosBagReader (records, index, chunks, LZ4/BZ2 decompression;
-// src/ros_bag_reader.cpp, src/bag_*.cpp) and RealSenseBag on top of it (streams,
-// camera_info, depth frames; src/realsense_bag.cpp, src/ros_messages.cpp).
+// src/io/ros_bag_reader.cpp, src/bag_*.cpp) and RealSenseBag on top of it (streams,
+// camera_info, depth frames; src/io/realsense_bag.cpp, src/io/ros_messages.cpp).
 
 #include "fuzz_common.h"
-#include "pcl_greenseg/realsense_bag.h"
-#include "pcl_greenseg/ros_bag_reader.h"
+#include "pcl_greenseg/io/realsense_bag.h"
+#include "pcl_greenseg/io/ros_bag_reader.h"
 
 namespace {
 

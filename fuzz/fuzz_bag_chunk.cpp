@@ -1,4 +1,4 @@
-// Chunk decompression alone (src/bag_chunk_codec.cpp), where a whole bag would spend most
+// Chunk decompression alone (src/io/bag_chunk_codec.cpp), where a whole bag would spend most
 // mutations on record framing: byte 0 picks none / lz4 / bz2, bytes 1-4 are the chunk
 // header's "size" field (little-endian), the rest is the chunk's data.
 

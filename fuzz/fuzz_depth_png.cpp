@@ -1,4 +1,4 @@
-// Depth and colour PNGs through loadDepthImage / loadColorImage (src/depth_image_io.cpp).
+// Depth and colour PNGs through loadDepthImage / loadColorImage (src/io/depth_image_io.cpp).
 // Inputs without the PNG signature get it prepended, so that mutations stay in libpng's
 // reader instead of ending at the signature check.
 
@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "fuzz_common.h"
-#include "pcl_greenseg/depth_image_io.h"
+#include "fuzz_image_readers.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static const std::uint8_t kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
@@ -15,14 +15,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     bytes.assign(kSignature, kSignature + sizeof kSignature);
   bytes.insert(bytes.end(), data, data + size);
   const std::string path = greenseg_fuzz::inputFile().write(bytes.data(), bytes.size());
-  std::string error;
-  pcl_greenseg::DepthImage depth;
-  if (pcl_greenseg::loadDepthImage(path, depth, error) &&
-      depth.data.size() != std::size_t{depth.width} * depth.height)
-    std::abort();
-  pcl_greenseg::ColorImage color;
-  if (pcl_greenseg::loadColorImage(path, color, error) &&
-      color.rgb.size() != std::size_t{3} * color.width * color.height)
-    std::abort();
+  greenseg_fuzz::readImageBothWays(path);
   return 0;
 }

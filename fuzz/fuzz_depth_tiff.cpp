@@ -1,4 +1,4 @@
-// Depth and colour TIFFs through loadDepthImage / loadColorImage (src/depth_image_io.cpp).
+// Depth and colour TIFFs through loadDepthImage / loadColorImage (src/io/depth_image_io.cpp).
 // Inputs without a TIFF byte-order mark get a little-endian one prepended, so that mutations
 // stay in libtiff's directory and strip/tile readers.
 
@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "fuzz_common.h"
-#include "pcl_greenseg/depth_image_io.h"
+#include "fuzz_image_readers.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static const std::uint8_t kLittle[4] = {'I', 'I', 42, 0};
@@ -16,14 +16,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     bytes.assign(kLittle, kLittle + 4);
   bytes.insert(bytes.end(), data, data + size);
   const std::string path = greenseg_fuzz::inputFile().write(bytes.data(), bytes.size());
-  std::string error;
-  pcl_greenseg::DepthImage depth;
-  if (pcl_greenseg::loadDepthImage(path, depth, error) &&
-      depth.data.size() != std::size_t{depth.width} * depth.height)
-    std::abort();
-  pcl_greenseg::ColorImage color;
-  if (pcl_greenseg::loadColorImage(path, color, error) &&
-      color.rgb.size() != std::size_t{3} * color.width * color.height)
-    std::abort();
+  greenseg_fuzz::readImageBothWays(path);
   return 0;
 }

@@ -1,8 +1,8 @@
-// Extrinsics text (src/extrinsics.cpp): the command-line forms (12 numbers, x,y,z,r,p,y),
+// Extrinsics text (src/io/extrinsics.cpp): the command-line forms (12 numbers, x,y,z,r,p,y),
 // the YAML file and the per-frame table. Every accepted transform must be a rotation.
 
 #include "fuzz_common.h"
-#include "pcl_greenseg/extrinsics.h"
+#include "pcl_greenseg/io/extrinsics.h"
 
 namespace {
 

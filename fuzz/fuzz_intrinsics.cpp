@@ -1,8 +1,8 @@
-// Intrinsics files (src/intrinsics_io.cpp): ROS camera_info YAML, the library's JSON, OpenCV
+// Intrinsics files (src/io/intrinsics_io.cpp): ROS camera_info YAML, the library's JSON, OpenCV
 // and PCL XML, with and without a known image size. Every accepted result must validate().
 
 #include "fuzz_common.h"
-#include "pcl_greenseg/intrinsics_io.h"
+#include "pcl_greenseg/io/intrinsics_io.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string path = greenseg_fuzz::inputFile().write(data, size);

@@ -1,8 +1,8 @@
-// The YAML parameter file (src/parameters_io.cpp). Every accepted set must validate() and
+// The YAML parameter file (src/io/parameters_io.cpp). Every accepted set must validate() and
 // survive toYaml -> parseParameters unchanged in its text.
 
 #include "fuzz_common.h"
-#include "pcl_greenseg/parameters_io.h"
+#include "pcl_greenseg/io/parameters_io.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);

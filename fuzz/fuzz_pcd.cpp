@@ -1,7 +1,7 @@
-// The PCD loader every tool uses (src/pcd_io.cpp loadPCD, then toXYZL), not PCL's reader.
+// The PCD loader every tool uses (src/io/pcd_io.cpp loadPCD, then toXYZL), not PCL's reader.
 
 #include "fuzz_common.h"
-#include "pcl_greenseg/pcd_io.h"
+#include "pcl_greenseg/io/pcd_io.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string path = greenseg_fuzz::inputFile().write(data, size, "input.pcd");

@@ -23,8 +23,8 @@
 #include <pcl/point_types.h>
 
 #include "fuzz_common.h"
-#include "pcl_greenseg/extrinsics.h"
-#include "pcl_greenseg/greenseg_pipeline.h"
+#include "pcl_greenseg/io/extrinsics.h"
+#include "pcl_greenseg/segmentation/greenseg_pipeline.h"
 
 namespace {
 

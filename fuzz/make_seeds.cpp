@@ -19,12 +19,12 @@
 #include <pcl/io/pcd_io.h>
 
 #include "bag_test_writer.h"
-#include "pcl_greenseg/depth_image_io.h"
-#include "pcl_greenseg/extrinsics.h"
-#include "pcl_greenseg/pcd_io.h"
-#include "pcl_greenseg/realsense_bag.h"
-#include "pcl_greenseg/ros_bag_reader.h"
-#include "pcl_greenseg/ros_messages.h"
+#include "pcl_greenseg/io/depth_image_io.h"
+#include "pcl_greenseg/io/extrinsics.h"
+#include "pcl_greenseg/io/pcd_io.h"
+#include "pcl_greenseg/io/realsense_bag.h"
+#include "pcl_greenseg/io/ros_bag_reader.h"
+#include "pcl_greenseg/io/ros_messages.h"
 
 namespace fs = std::filesystem;
 using Bytes = std::vector<std::uint8_t>;
@@ -202,8 +202,7 @@ void textSeeds(const fs::path& bundled, const fs::path& repo) {
     copyHead("intrinsics", file, repo / "config" / file, 4096);
   copyHead("intrinsics", "pcl_floor_intrinsics.xml", bundled / "pcl_floor/tiff/intrinsics.xml",
            4096);
-  copyHead("intrinsics", "cape_tunnel_calib.xml", bundled / "rgbd/cape_tunnel_calib.xml",
-           4096);
+  copyHead("intrinsics", "cape_tunnel_calib.xml", bundled / "rgbd/cape_tunnel_calib.xml", 4096);
   // ROS camera_info YAML with the D435's values (config/intrinsics_d435_640x480.json).
   saveText("intrinsics", "d435_camera_info.yaml",
            "image_width: 640\nimage_height: 480\ncamera_name: depth\n"

@@ -9,15 +9,15 @@
 #include <pybind11/stl.h>
 
 #include "numpy_input.h"
-#include "pcl_greenseg/depth_image_io.h"
-#include "pcl_greenseg/evaluation.h"
-#include "pcl_greenseg/extrinsics.h"
-#include "pcl_greenseg/greenseg_pipeline.h"
-#include "pcl_greenseg/intrinsics_io.h"
-#include "pcl_greenseg/parameters_io.h"
-#include "pcl_greenseg/pcd_io.h"
-#include "pcl_greenseg/realsense_bag.h"
-#include "pcl_greenseg/realsense_depth_adapter.h"
+#include "pcl_greenseg/evaluation/evaluation.h"
+#include "pcl_greenseg/io/depth_image_io.h"
+#include "pcl_greenseg/io/extrinsics.h"
+#include "pcl_greenseg/io/intrinsics_io.h"
+#include "pcl_greenseg/io/parameters_io.h"
+#include "pcl_greenseg/io/pcd_io.h"
+#include "pcl_greenseg/io/realsense_bag.h"
+#include "pcl_greenseg/io/realsense_depth_adapter.h"
+#include "pcl_greenseg/segmentation/greenseg_pipeline.h"
 #include "segmentation_result.h"
 
 namespace py = pybind11;

@@ -1,6 +1,6 @@
 #include "numpy_input.h"
 
-#include "pcl_greenseg/extrinsics.h"
+#include "pcl_greenseg/io/extrinsics.h"
 
 #include <cmath>
 #include <cstring>

@@ -7,7 +7,7 @@
 #include <pybind11/pybind11.h>
 #include <Eigen/Geometry>
 
-#include "pcl_greenseg/depth_image_io.h"
+#include "pcl_greenseg/io/depth_image_io.h"
 
 namespace pcl_greenseg::python {
 

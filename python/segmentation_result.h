@@ -7,7 +7,7 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
-#include "pcl_greenseg/greenseg_result.h"
+#include "pcl_greenseg/segmentation/greenseg_result.h"
 
 namespace pcl_greenseg::python {
 

@@ -10,15 +10,15 @@
 
 #include <pcl/common/transforms.h>
 
-#include <pcl_greenseg/curvature_filter.h>
-#include <pcl_greenseg/extrinsics.h>
-#include <pcl_greenseg/ground_plane_fitter.h>
-#include <pcl_greenseg/label_fuser.h>
-#include <pcl_greenseg/local_surface_estimation.h>
-#include <pcl_greenseg/normal_consistency_filter.h>
-#include <pcl_greenseg/pcd_io.h>
-#include <pcl_greenseg/range_filter.h>
-#include <pcl_greenseg/seeded_region_growing.h>
+#include <pcl_greenseg/features/local_surface_estimation.h>
+#include <pcl_greenseg/filters/curvature_filter.h>
+#include <pcl_greenseg/filters/normal_consistency_filter.h>
+#include <pcl_greenseg/filters/range_filter.h>
+#include <pcl_greenseg/io/extrinsics.h>
+#include <pcl_greenseg/io/pcd_io.h>
+#include <pcl_greenseg/segmentation/ground_plane_fitter.h>
+#include <pcl_greenseg/segmentation/label_fuser.h>
+#include <pcl_greenseg/segmentation/seeded_region_growing.h>
 
 using Point = pcl::PointXYZL;
 
@@ -31,7 +31,8 @@ int main(int argc, char** argv) {
   pcl_greenseg::PCDCloud file;
   auto cloud = pcl::make_shared<pcl::PointCloud<Point>>();
   pcl_greenseg::Extrinsics camera_to_base;
-  if (!pcl_greenseg::loadPCD(argv[1], file, error) || !pcl_greenseg::toXYZL(file.blob, *cloud, error) ||
+  if (!pcl_greenseg::loadPCD(argv[1], file, error) ||
+      !pcl_greenseg::toXYZL(file.blob, *cloud, error) ||
       !pcl_greenseg::parseTransform(argv[2], camera_to_base, error)) {
     std::fprintf(stderr, "%s\n", error.c_str());
     return 1;
@@ -114,10 +115,11 @@ int main(int argc, char** argv) {
   pcl::PointCloud<Point> fused;
   fuser.filter(fused);
 
-  std::printf("valid %zu, base ground %zu, rho >= rho_min %zu, kappa <= kappa_max %zu, "
-              "verified ground %zu, obstacle cloud %zu\n",
-              valid->size(), ground->size(), rho_ok->size(), candidates->size(),
-              clusters.empty() ? std::size_t{0} : clusters.front().indices.size(),
-              fuser.getObstacleIndices().size());
+  std::printf(
+      "valid %zu, base ground %zu, rho >= rho_min %zu, kappa <= kappa_max %zu, "
+      "verified ground %zu, obstacle cloud %zu\n",
+      valid->size(), ground->size(), rho_ok->size(), candidates->size(),
+      clusters.empty() ? std::size_t{0} : clusters.front().indices.size(),
+      fuser.getObstacleIndices().size());
   return 0;
 }

@@ -9,9 +9,9 @@
 #include <cstdio>
 #include <string>
 
-#include <pcl_greenseg/extrinsics.h>
-#include <pcl_greenseg/greenseg_pipeline.h>
-#include <pcl_greenseg/pcd_io.h>
+#include <pcl_greenseg/io/extrinsics.h>
+#include <pcl_greenseg/io/pcd_io.h>
+#include <pcl_greenseg/segmentation/greenseg_pipeline.h>
 
 int main(int argc, char** argv) {
   if (argc < 2) {
@@ -21,7 +21,8 @@ int main(int argc, char** argv) {
   std::string error;
   pcl_greenseg::PCDCloud file;
   pcl::PointCloud<pcl::PointXYZL> cloud;
-  if (!pcl_greenseg::loadPCD(argv[1], file, error) || !pcl_greenseg::toXYZL(file.blob, cloud, error)) {
+  if (!pcl_greenseg::loadPCD(argv[1], file, error) ||
+      !pcl_greenseg::toXYZL(file.blob, cloud, error)) {
     std::fprintf(stderr, "%s\n", error.c_str());
     return 1;
   }

@@ -20,8 +20,8 @@
 #include <utility>
 #include <vector>
 
-#include "pcl_greenseg/ros_messages.h"
-#include "pcl_greenseg/ros_time.h"
+#include "pcl_greenseg/io/ros_messages.h"
+#include "pcl_greenseg/io/ros_time.h"
 
 namespace bag_test {
 

@@ -15,8 +15,8 @@
 #include <vector>
 
 #include "bag_test_writer.h"
-#include "pcl_greenseg/pcd_io.h"
-#include "pcl_greenseg/ros_messages.h"
+#include "pcl_greenseg/io/pcd_io.h"
+#include "pcl_greenseg/io/ros_messages.h"
 #include "tool_test_support.h"
 
 namespace pcl_greenseg::test {

@@ -6,7 +6,7 @@
 
 #include <Eigen/LU>
 
-#include "pcl_greenseg/camera_intrinsics.h"
+#include "pcl_greenseg/io/camera_intrinsics.h"
 
 using pcl_greenseg::CameraIntrinsics;
 using pcl_greenseg::DistortionModel;

@@ -19,10 +19,10 @@
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 
-#include "pcl_greenseg/column_scan_segmentation.h"
-#include "pcl_greenseg/evaluation.h"
-#include "pcl_greenseg/extrinsics.h"
-#include "pcl_greenseg/pcd_io.h"
+#include "pcl_greenseg/evaluation/evaluation.h"
+#include "pcl_greenseg/io/extrinsics.h"
+#include "pcl_greenseg/io/pcd_io.h"
+#include "pcl_greenseg/segmentation/column_scan_segmentation.h"
 
 namespace pcl_greenseg::test {
 namespace {

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "pcl_greenseg/map_server_io.h"
+#include "pcl_greenseg/mapping/map_server_io.h"
 #include "tool_test_support.h"
 
 namespace pcl_greenseg::test {

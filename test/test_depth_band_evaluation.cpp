@@ -12,8 +12,8 @@
 #include <pcl/point_types.h>
 #include <Eigen/Geometry>
 
-#include "pcl_greenseg/depth_band_evaluation.h"
-#include "pcl_greenseg/point_types.h"
+#include "pcl_greenseg/common/point_types.h"
+#include "pcl_greenseg/evaluation/depth_band_evaluation.h"
 
 namespace {
 

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "pcl_greenseg/depth_image_io.h"
+#include "pcl_greenseg/io/depth_image_io.h"
 #include "temp_folder.h"
 
 namespace fs = std::filesystem;

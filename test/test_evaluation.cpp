@@ -13,8 +13,8 @@
 #include <pcl/point_types.h>
 #include <nlohmann/json.hpp>
 
-#include "pcl_greenseg/evaluation.h"
-#include "pcl_greenseg/evaluation_report.h"
+#include "pcl_greenseg/evaluation/evaluation.h"
+#include "pcl_greenseg/evaluation/evaluation_report.h"
 
 using pcl_greenseg::ClassMetrics;
 using pcl_greenseg::ConfusionMatrix;

@@ -7,7 +7,7 @@
 #include <map>
 #include <string>
 
-#include "pcl_greenseg/extrinsics.h"
+#include "pcl_greenseg/io/extrinsics.h"
 #include "temp_folder.h"
 
 namespace fs = std::filesystem;

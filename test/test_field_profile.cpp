@@ -7,11 +7,11 @@
 
 #include <pcl/point_types.h>
 
-#include "pcl_greenseg/extrinsics.h"
-#include "pcl_greenseg/greenseg_pipeline.h"
-#include "pcl_greenseg/labels.h"
-#include "pcl_greenseg/parameters.h"
-#include "pcl_greenseg/parameters_io.h"
+#include "pcl_greenseg/common/labels.h"
+#include "pcl_greenseg/common/parameters.h"
+#include "pcl_greenseg/io/extrinsics.h"
+#include "pcl_greenseg/io/parameters_io.h"
+#include "pcl_greenseg/segmentation/greenseg_pipeline.h"
 #include "ray_cast_scene.h"
 
 namespace pcl_greenseg::test {

@@ -8,10 +8,10 @@
 #include <iterator>
 #include <string>
 
-#include "pcl_greenseg/extrinsics.h"
-#include "pcl_greenseg/intrinsics_io.h"
-#include "pcl_greenseg/parameters_io.h"
-#include "pcl_greenseg/realsense_bag.h"
+#include "pcl_greenseg/io/extrinsics.h"
+#include "pcl_greenseg/io/intrinsics_io.h"
+#include "pcl_greenseg/io/parameters_io.h"
+#include "pcl_greenseg/io/realsense_bag.h"
 
 namespace fs = std::filesystem;
 

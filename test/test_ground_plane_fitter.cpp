@@ -4,7 +4,7 @@
 #include <random>
 #include <vector>
 
-#include "pcl_greenseg/ground_plane_fitter.h"
+#include "pcl_greenseg/segmentation/ground_plane_fitter.h"
 #include "synthetic_scenes.h"
 
 namespace pcl_greenseg::test {

@@ -5,7 +5,7 @@
 #include <fstream>
 #include <string>
 
-#include "pcl_greenseg/intrinsics_io.h"
+#include "pcl_greenseg/io/intrinsics_io.h"
 #include "temp_folder.h"
 
 namespace fs = std::filesystem;

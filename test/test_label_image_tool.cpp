@@ -2,8 +2,8 @@
 
 #include <pcl/io/pcd_io.h>
 
-#include "pcl_greenseg/depth_image_io.h"
-#include "pcl_greenseg/labels.h"
+#include "pcl_greenseg/common/labels.h"
+#include "pcl_greenseg/io/depth_image_io.h"
 #include "tool_test_support.h"
 
 namespace pcl_greenseg::test {

@@ -2,7 +2,7 @@
 
 #include <cstring>
 
-#include "pcl_greenseg/labels.h"
+#include "pcl_greenseg/common/labels.h"
 
 using pcl_greenseg::decodeLabel;
 using pcl_greenseg::encodeLabel;

@@ -10,12 +10,12 @@
 #include <pcl/common/transforms.h>
 #include <pcl/point_types.h>
 
-#include "pcl_greenseg/extrinsics.h"
-#include "pcl_greenseg/greenseg_pipeline.h"
-#include "pcl_greenseg/ground_plane_fitter.h"
-#include "pcl_greenseg/labels.h"
-#include "pcl_greenseg/lattice_local_surface_estimation.h"
-#include "pcl_greenseg/organized_projection.h"
+#include "pcl_greenseg/common/labels.h"
+#include "pcl_greenseg/features/lattice_local_surface_estimation.h"
+#include "pcl_greenseg/features/organized_projection.h"
+#include "pcl_greenseg/io/extrinsics.h"
+#include "pcl_greenseg/segmentation/greenseg_pipeline.h"
+#include "pcl_greenseg/segmentation/ground_plane_fitter.h"
 #include "ray_cast_scene.h"
 
 namespace pcl_greenseg::test {

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "pcl_greenseg/local_surface_estimation.h"
+#include "pcl_greenseg/features/local_surface_estimation.h"
 #include "synthetic_scenes.h"
 
 namespace pcl_greenseg::test {
@@ -86,7 +86,7 @@ TEST(LocalSurfaceEstimation, ComputeAlignedLaysNormalsOutPerInputPoint) {
   EXPECT_EQ(normals.height, cloud->height);
   EXPECT_NEAR(normals[10 * 43 + 20].normal_z, 1.0F, 1e-6);
   EXPECT_EQ(counts[10 * 43 + 20], 57U);
-  EXPECT_GT(counts[5], 0U);  // an edge point: half a disc
+  EXPECT_GT(counts[5], 0U);                      // an edge point: half a disc
   EXPECT_TRUE(std::isnan(normals[6].normal_z));  // not asked for
   EXPECT_EQ(counts[6], 0U);
 }

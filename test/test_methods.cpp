@@ -7,8 +7,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "pcl_greenseg/extrinsics.h"
-#include "pcl_greenseg/greenseg_pipeline.h"
+#include "pcl_greenseg/io/extrinsics.h"
+#include "pcl_greenseg/segmentation/greenseg_pipeline.h"
 #include "ray_cast_scene.h"
 
 namespace pcl_greenseg::test {

@@ -6,9 +6,9 @@
 #include <cmath>
 #include <map>
 
-#include "pcl_greenseg/extrinsics.h"
-#include "pcl_greenseg/mount_calibration.h"
-#include "pcl_greenseg/pcd_io.h"
+#include "pcl_greenseg/calibration/mount_calibration.h"
+#include "pcl_greenseg/io/extrinsics.h"
+#include "pcl_greenseg/io/pcd_io.h"
 #include "synthetic_scenes.h"
 #include "temp_folder.h"
 #include "tool_test_support.h"

@@ -10,7 +10,7 @@
 
 #include <Eigen/Eigenvalues>
 
-#include "pcl_greenseg/neighbourhood_bracket.h"
+#include "pcl_greenseg/features/neighbourhood_bracket.h"
 
 namespace pcl_greenseg::test {
 namespace {

@@ -10,11 +10,11 @@
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 
-#include "pcl_greenseg/grid_evaluation.h"
-#include "pcl_greenseg/labels.h"
-#include "pcl_greenseg/map_server_io.h"
-#include "pcl_greenseg/occupancy_grid_builder.h"
-#include "pcl_greenseg/rolling_costmap.h"
+#include "pcl_greenseg/common/labels.h"
+#include "pcl_greenseg/evaluation/grid_evaluation.h"
+#include "pcl_greenseg/mapping/map_server_io.h"
+#include "pcl_greenseg/mapping/occupancy_grid_builder.h"
+#include "pcl_greenseg/mapping/rolling_costmap.h"
 #include "temp_folder.h"
 
 namespace pcl_greenseg {

@@ -17,14 +17,14 @@
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 
-#include "pcl_greenseg/depth_image_io.h"
-#include "pcl_greenseg/evaluation.h"
-#include "pcl_greenseg/evaluation_report.h"
-#include "pcl_greenseg/extrinsics.h"
-#include "pcl_greenseg/greenseg_pipeline.h"
-#include "pcl_greenseg/intrinsics_io.h"
-#include "pcl_greenseg/pcd_io.h"
-#include "pcl_greenseg/realsense_depth_adapter.h"
+#include "pcl_greenseg/evaluation/evaluation.h"
+#include "pcl_greenseg/evaluation/evaluation_report.h"
+#include "pcl_greenseg/io/depth_image_io.h"
+#include "pcl_greenseg/io/extrinsics.h"
+#include "pcl_greenseg/io/intrinsics_io.h"
+#include "pcl_greenseg/io/pcd_io.h"
+#include "pcl_greenseg/io/realsense_depth_adapter.h"
+#include "pcl_greenseg/segmentation/greenseg_pipeline.h"
 
 namespace pcl_greenseg::test {
 namespace {

@@ -9,13 +9,13 @@
 #include <pcl/common/transforms.h>
 #include <pcl/point_types.h>
 
-#include "pcl_greenseg/extrinsics.h"
-#include "pcl_greenseg/greenseg_pipeline.h"
-#include "pcl_greenseg/local_surface_estimation.h"
-#include "pcl_greenseg/organized_local_surface_estimation.h"
-#include "pcl_greenseg/organized_projection.h"
-#include "pcl_greenseg/organized_seeded_region_growing.h"
-#include "pcl_greenseg/seeded_region_growing.h"
+#include "pcl_greenseg/features/local_surface_estimation.h"
+#include "pcl_greenseg/features/organized_local_surface_estimation.h"
+#include "pcl_greenseg/features/organized_projection.h"
+#include "pcl_greenseg/io/extrinsics.h"
+#include "pcl_greenseg/segmentation/greenseg_pipeline.h"
+#include "pcl_greenseg/segmentation/organized_seeded_region_growing.h"
+#include "pcl_greenseg/segmentation/seeded_region_growing.h"
 #include "ray_cast_scene.h"
 
 namespace pcl_greenseg::test {

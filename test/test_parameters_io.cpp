@@ -10,8 +10,8 @@
 #include <random>
 #include <string>
 
-#include "pcl_greenseg/parameters_io.h"
-#include "pcl_greenseg/pcd_io.h"
+#include "pcl_greenseg/io/parameters_io.h"
+#include "pcl_greenseg/io/pcd_io.h"
 #include "temp_folder.h"
 
 namespace fs = std::filesystem;

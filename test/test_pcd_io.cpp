@@ -12,7 +12,7 @@
 
 #include <pcl/conversions.h>
 
-#include "pcl_greenseg/pcd_io.h"
+#include "pcl_greenseg/io/pcd_io.h"
 #include "temp_folder.h"
 
 namespace fs = std::filesystem;

@@ -19,13 +19,13 @@
 #include <pcl/point_types.h>
 #include <Eigen/Geometry>
 
-#include "pcl_greenseg/evaluation.h"
-#include "pcl_greenseg/extrinsics.h"
-#include "pcl_greenseg/ground_plane_fitter.h"
-#include "pcl_greenseg/organized_multi_plane_ground_segmentation.h"
-#include "pcl_greenseg/pcd_io.h"
-#include "pcl_greenseg/range_filter.h"
-#include "pcl_greenseg/sac_plane_ground_segmentation.h"
+#include "pcl_greenseg/evaluation/evaluation.h"
+#include "pcl_greenseg/filters/range_filter.h"
+#include "pcl_greenseg/io/extrinsics.h"
+#include "pcl_greenseg/io/pcd_io.h"
+#include "pcl_greenseg/segmentation/ground_plane_fitter.h"
+#include "pcl_greenseg/segmentation/organized_multi_plane_ground_segmentation.h"
+#include "pcl_greenseg/segmentation/sac_plane_ground_segmentation.h"
 #include "synthetic_scenes.h"
 
 namespace pcl_greenseg::test {

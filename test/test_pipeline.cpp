@@ -4,7 +4,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include "pcl_greenseg/greenseg_pipeline.h"
+#include "pcl_greenseg/segmentation/greenseg_pipeline.h"
 #include "synthetic_scenes.h"
 
 namespace pcl_greenseg::test {

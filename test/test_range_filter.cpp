@@ -1,6 +1,6 @@
 #include <gtest/gtest.h>
 
-#include "pcl_greenseg/range_filter.h"
+#include "pcl_greenseg/filters/range_filter.h"
 #include "synthetic_scenes.h"
 
 namespace pcl_greenseg::test {

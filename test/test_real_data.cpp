@@ -8,10 +8,10 @@
 #include <map>
 #include <string>
 
-#include "pcl_greenseg/evaluation.h"
-#include "pcl_greenseg/extrinsics.h"
-#include "pcl_greenseg/greenseg_pipeline.h"
-#include "pcl_greenseg/pcd_io.h"
+#include "pcl_greenseg/evaluation/evaluation.h"
+#include "pcl_greenseg/io/extrinsics.h"
+#include "pcl_greenseg/io/pcd_io.h"
+#include "pcl_greenseg/segmentation/greenseg_pipeline.h"
 
 namespace pcl_greenseg::test {
 namespace {

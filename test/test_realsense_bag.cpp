@@ -12,8 +12,8 @@
 #include <vector>
 
 #include "bag_test_writer.h"
-#include "pcl_greenseg/realsense_bag.h"
-#include "pcl_greenseg/ros_messages.h"
+#include "pcl_greenseg/io/realsense_bag.h"
+#include "pcl_greenseg/io/ros_messages.h"
 
 using bag_test::Bytes;
 using pcl_greenseg::DepthFrame;

@@ -8,9 +8,9 @@
 
 #include <pcl/io/pcd_io.h>
 
-#include "pcl_greenseg/depth_image_io.h"
-#include "pcl_greenseg/intrinsics_io.h"
-#include "pcl_greenseg/realsense_depth_adapter.h"
+#include "pcl_greenseg/io/depth_image_io.h"
+#include "pcl_greenseg/io/intrinsics_io.h"
+#include "pcl_greenseg/io/realsense_depth_adapter.h"
 
 using pcl_greenseg::CameraIntrinsics;
 using pcl_greenseg::ColorImage;
@@ -105,7 +105,8 @@ TEST(RealSenseDepthAdapter, MatchesThePclFloorOrganizedPcds) {
   // PCL's floor frames as 16-bit TIFFs (mm) and as the organized clouds PCL shipped with them.
   const CameraIntrinsics k = loadK(kData + "/pcl_floor/tiff/intrinsics.xml", 640, 480);
   RealSenseDepthAdapter adapter(k);
-  // The first frame is the demo's (data/pcl_floor), the two after it are in data/pcl_floor/sequence.
+  // The first frame is the demo's (data/pcl_floor), the two after it are in
+  // data/pcl_floor/sequence.
   for (const char* frame : {"frame_20121214T142255.814212", "sequence/frame_20121214T142256.068683",
                             "sequence/frame_20121214T142256.332395"}) {
     const std::string name = fs::path(frame).filename().string();

@@ -3,12 +3,12 @@
 #include <algorithm>
 #include <limits>
 
-#include "pcl_greenseg/label_fuser.h"
-#include "pcl_greenseg/labels.h"
-#include "pcl_greenseg/organized_projection.h"
-#include "pcl_greenseg/organized_seeded_region_growing.h"
-#include "pcl_greenseg/parameters.h"
-#include "pcl_greenseg/seeded_region_growing.h"
+#include "pcl_greenseg/common/labels.h"
+#include "pcl_greenseg/common/parameters.h"
+#include "pcl_greenseg/features/organized_projection.h"
+#include "pcl_greenseg/segmentation/label_fuser.h"
+#include "pcl_greenseg/segmentation/organized_seeded_region_growing.h"
+#include "pcl_greenseg/segmentation/seeded_region_growing.h"
 #include "synthetic_scenes.h"
 
 namespace pcl_greenseg::test {

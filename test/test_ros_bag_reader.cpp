@@ -6,8 +6,8 @@
 #include <vector>
 
 #include "bag_test_writer.h"
-#include "pcl_greenseg/ros_bag_reader.h"
-#include "pcl_greenseg/ros_messages.h"
+#include "pcl_greenseg/io/ros_bag_reader.h"
+#include "pcl_greenseg/io/ros_messages.h"
 
 using bag_test::Bytes;
 using pcl_greenseg::BagConnection;

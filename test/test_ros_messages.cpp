@@ -3,7 +3,7 @@
 #include <string>
 
 #include "bag_test_writer.h"
-#include "pcl_greenseg/ros_messages.h"
+#include "pcl_greenseg/io/ros_messages.h"
 
 using bag_test::Bytes;
 using pcl_greenseg::RosCameraInfo;

@@ -15,8 +15,8 @@
 #include <gtest/gtest.h>
 #include <pcl/conversions.h>
 
-#include "pcl_greenseg/extrinsics.h"
-#include "pcl_greenseg/pcd_io.h"
+#include "pcl_greenseg/io/extrinsics.h"
+#include "pcl_greenseg/io/pcd_io.h"
 #include "pcl_greenseg/sim/d435_model.h"
 #include "pcl_greenseg/sim/greenhouse_builder.h"
 #include "pcl_greenseg/sim/scene_io.h"

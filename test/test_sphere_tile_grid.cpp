@@ -11,7 +11,7 @@
 
 #include <Eigen/Core>
 
-#include "pcl_greenseg/sphere_tile_grid.h"
+#include "pcl_greenseg/features/sphere_tile_grid.h"
 
 namespace pcl_greenseg::test {
 namespace {

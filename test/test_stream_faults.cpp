@@ -11,9 +11,9 @@
 #include <string>
 #include <vector>
 
-#include "pcl_greenseg/extrinsics.h"
-#include "pcl_greenseg/greenseg_pipeline.h"
-#include "pcl_greenseg/pcd_io.h"
+#include "pcl_greenseg/io/extrinsics.h"
+#include "pcl_greenseg/io/pcd_io.h"
+#include "pcl_greenseg/segmentation/greenseg_pipeline.h"
 
 namespace pcl_greenseg::test {
 namespace {

@@ -17,9 +17,9 @@
 #include <pcl/point_types.h>
 #include <nlohmann/json.hpp>
 
-#include "pcl_greenseg/extrinsics.h"
-#include "pcl_greenseg/temporal_ground_truth.h"
-#include "pcl_greenseg/tum_trajectory.h"
+#include "pcl_greenseg/evaluation/temporal_ground_truth.h"
+#include "pcl_greenseg/io/extrinsics.h"
+#include "pcl_greenseg/io/tum_trajectory.h"
 #include "temp_folder.h"
 
 using pcl_greenseg::PsiDenominator;

@@ -9,7 +9,7 @@
 #include <thread>
 #include <vector>
 
-#include "pcl_greenseg/thread_team.h"
+#include "pcl_greenseg/common/thread_team.h"
 
 namespace pcl_greenseg::test {
 namespace {

@@ -11,8 +11,8 @@
 #include <pcl/io/pcd_io.h>
 #include <nlohmann/json.hpp>
 
-#include "pcl_greenseg/parameters.h"
-#include "pcl_greenseg/parameters_io.h"
+#include "pcl_greenseg/common/parameters.h"
+#include "pcl_greenseg/io/parameters_io.h"
 #include "synthetic_scenes.h"
 #include "tool_test_support.h"
 

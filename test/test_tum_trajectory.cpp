@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "pcl_greenseg/tum_trajectory.h"
+#include "pcl_greenseg/io/tum_trajectory.h"
 #include "temp_folder.h"
 
 using pcl_greenseg::formatTumTrajectory;

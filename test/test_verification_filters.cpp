@@ -3,8 +3,8 @@
 #include <cmath>
 #include <limits>
 
-#include "pcl_greenseg/curvature_filter.h"
-#include "pcl_greenseg/normal_consistency_filter.h"
+#include "pcl_greenseg/filters/curvature_filter.h"
+#include "pcl_greenseg/filters/normal_consistency_filter.h"
 #include "synthetic_scenes.h"
 
 namespace pcl_greenseg::test {

@@ -20,7 +20,7 @@
 #include <pcl/io/pcd_io.h>
 #include <pcl/point_cloud.h>
 
-#include "pcl_greenseg/point_types.h"
+#include "pcl_greenseg/common/point_types.h"
 
 namespace pcl_greenseg::test {
 

@@ -3,10 +3,10 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "pcl_greenseg/depth_image_io.h"
-#include "pcl_greenseg/extrinsics.h"
-#include "pcl_greenseg/intrinsics_io.h"
-#include "pcl_greenseg/parameters_io.h"
+#include "pcl_greenseg/io/depth_image_io.h"
+#include "pcl_greenseg/io/extrinsics.h"
+#include "pcl_greenseg/io/intrinsics_io.h"
+#include "pcl_greenseg/io/parameters_io.h"
 
 namespace pcl_greenseg::tools {
 

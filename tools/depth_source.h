@@ -11,9 +11,9 @@
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 
-#include "pcl_greenseg/camera_intrinsics.h"
-#include "pcl_greenseg/realsense_bag.h"
-#include "pcl_greenseg/realsense_depth_adapter.h"
+#include "pcl_greenseg/io/camera_intrinsics.h"
+#include "pcl_greenseg/io/realsense_bag.h"
+#include "pcl_greenseg/io/realsense_depth_adapter.h"
 #include "tool_common.h"
 
 namespace pcl_greenseg::tools {

@@ -4,7 +4,7 @@
 #include <cstddef>
 #include <limits>
 
-#include "pcl_greenseg/organized_projection.h"
+#include "pcl_greenseg/features/organized_projection.h"
 
 namespace pcl_greenseg::tools {
 

@@ -1,9 +1,9 @@
 #include "grid_options.h"
 
-#include "pcl_greenseg/evaluation.h"
-#include "pcl_greenseg/map_server_io.h"
-#include "pcl_greenseg/parameters_io.h"
-#include "pcl_greenseg/pcd_io.h"
+#include "pcl_greenseg/evaluation/evaluation.h"
+#include "pcl_greenseg/io/parameters_io.h"
+#include "pcl_greenseg/io/pcd_io.h"
+#include "pcl_greenseg/mapping/map_server_io.h"
 
 namespace pcl_greenseg::tools {
 

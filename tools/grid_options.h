@@ -7,9 +7,9 @@
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 
-#include "pcl_greenseg/labels.h"
-#include "pcl_greenseg/occupancy_grid.h"
-#include "pcl_greenseg/occupancy_grid_builder.h"
+#include "pcl_greenseg/common/labels.h"
+#include "pcl_greenseg/mapping/occupancy_grid.h"
+#include "pcl_greenseg/mapping/occupancy_grid_builder.h"
 #include "tool_common.h"
 
 namespace pcl_greenseg::tools {

@@ -7,7 +7,7 @@
 #include <pcl/point_types.h>
 #include <pcl/search/kdtree.h>
 
-#include "pcl_greenseg/parameters.h"
+#include "pcl_greenseg/common/parameters.h"
 
 namespace pcl_greenseg::tools {
 

@@ -13,8 +13,8 @@
 
 #include "depth_source.h"
 #include "grid_options.h"
-#include "pcl_greenseg/greenseg_pipeline.h"
-#include "pcl_greenseg/thread_team.h"
+#include "pcl_greenseg/common/thread_team.h"
+#include "pcl_greenseg/segmentation/greenseg_pipeline.h"
 #include "tool_common.h"
 
 namespace gs = pcl_greenseg;
@@ -367,21 +367,20 @@ int processFolder(const Settings& settings, const tools::Arguments& arguments,
 
 int run(int argc, char** argv) {
   const auto option_list = options();
-  if (argc < 2 || tools::Arguments(argc, argv).has("-h")) {
-    tools::printHelp(std::cout, kTool,
-                     "input.pcd output.pcd [options]\n       " + std::string(kTool) +
-                         " -input_dir D -output_dir D [options]\n       " + std::string(kTool) +
-                         " -depth F.png -intrinsics K output.pcd [options]\n       " +
-                         std::string(kTool) + " -bag F.bag -output_dir D [options]",
-                     "GreenSeg ground segmentation: labels every point ground (1), obstacle (2),\n"
-                     "above (3), noise (4) or unknown (0) and writes x y z rgb label rho kappa.",
-                     option_list);
-    return argc < 2 ? 1 : 0;
-  }
+  const tools::ToolSpec spec{
+      kTool,
+      "input.pcd output.pcd [options]\n       " + std::string(kTool) +
+          " -input_dir D -output_dir D [options]\n       " + std::string(kTool) +
+          " -depth F.png -intrinsics K output.pcd [options]\n       " + std::string(kTool) +
+          " -bag F.bag -output_dir D [options]",
+      "GreenSeg ground segmentation: labels every point ground (1), obstacle (2),\n"
+      "above (3), noise (4) or unknown (0) and writes x y z rgb label rho kappa.",
+      option_list,
+      tools::kAnyFiles,
+      1};
   std::vector<std::string> positional;
+  if (const auto status = tools::parseCommandLine(spec, argc, argv, positional)) return *status;
   std::string error;
-  if (!tools::checkArguments(argc, argv, option_list, positional, error))
-    return tools::fail(kTool, error);
   const tools::Arguments arguments(argc, argv);
 
   Settings settings;

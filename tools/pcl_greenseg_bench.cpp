@@ -30,7 +30,7 @@
 #include "bench_memory.h"
 #include "frame_resampler.h"
 #include "naive_pcl_baseline.h"
-#include "pcl_greenseg/parameters_io.h"
+#include "pcl_greenseg/io/parameters_io.h"
 #include "pcl_greenseg/sim/simulation.h"
 #include "tool_common.h"
 

@@ -7,8 +7,8 @@
 #include <sstream>
 
 #include "depth_source.h"
-#include "pcl_greenseg/mount_calibration.h"
-#include "pcl_greenseg/parameters_io.h"
+#include "pcl_greenseg/calibration/mount_calibration.h"
+#include "pcl_greenseg/io/parameters_io.h"
 #include "tool_common.h"
 
 namespace gs = pcl_greenseg;
@@ -209,26 +209,24 @@ bool addDepthFrames(const tools::Arguments& arguments, gs::MountCalibration& cal
 
 int run(int argc, char** argv) {
   const auto option_list = options();
-  if (argc < 2 || tools::Arguments(argc, argv).has("-h")) {
-    const std::string tool(kTool);
-    tools::printHelp(
-        std::cout, kTool,
-        "frame.pcd [frame.pcd ...] -output extrinsics.yaml [options]\n       " + tool +
-            " -depth F.png -intrinsics K -output extrinsics.yaml [options]\n       " + tool +
-            " -bag F.bag [-frames N] -output extrinsics.yaml [options]\n       " + tool +
-            " -input_dir D -table extrinsics.txt [options]",
-        "Estimates the camera's height, pitch and roll above the floor from frames in its\n"
-        "optical frame (a camera that did not move between them): base-stage floor fit\n"
-        "(Eqs. 3-8) around the guessed mount, least-squares refit in a tight band, repeated\n"
-        "from the new mount until the floor points stop changing. x, y and yaw cannot be\n"
-        "seen from the floor and are taken from -x -y -yaw.",
-        option_list);
-    return argc < 2 ? 1 : 0;
-  }
+  const std::string tool(kTool);
+  const tools::ToolSpec spec{
+      kTool,
+      "frame.pcd [frame.pcd ...] -output extrinsics.yaml [options]\n       " + tool +
+          " -depth F.png -intrinsics K -output extrinsics.yaml [options]\n       " + tool +
+          " -bag F.bag [-frames N] -output extrinsics.yaml [options]\n       " + tool +
+          " -input_dir D -table extrinsics.txt [options]",
+      "Estimates the camera's height, pitch and roll above the floor from frames in its\n"
+      "optical frame (a camera that did not move between them): base-stage floor fit\n"
+      "(Eqs. 3-8) around the guessed mount, least-squares refit in a tight band, repeated\n"
+      "from the new mount until the floor points stop changing. x, y and yaw cannot be\n"
+      "seen from the floor and are taken from -x -y -yaw.",
+      option_list,
+      tools::kAnyFiles,
+      1};
   std::vector<std::string> positional;
+  if (const auto status = tools::parseCommandLine(spec, argc, argv, positional)) return *status;
   std::string error;
-  if (!tools::checkArguments(argc, argv, option_list, positional, error))
-    return tools::fail(kTool, error);
   const tools::Arguments arguments(argc, argv);
   gs::MountCalibration calibration;
   if (!configure(arguments, calibration, error)) return tools::fail(kTool, error);

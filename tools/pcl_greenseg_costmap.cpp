@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "grid_options.h"
-#include "pcl_greenseg/rolling_costmap.h"
+#include "pcl_greenseg/mapping/rolling_costmap.h"
 #include "pose_source.h"
 #include "tool_common.h"
 

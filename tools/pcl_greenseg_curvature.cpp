@@ -1,6 +1,6 @@
 // pcl_greenseg_curvature: Eq. 16 on a pcl_greenseg_normal_consistency output.
 
-#include "pcl_greenseg/curvature_filter.h"
+#include "pcl_greenseg/filters/curvature_filter.h"
 #include "tool_common.h"
 
 namespace gs = pcl_greenseg;

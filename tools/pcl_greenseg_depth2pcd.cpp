@@ -29,20 +29,18 @@ int run(int argc, char** argv) {
   };
   options = tools::join(options, tools::depthInputOptions());
   options = tools::join(options, tools::extrinsicsOptions());
-  if (argc < 2 || tools::Arguments(argc, argv).has("-h")) {
-    tools::printHelp(
-        std::cout, kTool,
-        "-depth F.png -intrinsics K output.pcd [options]\n       " + std::string(kTool) +
-            " -bag F.bag -output_dir D [options]",
-        "Deprojects 16-bit depth (librealsense's model) into organized clouds: in the\n"
-        "camera's optical frame, or in base_link with an extrinsics option (Eq. 1).",
-        options);
-    return argc < 2 ? 1 : 0;
-  }
+  const tools::ToolSpec spec{
+      kTool,
+      "-depth F.png -intrinsics K output.pcd [options]\n       " + std::string(kTool) +
+          " -bag F.bag -output_dir D [options]",
+      "Deprojects 16-bit depth (librealsense's model) into organized clouds: in the\n"
+      "camera's optical frame, or in base_link with an extrinsics option (Eq. 1).",
+      options,
+      tools::kAnyFiles,
+      1};
   std::vector<std::string> positional;
+  if (const auto status = tools::parseCommandLine(spec, argc, argv, positional)) return *status;
   std::string error;
-  if (!tools::checkArguments(argc, argv, options, positional, error))
-    return tools::fail(kTool, error);
   const tools::Arguments arguments(argc, argv);
   tools::ExtrinsicsSource extrinsics;
   if (!tools::parseExtrinsicsOptions(arguments, extrinsics, error))

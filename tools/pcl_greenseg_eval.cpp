@@ -16,11 +16,11 @@
 
 #include <nlohmann/json.hpp>
 
-#include "pcl_greenseg/depth_band_evaluation.h"
-#include "pcl_greenseg/evaluation.h"
-#include "pcl_greenseg/evaluation_report.h"
-#include "pcl_greenseg/parameters_io.h"
-#include "pcl_greenseg/pcd_io.h"
+#include "pcl_greenseg/evaluation/depth_band_evaluation.h"
+#include "pcl_greenseg/evaluation/evaluation.h"
+#include "pcl_greenseg/evaluation/evaluation_report.h"
+#include "pcl_greenseg/io/parameters_io.h"
+#include "pcl_greenseg/io/pcd_io.h"
 #include "tool_common.h"
 
 namespace fs = std::filesystem;

@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <iostream>
 
-#include "pcl_greenseg/label_fuser.h"
+#include "pcl_greenseg/segmentation/label_fuser.h"
 #include "tool_common.h"
 
 namespace gs = pcl_greenseg;

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "grid_options.h"
-#include "pcl_greenseg/grid_evaluation.h"
+#include "pcl_greenseg/evaluation/grid_evaluation.h"
 #include "tool_common.h"
 
 namespace gs = pcl_greenseg;

@@ -3,7 +3,7 @@
 
 #include <iostream>
 
-#include "pcl_greenseg/greenseg_pipeline.h"
+#include "pcl_greenseg/segmentation/greenseg_pipeline.h"
 #include "tool_common.h"
 
 namespace gs = pcl_greenseg;

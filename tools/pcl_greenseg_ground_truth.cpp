@@ -13,10 +13,10 @@
 #include <unistd.h>
 #include <nlohmann/json.hpp>
 
-#include "pcl_greenseg/evaluation.h"
-#include "pcl_greenseg/parameters_io.h"
-#include "pcl_greenseg/temporal_ground_truth.h"
-#include "pcl_greenseg/tum_trajectory.h"
+#include "pcl_greenseg/evaluation/evaluation.h"
+#include "pcl_greenseg/evaluation/temporal_ground_truth.h"
+#include "pcl_greenseg/io/parameters_io.h"
+#include "pcl_greenseg/io/tum_trajectory.h"
 #include "pose_source.h"
 #include "tool_common.h"
 
@@ -181,19 +181,18 @@ bool ensureFolderOnce(const std::string& path, std::string& error) {
 }
 
 int run(int argc, char** argv) {
-  if (argc < 2 || tools::Arguments(argc, argv).has("-h")) {
-    tools::printHelp(
-        std::cout, kTool, "-input_dir D -trajectory T -output_dir O [options]",
-        "The paper's automatic ground truth (Sec. 4.4.1): world voxels hold each frame's\n"
-        "majority label; a voxel's label is the truth of frame t when it holds in at least\n"
-        "psi_min of the W frames centred on t, else the truth is 0 (undefined).",
-        kOptions);
-    return argc < 2 ? 1 : 0;
-  }
+  const tools::ToolSpec spec{
+      kTool,
+      "-input_dir D -trajectory T -output_dir O [options]",
+      "The paper's automatic ground truth (Sec. 4.4.1): world voxels hold each frame's\n"
+      "majority label; a voxel's label is the truth of frame t when it holds in at least\n"
+      "psi_min of the W frames centred on t, else the truth is 0 (undefined).",
+      kOptions,
+      tools::kAnyFiles,
+      1};
   std::vector<std::string> positional;
+  if (const auto status = tools::parseCommandLine(spec, argc, argv, positional)) return *status;
   std::string error;
-  if (!tools::checkArguments(argc, argv, kOptions, positional, error))
-    return tools::fail(kTool, error);
   if (!positional.empty()) return tools::fail(kTool, "unexpected argument " + positional.front());
   const tools::Arguments arguments(argc, argv);
   const auto input_dir = arguments.value("-input_dir");

@@ -16,8 +16,8 @@
 #include <pcl/point_types.h>
 #include <unistd.h>
 
-#include "pcl_greenseg/depth_image_io.h"
-#include "pcl_greenseg/evaluation.h"
+#include "pcl_greenseg/evaluation/evaluation.h"
+#include "pcl_greenseg/io/depth_image_io.h"
 #include "tool_common.h"
 
 namespace gs = pcl_greenseg;
@@ -84,17 +84,17 @@ int run(int argc, char** argv) {
        ""},
       tools::labelSchemeOption(),
   };
-  if (argc < 3 || tools::Arguments(argc, argv).has("-h")) {
-    tools::printHelp(std::cout, kTool, "labelled.pcd [more.pcd ...] out.png [options]",
-                     "Draws organized labelled clouds as label images: ground green, obstacle\n"
-                     "purple, above cyan, noise orange, unknown grey.",
-                     options);
-    return argc < 3 ? 1 : 0;
-  }
+  const tools::ToolSpec spec{
+      kTool,
+      "labelled.pcd [more.pcd ...] out.png [options]",
+      "Draws organized labelled clouds as label images: ground green, obstacle\n"
+      "purple, above cyan, noise orange, unknown grey.",
+      options,
+      tools::kAnyFiles,
+      2};
   std::vector<std::string> positional;
+  if (const auto status = tools::parseCommandLine(spec, argc, argv, positional)) return *status;
   std::string error;
-  if (!tools::checkArguments(argc, argv, options, positional, error))
-    return tools::fail(kTool, error);
   const tools::Arguments arguments(argc, argv);
   gs::LabelScheme scheme = gs::LabelScheme::kGreenSeg;
   if (!tools::parseLabelScheme(arguments, scheme, error)) return tools::fail(kTool, error);

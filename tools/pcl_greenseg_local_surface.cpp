@@ -4,8 +4,8 @@
 #include <iostream>
 #include <limits>
 
-#include "pcl_greenseg/local_surface_estimation.h"
-#include "pcl_greenseg/normal_consistency_filter.h"
+#include "pcl_greenseg/features/local_surface_estimation.h"
+#include "pcl_greenseg/filters/normal_consistency_filter.h"
 #include "tool_common.h"
 
 namespace gs = pcl_greenseg;

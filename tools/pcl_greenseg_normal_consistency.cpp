@@ -1,6 +1,6 @@
 // pcl_greenseg_normal_consistency: Eq. 14 on a pcl_greenseg_local_surface output.
 
-#include "pcl_greenseg/normal_consistency_filter.h"
+#include "pcl_greenseg/filters/normal_consistency_filter.h"
 #include "tool_common.h"
 
 namespace gs = pcl_greenseg;

@@ -3,7 +3,7 @@
 
 #include <iostream>
 
-#include "pcl_greenseg/seeded_region_growing.h"
+#include "pcl_greenseg/segmentation/seeded_region_growing.h"
 #include "tool_common.h"
 
 namespace gs = pcl_greenseg;

@@ -7,7 +7,7 @@
 #include <cstdio>
 #include <iostream>
 
-#include "pcl_greenseg/parameters_io.h"
+#include "pcl_greenseg/io/parameters_io.h"
 #include "pcl_greenseg/sim/scene_io.h"
 #include "pcl_greenseg/sim/simulation.h"
 #include "tool_common.h"

@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "bench_memory.h"
-#include "pcl_greenseg/greenseg_pipeline.h"
+#include "pcl_greenseg/segmentation/greenseg_pipeline.h"
 #include "pcl_greenseg/sim/simulation.h"
 #include "tool_common.h"
 

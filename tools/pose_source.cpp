@@ -1,6 +1,6 @@
 #include "pose_source.h"
 
-#include "pcl_greenseg/extrinsics.h"
+#include "pcl_greenseg/io/extrinsics.h"
 
 namespace pcl_greenseg::tools {
 

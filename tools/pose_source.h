@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "pcl_greenseg/tum_trajectory.h"
+#include "pcl_greenseg/io/tum_trajectory.h"
 #include "tool_common.h"
 
 namespace pcl_greenseg::tools {

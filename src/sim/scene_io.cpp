@@ -6,8 +6,8 @@
 #include <set>
 #include <variant>
 
-#include "pcl_greenseg/parameters_io.h"
-#include "pcl_greenseg/pcd_io.h"
+#include "pcl_greenseg/io/parameters_io.h"
+#include "pcl_greenseg/io/pcd_io.h"
 
 namespace pcl_greenseg::sim {
 

@@ -10,8 +10,8 @@
 #include <pcl/io/lzf.h>
 #include <unistd.h>
 
-#include "pcl_greenseg/intrinsics_io.h"
-#include "pcl_greenseg/pcd_io.h"
+#include "pcl_greenseg/io/intrinsics_io.h"
+#include "pcl_greenseg/io/pcd_io.h"
 #include "pcl_greenseg/sim/scene_io.h"
 
 namespace pcl_greenseg::sim {

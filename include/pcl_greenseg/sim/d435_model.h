@@ -2,8 +2,8 @@
 
 #include <string>
 
-#include "pcl_greenseg/camera_intrinsics.h"
-#include "pcl_greenseg/extrinsics.h"
+#include "pcl_greenseg/io/camera_intrinsics.h"
+#include "pcl_greenseg/io/extrinsics.h"
 #include "pcl_greenseg/sim/scene_description.h"
 
 namespace pcl_greenseg::sim {

@@ -9,7 +9,7 @@
 #include <pcl/point_types.h>
 #include <Eigen/Geometry>
 
-#include "pcl_greenseg/camera_intrinsics.h"
+#include "pcl_greenseg/io/camera_intrinsics.h"
 #include "pcl_greenseg/sim/scene_description.h"
 #include "pcl_greenseg/sim/solar_scenario.h"
 #include "pcl_greenseg/sim/world.h"

@@ -6,7 +6,7 @@
 
 #include <Eigen/Core>
 
-#include "pcl_greenseg/labels.h"
+#include "pcl_greenseg/common/labels.h"
 #include "pcl_greenseg/sim/primitive.h"
 #include "pcl_greenseg/sim/terrain.h"
 

@@ -1,0 +1,100 @@
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+
+#include <pcl/point_cloud.h>
+#include <Eigen/Geometry>
+
+#include "pcl_greenseg/common/parameters.h"
+#include "pcl_greenseg/segmentation/column_scan_segmentation.h"
+#include "pcl_greenseg/segmentation/greenseg_result.h"
+
+namespace pcl_greenseg {
+
+/// What labels a frame. Every method sees the same Eq. 1 transform and Eq. 2 / Table 2
+/// range filters, so their labels are comparable point for point.
+enum class Method {
+  kGreenSeg,             ///< base stage + verification (Sec. 3.2): the paper's "Ours"
+  kBase,                 ///< the base stage alone (Eqs. 1-8): "Base" as Sec. 3.2.2 writes it
+  kColumnScan,           ///< Intel's column scan: the baseline the paper's tables measured
+  kSacPlane,             ///< pcl::SACSegmentation, perpendicular plane (a PCL user's first try)
+  kOrganizedMultiPlane,  ///< pcl::OrganizedMultiPlaneSegmentation, largest level plane
+};
+
+/// "greenseg", "base", "column_scan", "sac_plane", "organized_multiplane".
+std::string toString(Method method);
+bool fromString(const std::string& text, Method& out);
+/// The names above, comma-separated (for help texts and errors).
+std::string methodNames();
+
+/// The whole of GreenSeg on one frame, composed from the stage classes:
+/// Eq. 1 transform -> RangeFilter (Eq. 2) -> GroundPlaneFitter (Eqs. 3-8) ->
+/// LocalSurfaceEstimation (10-12, 15) -> NormalConsistencyFilter (13-14) ->
+/// CurvatureFilter (16) -> SeededRegionGrowing (17-19) -> LabelFuser (20-21).
+///
+/// Input frames: with setExtrinsics() the input is in the camera's optical frame and is
+/// brought into base_link by Eq. 1; without it the input is already in base_link, and
+/// setCameraPose() tells where the camera was (for the camera-depth filters). With neither,
+/// the Table 2 distance limits apply to the Euclidean distance from the base_link origin.
+///
+/// Neighbourhoods (parameter `search`): organized input with a pinhole pixel grid takes the
+/// organized fast path (OrganizedLocalSurfaceEstimation, OrganizedSeededRegionGrowing),
+/// anything else the voxel path (VoxelLocalSurfaceEstimation, VoxelSeededRegionGrowing);
+/// search = kdtree is the exact reference for any cloud. The pipeline keeps its work buffers
+/// between frames, so one pipeline object serves one thread; copies get buffers of their own.
+class GreenSegPipeline {
+ public:
+  explicit GreenSegPipeline(const GreenSegParameters& parameters = GreenSegParameters(),
+                            Method method = Method::kGreenSeg);
+  ~GreenSegPipeline();
+  GreenSegPipeline(const GreenSegPipeline& other);
+  GreenSegPipeline& operator=(const GreenSegPipeline& other);
+
+  /// Throws std::invalid_argument with validate()'s message when the parameters are invalid.
+  void setParameters(const GreenSegParameters& parameters);
+  const GreenSegParameters& getParameters() const { return parameters_; }
+  void setMethod(Method method) { method_ = method; }
+  Method getMethod() const { return method_; }
+  /// Method::kColumnScan's own parameters; without them it takes the Table 2 values of
+  /// the pipeline's parameters (ColumnScanParameters::fromTable2), as the paper ran it.
+  void setColumnScanParameters(const ColumnScanParameters& parameters);
+  void clearColumnScanParameters() { column_scan_.reset(); }
+
+  /// camera (optical) -> base_link, p_base = R p + t.
+  void setExtrinsics(const Eigen::Isometry3f& camera_to_base) { extrinsics_ = camera_to_base; }
+  void clearExtrinsics() { extrinsics_.reset(); }
+  void setCameraPose(const Eigen::Isometry3f& camera_to_base) { camera_pose_ = camera_to_base; }
+  void clearCameraPose() { camera_pose_.reset(); }
+
+  /// Runs one frame. Any point type with x y z; its other fields are not read. Throws
+  /// std::runtime_error when search = organized and the cloud has no pinhole pixel grid, or
+  /// when column_scan / organized_multiplane get an unorganized cloud.
+  template <typename PointInT>
+  void compute(const pcl::PointCloud<PointInT>& input, GreenSegResult& result) const;
+
+ private:
+  struct Workspace;
+
+  /// Everything after Eq. 1; `transform_ms` is what Eq. 1 took.
+  void run(GreenSegResult& result, double transform_ms) const;
+  bool chooseOrganized(GreenSegResult& result) const;
+  void filterCandidates(GreenSegResult& result) const;
+  /// halo_tolerance > 0: the rejected base ground that passes on its own surface.
+  void findHalo(GreenSegResult& result, bool organized) const;
+  /// Eqs. 10-19 on the organized path or the kd-tree reference.
+  void verify(GreenSegResult& result, bool organized) const;
+  void fuse(GreenSegResult& result) const;
+  /// The comparison methods (column scan, PCL's plane segmentations) after Eq. 2.
+  void runComparator(GreenSegResult& result) const;
+
+  GreenSegParameters parameters_;
+  Method method_;
+  std::optional<Eigen::Isometry3f> extrinsics_;
+  std::optional<Eigen::Isometry3f> camera_pose_;
+  std::optional<ColumnScanParameters> column_scan_;
+  std::unique_ptr<Workspace> workspace_;  ///< buffers reused frame to frame (not shared)
+};
+
+}  // namespace pcl_greenseg

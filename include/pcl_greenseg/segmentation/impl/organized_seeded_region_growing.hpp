@@ -1,0 +1,273 @@
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+
+#include "pcl_greenseg/features/impl/organized_local_surface_estimation.hpp"
+#include "pcl_greenseg/filters/normal_consistency_filter.h"
+#include "pcl_greenseg/segmentation/organized_seeded_region_growing.h"
+#include "pcl_greenseg/segmentation/seeded_region_growing.h"
+
+namespace pcl_greenseg {
+
+template <typename PointT>
+void OrganizedSeededRegionGrowing<PointT>::setParameters(const GreenSegParameters& parameters) {
+  h_ground_ = static_cast<float>(parameters.max_surface_height);
+  rho_min_ = static_cast<float>(parameters.rho_min);
+  r_g_ = static_cast<float>(parameters.r_growing);
+  max_step_ = static_cast<float>(parameters.max_step);
+  seed_rule_ = parameters.seed_rule;
+  seed_band_ = static_cast<float>(parameters.seed_band);
+  components_.setParameters(parameters);
+  gap_height_ = static_cast<float>(parameters.gap_height);
+}
+
+template <typename PointT>
+bool OrganizedSeededRegionGrowing<PointT>::crossesRaisedSurface(pcl::index_t i,
+                                                                pcl::index_t j) const {
+  const auto& cloud = *input_;
+  const int width = static_cast<int>(cloud.width);
+  const int u0 = i % width, v0 = i / width, u1 = j % width, v1 = j / width;
+  const float limit = std::max(delta_[i], delta_[j]) + gap_height_;
+  // The pixels strictly between, one per step along the longer axis.
+  const int steps = std::max(std::abs(u1 - u0), std::abs(v1 - v0));
+  for (int k = 1; k < steps; ++k) {
+    const int u = u0 + static_cast<int>(std::lround(double(u1 - u0) * k / steps));
+    const int v = v0 + static_cast<int>(std::lround(double(v1 - v0) * k / steps));
+    const Eigen::Vector3f q = cloud[static_cast<std::size_t>(v) * width + u].getVector3fMap();
+    if (q.allFinite() && plane_.signedDistance(q) > limit) return true;
+  }
+  return false;
+}
+
+template <typename PointT>
+pcl::index_t OrganizedSeededRegionGrowing<PointT>::find(pcl::index_t i) {
+  while (parent_[i] != i) {
+    parent_[i] = parent_[parent_[i]];  // path halving
+    i = parent_[i];
+  }
+  return i;
+}
+
+template <typename PointT>
+void OrganizedSeededRegionGrowing<PointT>::join(pcl::index_t a, pcl::index_t b) {
+  a = find(a);
+  b = find(b);
+  if (a == b) return;
+  // The lower index becomes the root: roots do not depend on the order of the joins.
+  if (a < b)
+    parent_[b] = a;
+  else
+    parent_[a] = b;
+}
+
+template <typename PointT>
+void OrganizedSeededRegionGrowing<PointT>::linkGridNeighbours() {
+  const auto& cloud = *input_;
+  const int width = static_cast<int>(cloud.width), height = static_cast<int>(cloud.height);
+  const float r2 = r_g_ * r_g_;
+  // Each pair of 8-neighbours is tested once, from its first pixel in raster order: joined
+  // when within r_g (Eq. 18 iii) and the step limit, else both pixels are borders. A pixel
+  // next to a hole or a non-candidate is a border too (the image's edge is not): the
+  // eligibility mask framed by one pixel of kOutside makes that nine loads, no bounds tests.
+  // The partition and the borders do not depend on the order the pairs are visited in.
+  constexpr std::uint8_t kOutside = 2;  // beyond the image: not a hole, not a neighbour
+  const int framed_width = width + 2;
+  framed_.assign(static_cast<std::size_t>(framed_width) * (height + 2), kOutside);
+  for (int v = 0; v < height; ++v)
+    std::copy_n(eligible_.data() + static_cast<std::size_t>(v) * width, width,
+                framed_.data() + static_cast<std::size_t>(v + 1) * framed_width + 1);
+  for (const auto i : members_) border_[i] = 0;
+  const int fw = framed_width;
+  // (du, dv) of the forward neighbours, and their offsets in the frame and in the cloud.
+  const int forward_framed[4] = {1, fw - 1, fw, fw + 1};
+  const int forward_cloud[4] = {1, width - 1, width, width + 1};
+  for (int v = 0; v < height; ++v) {
+    const std::uint8_t* row = framed_.data() + static_cast<std::size_t>(v + 1) * fw + 1;
+    for (int u = 0; u < width; ++u) {
+      const std::uint8_t* at = row + u;
+      if (*at != 1) continue;
+      const pcl::index_t i = static_cast<pcl::index_t>(v) * width + u;
+      bool border = (at[-fw - 1] == 0) | (at[-fw] == 0) | (at[-fw + 1] == 0) | (at[-1] == 0) |
+                    (at[1] == 0) | (at[fw - 1] == 0) | (at[fw] == 0) | (at[fw + 1] == 0);
+      const Eigen::Vector3f p = cloud[i].getVector3fMap();
+      // join(i, j) with i's root found once: a root stays a root until it is linked, and
+      // linking the larger root under the smaller leaves the same roots in any order.
+      pcl::index_t root_i = -1;
+      for (int k = 0; k < 4; ++k) {
+        if (at[forward_framed[k]] != 1) continue;
+        const pcl::index_t j = i + forward_cloud[k];
+        if (organized_detail::squaredDistance(cloud[j].getVector3fMap(), p) < r2 &&
+            stepAllowed(i, j)) {
+          if (root_i < 0) root_i = find(i);
+          const pcl::index_t root_j = find(j);
+          if (root_j < root_i) {
+            parent_[root_i] = root_j;
+            root_i = root_j;
+          } else if (root_i < root_j) {
+            parent_[root_j] = root_i;
+          }
+        } else {
+          border = true;
+          border_[j] = 1;
+        }
+      }
+      if (border) border_[i] = 1;
+    }
+  }
+}
+
+template <typename PointT>
+void OrganizedSeededRegionGrowing<PointT>::linkAcrossGaps() {
+  const auto& cloud = *input_;
+  const int width = static_cast<int>(cloud.width), height = static_cast<int>(cloud.height);
+  const float r2 = r_g_ * r_g_;
+  // A link across a gap joins two borders: on a locally flat surface the border of the far
+  // component lies between p and any of its points within r_g, so it is nearer still. Border
+  // pixels listed per image row (sorted by column) make each window a few binary searches.
+  row_start_.assign(static_cast<std::size_t>(height) + 1, 0);
+  border_columns_.clear();
+  for (int v = 0; v < height; ++v) {
+    const std::uint8_t* row = border_.data() + static_cast<std::size_t>(v) * width;
+    for (int u = 0; u < width; ++u)
+      if (row[u] && eligible_[static_cast<std::size_t>(v) * width + u])
+        border_columns_.push_back(u);
+    row_start_[v + 1] = static_cast<pcl::index_t>(border_columns_.size());
+  }
+  border_count_ = border_columns_.size();
+  for (const auto i : members_) {
+    if (!border_[i]) continue;
+    const int u = i % width, v = i / width;
+    const Eigen::Vector3f p = cloud[i].getVector3fMap();
+    int half_u = 0, half_v = 0;
+    projection_.window(p, r_g_, half_u, half_v);
+    const int u0 = std::max(0, u - std::min(half_u, width)), u1 = std::min(width - 1, u + half_u);
+    const int v0 = std::max(0, v - std::min(half_v, height)), v1 = std::min(height - 1, v + half_v);
+    for (int y = v0; y <= v1; ++y) {
+      const auto first = border_columns_.begin() + row_start_[y];
+      const auto last = border_columns_.begin() + row_start_[y + 1];
+      for (auto it = std::lower_bound(first, last, u0); it != last && *it <= u1; ++it) {
+        const pcl::index_t j = y * width + *it;
+        if (organized_detail::squaredDistance(cloud[j].getVector3fMap(), p) < r2 &&
+            stepAllowed(i, j) &&
+            (gap_height_ <= 0.0F || find(i) == find(j) || !crossesRaisedSurface(i, j)))
+          join(i, j);
+      }
+    }
+  }
+}
+
+template <typename PointT>
+pcl::index_t OrganizedSeededRegionGrowing<PointT>::chooseRoot(pcl::index_t closest,
+                                                              float closest_distance) {
+  if (seed_rule_ == SeedRule::kClosest) return find(closest);
+  // SeededRegionGrowing visits components in the order of their first candidate (in index
+  // order) and keeps the first with most candidates in the band, unless a later one with as
+  // many holds the closest candidate.
+  const float band_limit = closest_distance + seed_band_;
+  for (const auto i : members_) in_band_[find(i)] = 0;
+  for (const auto i : members_)
+    if (distanceToRobot((*input_)[i]) <= band_limit) ++in_band_[find(i)];
+  const pcl::index_t closest_root = find(closest);
+  pcl::index_t best = -1;
+  std::uint32_t best_count = 0;
+  for (const auto i : members_) {
+    const pcl::index_t root = find(i);
+    // Read once, at the component's first candidate; a component with nothing left to
+    // count cannot win, so later candidates of it change nothing.
+    const std::uint32_t count = in_band_[root];
+    in_band_[root] = 0;
+    if (count > best_count || (count == best_count && root == closest_root && count > 0)) {
+      best = root;
+      best_count = count;
+    }
+  }
+  return best;
+}
+
+template <typename PointT>
+void OrganizedSeededRegionGrowing<PointT>::segment(pcl::PointIndices& region) {
+  region.indices.clear();
+  seed_ = -1;
+  border_count_ = 0;
+  if (!this->initCompute()) return;
+  region.header = input_->header;
+  const auto& cloud = *input_;
+  const std::size_t n = cloud.size();
+  if (cloud.height <= 1 || static_cast<std::size_t>(cloud.width) * cloud.height != n ||
+      !projection_.valid()) {
+    PCL_ERROR(
+        "[pcl_greenseg::OrganizedSeededRegionGrowing] needs an organized cloud and its "
+        "projection.\n");
+    this->deinitCompute();
+    return;
+  }
+  if (normals_ && normals_->size() != n) {
+    PCL_ERROR("[pcl_greenseg::OrganizedSeededRegionGrowing] needs one normal per input point.\n");
+    this->deinitCompute();
+    return;
+  }
+
+  // Conditions (i) and (ii) of Eq. 18, as SeededRegionGrowing tests them.
+  eligible_.assign(n, 0);
+  border_.resize(n);
+  parent_.resize(n);
+  delta_.resize(n);
+  in_band_.resize(n);
+  members_.clear();
+  for (const auto i : *indices_) {
+    const Eigen::Vector3f p = cloud[i].getVector3fMap();
+    const float delta = plane_.signedDistance(p);
+    if (!p.allFinite() || std::abs(delta) > h_ground_) continue;
+    if (normals_ && !(normalConsistency((*normals_)[i], plane_.normal) >= rho_min_)) continue;
+    if (eligible_[i]) continue;  // a repeated index
+    eligible_[i] = 1;
+    delta_[i] = delta;
+    parent_[i] = i;
+    members_.push_back(i);
+  }
+  if (members_.empty()) {
+    this->deinitCompute();
+    return;
+  }
+
+  // Eq. 17; the strict comparison keeps the first of equally close candidates.
+  float closest_distance = 0.0F;
+  const pcl::index_t closest = closestToRobot(cloud, members_, &closest_distance);
+
+  linkGridNeighbours();
+  linkAcrossGaps();
+  if (components_.enabled()) {
+    components_.reset(n);
+    for (const auto i : members_) components_.add(static_cast<std::size_t>(find(i)), delta_[i]);
+    components_.finish();
+    bool any = false;
+    for (const auto i : members_) any = any || components_.accepted(find(i));
+    if (any) {
+      for (std::size_t i = 0; i < n; ++i)
+        if (eligible_[i] && components_.accepted(find(static_cast<pcl::index_t>(i))))
+          region.indices.push_back(static_cast<pcl::index_t>(i));
+      seed_ = closestToRobot(cloud, region.indices);
+      this->deinitCompute();
+      return;
+    }
+  }
+  const pcl::index_t root = chooseRoot(closest, closest_distance);
+  if (root >= 0) {
+    for (std::size_t i = 0; i < n; ++i)
+      if (eligible_[i] && find(static_cast<pcl::index_t>(i)) == root)
+        region.indices.push_back(static_cast<pcl::index_t>(i));
+  }
+  seed_ = closestToRobot(cloud, region.indices);
+  this->deinitCompute();
+}
+
+template <typename PointT>
+void OrganizedSeededRegionGrowing<PointT>::extract(std::vector<pcl::PointIndices>& clusters) {
+  clusters.clear();
+  pcl::PointIndices region;
+  segment(region);
+  if (!region.indices.empty()) clusters.push_back(std::move(region));
+}
+
+}  // namespace pcl_greenseg

@@ -1,0 +1,13 @@
+# features: local normals and curvature from the radius neighbourhood (Eqs. 10-12, 15): the
+# k-d tree reference, the organized fast path with its sphere tile grid and neighbourhood
+# brackets, the lattice and voxel approximations and the halo refinement.
+target_sources(pcl_greenseg PRIVATE
+  halo_surface_refinement.cpp
+  lattice_local_surface_estimation.cpp
+  local_surface_estimation.cpp
+  neighbourhood_bracket.cpp
+  organized_local_surface_estimation.cpp
+  organized_projection.cpp
+  sphere_tile_grid.cpp
+  voxel_local_surface_estimation.cpp
+)

@@ -1,8 +1,0 @@
-#include "pcl_greenseg/halo_surface_refinement.h"
-
-#include <pcl/point_types.h>
-
-#include "pcl_greenseg/impl/halo_surface_refinement.hpp"
-
-template class pcl_greenseg::HaloSurfaceRefinement<pcl::PointXYZL>;
-template class pcl_greenseg::HaloSurfaceRefinement<pcl::PointXYZRGBL>;

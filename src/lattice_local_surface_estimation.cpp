@@ -1,8 +1,0 @@
-#include "pcl_greenseg/lattice_local_surface_estimation.h"
-
-#include <pcl/point_types.h>
-
-#include "pcl_greenseg/impl/lattice_local_surface_estimation.hpp"
-
-template class pcl_greenseg::LatticeLocalSurfaceEstimation<pcl::PointXYZL>;
-template class pcl_greenseg::LatticeLocalSurfaceEstimation<pcl::PointXYZRGBL>;

@@ -1,6 +1,0 @@
-#include "pcl_greenseg/impl/local_surface_estimation.hpp"
-
-#include <pcl/point_types.h>
-
-template class pcl_greenseg::LocalSurfaceEstimation<pcl::PointXYZL>;
-template class pcl_greenseg::LocalSurfaceEstimation<pcl::PointXYZRGBL>;

@@ -1,8 +1,0 @@
-#include "pcl_greenseg/organized_local_surface_estimation.h"
-
-#include <pcl/point_types.h>
-
-#include "pcl_greenseg/impl/organized_local_surface_estimation.hpp"
-
-template class pcl_greenseg::OrganizedLocalSurfaceEstimation<pcl::PointXYZL>;
-template class pcl_greenseg::OrganizedLocalSurfaceEstimation<pcl::PointXYZRGBL>;

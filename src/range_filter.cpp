@@ -1,6 +1,0 @@
-#include "pcl_greenseg/impl/range_filter.hpp"
-
-#include <pcl/point_types.h>
-
-template class pcl_greenseg::RangeFilter<pcl::PointXYZL>;
-template class pcl_greenseg::RangeFilter<pcl::PointXYZRGBL>;

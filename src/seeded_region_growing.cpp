@@ -1,6 +1,0 @@
-#include "pcl_greenseg/impl/seeded_region_growing.hpp"
-
-#include <pcl/point_types.h>
-
-template class pcl_greenseg::SeededRegionGrowing<pcl::PointXYZL>;
-template class pcl_greenseg::SeededRegionGrowing<pcl::PointXYZRGBL>;

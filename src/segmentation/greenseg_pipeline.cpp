@@ -1,0 +1,489 @@
+#include "pcl_greenseg/segmentation/greenseg_pipeline.h"
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <utility>
+
+#include <pcl/point_types.h>
+
+#include "pcl_greenseg/features/halo_surface_refinement.h"
+#include "pcl_greenseg/features/lattice_local_surface_estimation.h"
+#include "pcl_greenseg/features/local_surface_estimation.h"
+#include "pcl_greenseg/features/organized_local_surface_estimation.h"
+#include "pcl_greenseg/features/organized_projection.h"
+#include "pcl_greenseg/features/voxel_local_surface_estimation.h"
+#include "pcl_greenseg/filters/curvature_filter.h"
+#include "pcl_greenseg/filters/normal_consistency_filter.h"
+#include "pcl_greenseg/filters/range_filter.h"
+#include "pcl_greenseg/segmentation/ground_plane_fitter.h"
+#include "pcl_greenseg/segmentation/impl/greenseg_pipeline.hpp"
+#include "pcl_greenseg/segmentation/label_fuser.h"
+#include "pcl_greenseg/segmentation/organized_multi_plane_ground_segmentation.h"
+#include "pcl_greenseg/segmentation/organized_seeded_region_growing.h"
+#include "pcl_greenseg/segmentation/sac_plane_ground_segmentation.h"
+#include "pcl_greenseg/segmentation/seeded_region_growing.h"
+#include "pcl_greenseg/segmentation/voxel_seeded_region_growing.h"
+
+namespace pcl_greenseg {
+
+namespace {
+
+using Point = pcl::PointXYZL;
+using Clock = std::chrono::steady_clock;
+
+class StageClock {
+ public:
+  explicit StageClock(GreenSegResult& result) : result_(result), start_(Clock::now()) {}
+  void lap(const char* stage) {
+    const auto now = Clock::now();
+    const double ms = std::chrono::duration<double, std::milli>(now - start_).count();
+    result_.timings.push_back({stage, ms});
+    result_.total_ms += ms;
+    start_ = now;
+  }
+
+ private:
+  GreenSegResult& result_;
+  Clock::time_point start_;
+};
+
+/// The set-up both local-surface estimators share.
+template <typename Surface, typename Workspace>
+void estimateSurface(Surface& surface, Workspace& ws, const GreenSegParameters& p,
+                     GreenSegResult& result) {
+  surface.setInputCloud(result.cloud);
+  surface.setIndices(ws.base_ground);
+  surface.setSurfaceIndices(ws.valid);
+  surface.setRadiusSearch(p.r_neighbors);
+  surface.computeAligned(*result.normals, &result.neighbours);
+}
+
+/// The set-up both region growers share.
+template <typename Growing, typename Workspace>
+void growRegion(Growing& growing, Workspace& ws, const GreenSegParameters& p,
+                GreenSegResult& result) {
+  growing.setParameters(p);
+  growing.setInputCloud(result.cloud);
+  growing.setIndices(ws.kappa_candidates);
+  growing.setInputNormals(result.normals);
+  growing.setGroundPlane(result.plane);
+  growing.segment(ws.region);
+  result.seed = growing.getSeedIndex();
+  result.region_points = ws.region.indices.size();
+}
+
+/// The set-up both PCL plane comparators share: a plane over P_valid, then labels.
+template <typename Segmentation, typename Workspace>
+void segmentPlane(Segmentation& segmentation, Workspace& ws, const GreenSegParameters& p,
+                  GreenSegResult& result) {
+  segmentation.setParameters(p);
+  segmentation.setInputCloud(result.cloud);
+  segmentation.setIndices(ws.valid);
+  result.plane_found = segmentation.segment(ws.inliers, ws.coefficients);
+  result.plane = segmentation.getPlane();
+  segmentation.applyLabels(*result.cloud);
+}
+
+constexpr std::pair<Method, const char*> kMethodNames[] = {
+    {Method::kGreenSeg, "greenseg"},
+    {Method::kBase, "base"},
+    {Method::kColumnScan, "column_scan"},
+    {Method::kSacPlane, "sac_plane"},
+    {Method::kOrganizedMultiPlane, "organized_multiplane"},
+};
+
+}  // namespace
+
+std::string toString(Method method) {
+  for (const auto& [m, name] : kMethodNames)
+    if (m == method) return name;
+  return "unknown";
+}
+
+bool fromString(const std::string& text, Method& out) {
+  for (const auto& [m, name] : kMethodNames) {
+    if (text == name) {
+      out = m;
+      return true;
+    }
+  }
+  return false;
+}
+
+std::string methodNames() {
+  std::string names;
+  for (const auto& entry : kMethodNames)
+    names += (names.empty() ? "" : ", ") + std::string(entry.second);
+  return names;
+}
+
+struct GreenSegPipeline::Workspace {
+  RangeFilter<Point> range_filter;
+  GroundPlaneFitter<Point> fitter;
+  pcl::IndicesPtr valid = pcl::make_shared<pcl::Indices>();
+  pcl::IndicesPtr base_ground = pcl::make_shared<pcl::Indices>();
+  pcl::IndicesPtr rho_candidates = pcl::make_shared<pcl::Indices>();
+  pcl::IndicesPtr kappa_candidates = pcl::make_shared<pcl::Indices>();
+  pcl::IndicesPtr halo_points = pcl::make_shared<pcl::Indices>();
+  pcl::Indices halo_rescued;
+  pcl::PointIndices inliers;
+  pcl::PointIndices region;
+  pcl::ModelCoefficients coefficients;
+  OrganizedProjection projection;
+  OrganizedLocalSurfaceEstimation<Point> organized_surface;
+  LatticeLocalSurfaceEstimation<Point> lattice_surface;
+  VoxelLocalSurfaceEstimation<Point> voxel_surface;
+  VoxelSeededRegionGrowing<Point> voxel_growing;
+  OrganizedSeededRegionGrowing<Point> organized_growing;
+  HaloSurfaceRefinement<Point> halo;
+  NormalConsistencyFilter<Point> rho_filter;
+  CurvatureFilter<Point> kappa_filter;
+  LabelFuser<Point> fuser;
+  ColumnScanSegmentation<Point> column_scan;
+  std::vector<ColumnScanLabel> column_labels;
+  std::vector<float> column_confidences;
+  SacPlaneGroundSegmentation<Point> sac_plane;
+  OrganizedMultiPlaneGroundSegmentation<Point> multiplane;
+};
+
+GreenSegPipeline::GreenSegPipeline(const GreenSegParameters& parameters, Method method)
+    : method_(method), workspace_(std::make_unique<Workspace>()) {
+  setParameters(parameters);
+}
+
+GreenSegPipeline::~GreenSegPipeline() = default;
+
+GreenSegPipeline::GreenSegPipeline(const GreenSegPipeline& other)
+    : parameters_(other.parameters_),
+      method_(other.method_),
+      extrinsics_(other.extrinsics_),
+      camera_pose_(other.camera_pose_),
+      column_scan_(other.column_scan_),
+      workspace_(std::make_unique<Workspace>()) {}
+
+GreenSegPipeline& GreenSegPipeline::operator=(const GreenSegPipeline& other) {
+  if (this != &other) {
+    parameters_ = other.parameters_;
+    method_ = other.method_;
+    extrinsics_ = other.extrinsics_;
+    camera_pose_ = other.camera_pose_;
+    column_scan_ = other.column_scan_;
+  }
+  return *this;
+}
+
+void GreenSegPipeline::setColumnScanParameters(const ColumnScanParameters& parameters) {
+  const std::string problem = validate(parameters);
+  if (!problem.empty()) throw std::invalid_argument(problem);
+  column_scan_ = parameters;
+}
+
+void GreenSegPipeline::setParameters(const GreenSegParameters& parameters) {
+  const std::string problem = validate(parameters);
+  if (!problem.empty()) throw std::invalid_argument(problem);
+  parameters_ = parameters;
+}
+
+bool GreenSegPipeline::chooseOrganized(GreenSegResult& result) const {
+  auto& ws = *workspace_;
+  result.search_note.clear();
+  if (parameters_.search == SearchMethod::kKdTree || parameters_.search == SearchMethod::kVoxel)
+    return false;
+  // The camera's pose in the cloud's frame: the Eq. 1 extrinsics, else the stated camera
+  // pose, else the cloud is taken to be in the camera frame.
+  const Eigen::Isometry3f camera =
+      extrinsics_ ? *extrinsics_ : camera_pose_.value_or(Eigen::Isometry3f::Identity());
+  std::string why;
+  if (ws.projection.fit(*result.cloud, *ws.valid, camera, &why)) return true;
+  // Nobody said where the camera was: an organized cloud already in base_link (a written
+  // result, a ROS cloud) carries it in its VIEWPOINT, or else in its pixel grid itself.
+  if (!extrinsics_ && !camera_pose_) {
+    const auto& cloud = *result.cloud;
+    Eigen::Isometry3f viewpoint = Eigen::Isometry3f::Identity();
+    viewpoint.linear() = cloud.sensor_orientation_.normalized().toRotationMatrix();
+    viewpoint.translation() = cloud.sensor_origin_.head<3>();
+    std::string ignored;
+    if (!viewpoint.isApprox(Eigen::Isometry3f::Identity()) &&
+        ws.projection.fit(cloud, *ws.valid, viewpoint, &ignored))
+      return true;
+    Eigen::Isometry3f measured;
+    if (OrganizedProjection::estimateCameraPose(cloud, *ws.valid, measured) &&
+        ws.projection.fit(cloud, *ws.valid, measured, &ignored))
+      return true;
+  }
+  if (parameters_.search == SearchMethod::kOrganized ||
+      parameters_.search == SearchMethod::kLattice)
+    throw std::runtime_error("search " + toString(parameters_.search) + ": " + why);
+  result.search_note = why;
+  return false;
+}
+
+void GreenSegPipeline::run(GreenSegResult& result, double transform_ms) const {
+  constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+  auto& ws = *workspace_;
+  const auto& p = parameters_;
+  auto cloud = result.cloud;
+  const std::size_t n = cloud->size();
+  result.timings.clear();
+  result.total_ms = 0.0;
+  result.obstacle_indices.clear();
+  result.plane_found = false;
+  result.plane = GroundPlane();
+  result.seed = -1;
+  result.valid_points = result.base_ground_points = result.rho_candidates = 0;
+  result.kappa_candidates = result.region_points = result.exact_points = 0;
+  result.label_counts.fill(0);
+  result.search.clear();
+  result.search_note.clear();
+  result.method = toString(method_);
+  result.rho.assign(n, kNaN);
+  // No local surface for a point the verification stage does not reach; when it runs, its
+  // estimator writes every point's (one pass over the frame instead of two).
+  const auto noSurface = [&result, &cloud, n]() {
+    result.neighbours.assign(n, 0);
+    pcl::Normal none;
+    none.normal_x = none.normal_y = none.normal_z = none.curvature = kNaN;
+    result.normals->resize(n);
+    std::fill(result.normals->begin(), result.normals->end(), none);
+    result.normals->width = cloud->width;
+    result.normals->height = cloud->height;
+  };
+  result.timings.push_back({"transform", transform_ms});
+  result.total_ms = transform_ms;
+  StageClock clock(result);
+
+  // Eq. 2 and the Table 2 distance limits.
+  ws.range_filter.setParameters(p);
+  const std::optional<Eigen::Isometry3f> pose = extrinsics_ ? extrinsics_ : camera_pose_;
+  if (pose) {
+    ws.range_filter.setCameraPose(*pose);
+    ws.range_filter.setDistanceReference(p.distance_reference);
+  } else {
+    ws.range_filter.setDistanceReference(DistanceReference::kRange);
+  }
+  ws.range_filter.setInputCloud(cloud);
+  ws.range_filter.filter(*ws.valid);
+  result.valid_points = ws.valid->size();
+  clock.lap("range_filter");
+
+  if (method_ != Method::kGreenSeg && method_ != Method::kBase) {
+    noSurface();
+    runComparator(result);
+    clock.lap(method_ == Method::kColumnScan ? "column_scan" : "plane_segmentation");
+    for (const auto i : *ws.valid) {
+      const Label label = labelFromValue((*cloud)[i].label);
+      if (label == Label::kGround) ++result.base_ground_points;
+      if (label == Label::kObstacle) result.obstacle_indices.push_back(i);
+    }
+    for (const auto& point : *cloud) ++result.label_counts[toValue(labelFromValue(point.label))];
+    return;
+  }
+
+  // Eqs. 3-8.
+  ws.fitter.setParameters(p);
+  ws.fitter.setRefineOnSample(p.search == SearchMethod::kLattice);
+  ws.fitter.setInputCloud(cloud);
+  ws.fitter.setIndices(ws.valid);
+  result.plane_found = ws.fitter.segment(ws.inliers, ws.coefficients);
+  result.plane = ws.fitter.getPlane();
+  ws.fitter.applyLabels(*cloud);
+  ws.base_ground->clear();
+  for (const auto i : *ws.valid)
+    if ((*cloud)[i].label == toValue(Label::kGround)) ws.base_ground->push_back(i);
+  result.base_ground_points = ws.base_ground->size();
+  clock.lap("ground_plane");
+
+  if (method_ != Method::kGreenSeg || ws.base_ground->empty()) {
+    noSurface();
+    for (const auto i : *ws.valid)  // Eq. 9
+      if ((*cloud)[i].label == toValue(Label::kObstacle)) result.obstacle_indices.push_back(i);
+  } else {
+    const bool organized = chooseOrganized(result);
+    if (organized)
+      result.search = p.search == SearchMethod::kLattice ? "lattice" : "organized";
+    else
+      result.search = p.search == SearchMethod::kKdTree ? "kdtree" : "voxel";
+    clock.lap("projection");
+    verify(result, organized);  // times its own stages
+    StageClock fusion_clock(result);
+    fuse(result);
+    fusion_clock.lap("fusion");
+  }
+  for (const auto& point : *cloud) ++result.label_counts[toValue(labelFromValue(point.label))];
+}
+void GreenSegPipeline::runComparator(GreenSegResult& result) const {
+  auto& ws = *workspace_;
+  auto& cloud = *result.cloud;
+  if ((method_ == Method::kColumnScan || method_ == Method::kOrganizedMultiPlane) &&
+      !cloud.isOrganized())
+    throw std::runtime_error("method " + toString(method_) +
+                             " needs an organized cloud (a depth image or an organized .pcd)");
+  if (method_ == Method::kOrganizedMultiPlane) {
+    const std::uint32_t side = ws.multiplane.minimumImageSide();
+    if (cloud.width < side || cloud.height < side)
+      throw std::runtime_error("method organized_multiplane needs an image of at least " +
+                               std::to_string(side) + " x " + std::to_string(side) +
+                               " pixels, this one is " + std::to_string(cloud.width) + " x " +
+                               std::to_string(cloud.height));
+  }
+  switch (method_) {
+    case Method::kColumnScan:
+      ws.column_scan.setParameters(
+          column_scan_.value_or(ColumnScanParameters::fromTable2(parameters_)));
+      ws.column_scan.setInputCloud(result.cloud);
+      ws.column_scan.setIndices(ws.valid);
+      ws.column_scan.segment(ws.column_labels, ws.column_confidences);
+      for (const auto i : *ws.valid) cloud[i].label = toValue(toLabel(ws.column_labels[i]));
+      break;
+    case Method::kSacPlane:
+      segmentPlane(ws.sac_plane, ws, parameters_, result);
+      break;
+    case Method::kOrganizedMultiPlane:
+      // OMPS runs in the camera frame when the camera is known (its depth-dependent
+      // threshold reads z as depth); otherwise in the cloud's frame.
+      if (const auto pose = extrinsics_ ? extrinsics_ : camera_pose_)
+        ws.multiplane.setCameraPose(*pose);
+      else
+        ws.multiplane.clearCameraPose();
+      segmentPlane(ws.multiplane, ws, parameters_, result);
+      break;
+    default:
+      break;
+  }
+}
+
+namespace {
+
+/// The thresholds the organized and lattice paths decide labels by (Eqs. 13-16, 21).
+template <typename Decisions>
+Decisions decisionsOf(const GreenSegParameters& p) {
+  Decisions decisions;
+  decisions.n_neighbors = p.n_neighbors;
+  decisions.rho_min = static_cast<float>(p.rho_min);
+  decisions.kappa_max = static_cast<float>(p.kappa_max);
+  decisions.kappa_noise = static_cast<float>(p.kappa_noise);
+  return decisions;
+}
+
+}  // namespace
+
+void GreenSegPipeline::verify(GreenSegResult& result, bool organized) const {
+  auto& ws = *workspace_;
+  const auto& p = parameters_;
+  StageClock clock(result);
+  // Eqs. 10-12, 15 over the base ground, neighbourhoods from P_valid.
+  if (organized && p.search == SearchMethod::kLattice) {
+    auto& surface = ws.lattice_surface;
+    surface.setDecisions(decisionsOf<LatticeLocalSurfaceEstimation<Point>::Decisions>(p));
+    surface.setProjection(ws.projection);
+    surface.setGroundPlane(result.plane);
+    estimateSurface(surface, ws, p, result);
+    result.exact_points = surface.getSampledCount();
+  } else if (organized) {
+    auto& surface = ws.organized_surface;
+    surface.setDecisions(decisionsOf<OrganizedLocalSurfaceEstimation<Point>::Decisions>(p));
+    surface.setNumberOfThreads(static_cast<unsigned int>(p.frame_threads));
+    surface.setProjection(ws.projection);
+    surface.setGroundPlane(result.plane);
+    estimateSurface(surface, ws, p, result);
+    result.exact_points = surface.getExactCount();
+  } else if (p.search != SearchMethod::kKdTree) {  // voxel, or auto without a pixel grid
+    auto& surface = ws.voxel_surface;
+    surface.setMinNeighbours(p.n_neighbors);
+    estimateSurface(surface, ws, p, result);
+  } else {
+    LocalSurfaceEstimation<Point> surface;  // the reference: a kd-tree per frame
+    surface.setMinNeighbours(p.n_neighbors);
+    estimateSurface(surface, ws, p, result);
+  }
+  for (const auto i : *ws.base_ground)
+    result.rho[i] = normalConsistency((*result.normals)[i], result.plane.normal);  // Eq. 13
+  clock.lap("local_surface");
+  if (p.halo_tolerance > 0.0) {
+    findHalo(result, organized);
+    clock.lap("halo");
+  }
+  filterCandidates(result);
+  clock.lap("filters");
+
+  if (organized) {  // Eqs. 17-19
+    ws.organized_growing.setProjection(ws.projection);
+    growRegion(ws.organized_growing, ws, p, result);
+  } else if (p.search != SearchMethod::kKdTree) {
+    // Voxels of r_g / 2.5 (2 cm at Table 2's r_g) for the joins: about twelve in a disk of
+    // r_g, where 1 cm voxels would have eighty to search.
+    ws.voxel_growing.setVoxelSize(static_cast<float>(p.r_growing / 2.5));
+    growRegion(ws.voxel_growing, ws, p, result);
+  } else {
+    SeededRegionGrowing<Point> growing;
+    growRegion(growing, ws, p, result);
+  }
+  if (p.halo_tolerance > 0.0) {
+    ws.halo.attach(ws.halo_rescued, ws.region);
+    result.region_points = ws.region.indices.size();
+  }
+  clock.lap("region_growing");
+}
+
+void GreenSegPipeline::findHalo(GreenSegResult& result, bool organized) const {
+  auto& ws = *workspace_;
+  const auto& p = parameters_;
+  // The base ground that Eq. 14 or 16 rejects with a normal of its own (enough neighbours).
+  ws.halo_points->clear();
+  for (const auto i : *ws.base_ground) {
+    const float kappa = (*result.normals)[i].curvature;
+    if (!std::isfinite(kappa) || result.neighbours[i] < static_cast<std::uint32_t>(p.n_neighbors))
+      continue;
+    if (!(result.rho[i] >= p.rho_min) || !(kappa <= p.kappa_max)) ws.halo_points->push_back(i);
+  }
+  ws.halo.setParameters(p);
+  ws.halo.setInputCloud(result.cloud);
+  ws.halo.setIndices(ws.halo_points);
+  ws.halo.setSurfaceIndices(ws.valid);
+  ws.halo.setGroundPlane(result.plane);
+  ws.halo.setProjection(organized ? &ws.projection : nullptr);
+  ws.halo.compute(ws.halo_rescued);
+}
+
+void GreenSegPipeline::filterCandidates(GreenSegResult& result) const {
+  auto& ws = *workspace_;
+  const auto& p = parameters_;
+  ws.rho_filter.setInputCloud(result.cloud);  // Eq. 14
+  ws.rho_filter.setIndices(ws.base_ground);
+  ws.rho_filter.setInputNormals(result.normals);
+  ws.rho_filter.setGroundPlane(result.plane);
+  ws.rho_filter.setRhoMin(static_cast<float>(p.rho_min));
+  ws.rho_filter.filter(*ws.rho_candidates);
+  result.rho_candidates = ws.rho_candidates->size();
+
+  ws.kappa_filter.setInputCloud(result.cloud);  // Eq. 16
+  ws.kappa_filter.setIndices(ws.rho_candidates);
+  ws.kappa_filter.setInputNormals(result.normals);
+  ws.kappa_filter.setKappaMax(static_cast<float>(p.kappa_max));
+  ws.kappa_filter.filter(*ws.kappa_candidates);
+  result.kappa_candidates = ws.kappa_candidates->size();
+}
+
+void GreenSegPipeline::fuse(GreenSegResult& result) const {
+  auto& ws = *workspace_;
+  ws.fuser.setParameters(parameters_);  // Eqs. 20-21, in place
+  ws.fuser.setInputCloud(result.cloud);
+  ws.fuser.setIndices(ws.valid);
+  ws.fuser.setVerifiedGround(ws.region);
+  ws.fuser.setInputNormals(result.normals);
+  ws.fuser.fuseInPlace(*result.cloud);
+  result.obstacle_indices = ws.fuser.getObstacleIndices();
+}
+
+template void GreenSegPipeline::compute<pcl::PointXYZ>(const pcl::PointCloud<pcl::PointXYZ>&,
+                                                       GreenSegResult&) const;
+template void GreenSegPipeline::compute<pcl::PointXYZL>(const pcl::PointCloud<pcl::PointXYZL>&,
+                                                        GreenSegResult&) const;
+template void GreenSegPipeline::compute<pcl::PointXYZRGB>(const pcl::PointCloud<pcl::PointXYZRGB>&,
+                                                          GreenSegResult&) const;
+template void GreenSegPipeline::compute<pcl::PointXYZRGBA>(
+    const pcl::PointCloud<pcl::PointXYZRGBA>&, GreenSegResult&) const;
+
+}  // namespace pcl_greenseg
