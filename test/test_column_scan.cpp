@@ -1,8 +1,11 @@
-// The paper's baseline, Intel's column scan (shared/reference/baseline_column_scan.md), on
-// hand-built image columns whose answer follows from the cascade, and once on a real frame.
-// A column is written bottom row first: pixel k sits in image row height - 1 - k, at
-// horizontal distance d = 0.21 + 0.02 k unless said otherwise (k 0-4 are nearer than
-// d_min = 0.3 m). Expected labels are one character per pixel, bottom first:
+// The paper's baseline, Intel's column scan (its Monitor.cpp; every behaviour in
+// docs/baseline.md), on hand-built image columns whose answer follows from the package's
+// algorithm, and once on a real frame. A column is written bottom row first: pixel k sits in
+// image row height - 1 - k, at horizontal distance d = 0.21 + 0.02 k unless said otherwise.
+// The built columns run with h_ground 0.12 m, 30 degrees, robot height 0.5 m and
+// min_distance_to_ego 0.3 m (k 0-4 are nearer). Inclines: against the first pixel with a point
+// 5 or more rows up (rows 6 and below have one), |dh / dd|, so a drop is steep like a rise.
+// Expected labels are one character per pixel, bottom first:
 // I invalid, U undefined, G ground, E elevated, O obstacle, A above, 0 unknown.
 
 #include <gtest/gtest.h>
@@ -23,6 +26,7 @@
 #include "pcl_greenseg/io/extrinsics.h"
 #include "pcl_greenseg/io/pcd_io.h"
 #include "pcl_greenseg/segmentation/column_scan_segmentation.h"
+#include "pcl_greenseg/segmentation/greenseg_pipeline.h"
 
 namespace pcl_greenseg::test {
 namespace {
@@ -95,7 +99,15 @@ struct Result {
   std::vector<float> inclines;
 };
 
-Result run(const Cloud::Ptr& cloud, const ColumnScanParameters& parameters = {},
+/// Table 2's three values and a 0.3 m minimum distance: the cascade of the built columns.
+ColumnScanParameters builtColumnParameters() {
+  ColumnScanParameters p;
+  p.min_distance_to_ego = 0.3;
+  return p;
+}
+
+Result run(const Cloud::Ptr& cloud,
+           const ColumnScanParameters& parameters = builtColumnParameters(),
            const pcl::IndicesPtr& indices = nullptr) {
   ColumnScanSegmentation<pcl::PointXYZL> scan;
   scan.setParameters(parameters);
@@ -145,13 +157,14 @@ TEST(ColumnScan, StepFaceIsObstacleAndTheColumnNeverReturnsToGround) {
   for (int k = 30; k < 38; ++k) (*cloud)[pixelOf(*cloud, 0, k)].x = 0.81F;
   const Result result = run(cloud);
   // k 26 (d 0.73) is the first pixel whose 5-rows-up partner is on the face steeper than
-  // 30 degrees (0.05 / 0.08); its 10-pixel sample is all steep and the face passes 12 cm
-  // within the look-ahead (0.12 / tan 30 = 0.208 m): the column leaves the ground there.
-  // k 26-29 sit on the floor height: off the ground with confidence 0 (unknown). Face
-  // pixels in the band get |h| / 0.12 (elevated), above it obstacle, and so does the top;
-  // the floor behind is in the band again but the column stays off the ground.
+  // 30 degrees (0.05 / 0.08); 7 of the 10 inclined pixels above it are steep and the face
+  // passes 12 cm above k 26's own height within the look-ahead (0.12 / tan 30 = 0.208 m):
+  // the column leaves the ground there, k 26 itself still ground (its confidence against
+  // its own height is 0). k 27-29 sit on the floor height: off the ground with confidence 0
+  // (unknown). Face pixels in the band get |h| / 0.12 (elevated), above it obstacle, and so
+  // does the top; the floor behind is in the band again but the column stays off the ground.
   EXPECT_EQ(columnCodes(*cloud, result, 0),
-            "IIIII" + rep('G', 21) + "0000" + "EEEE" + "OOOO" + rep('O', 10) + rep('E', 11) + "I");
+            "IIIII" + rep('G', 22) + "000" + "EEEE" + "OOOO" + rep('O', 10) + rep('E', 11) + "I");
   EXPECT_NEAR(result.confidences[pixelOf(*cloud, 0, 31)], 0.05 / 0.12, 1e-6);
   EXPECT_EQ(result.confidences[pixelOf(*cloud, 0, 40)], 1.0F);
   EXPECT_NEAR(result.confidences[pixelOf(*cloud, 0, 50)], 0.06 / 0.12, 1e-6);
@@ -168,10 +181,11 @@ TEST(ColumnScan, RampWithinMaxInclineIsGroundASteeperOneIsNot) {
   // 21.8 degrees: ground to the top (0.22 m up, beyond h_ground: the floor is followed).
   EXPECT_EQ(columnCodes(*cloud, result, 0), "IIIII" + rep('G', 44) + "I");
   // 45 degrees: k 18 still sees 0.055 / 0.1 < tan 30; k 19 sees 0.075 / 0.1, and within the
-  // look-ahead the ramp rises past 12 cm: off the ground at k 19. k 19-20 lie at the floor
-  // height (unknown), the ramp below 10.8 cm is elevated, above it obstacle.
+  // look-ahead the ramp rises past 12 cm: the column leaves the ground at k 19 (ground
+  // itself). k 20 lies at the floor height (unknown), the ramp below 10.8 cm is elevated,
+  // above it obstacle.
   EXPECT_EQ(columnCodes(*cloud, result, 1),
-            "IIIII" + rep('G', 14) + "00" + "EEEEE" + rep('O', 23) + "I");
+            "IIIII" + rep('G', 15) + "0" + "EEEEE" + rep('O', 23) + "I");
 }
 
 TEST(ColumnScan, StepInsideTheBandStaysGroundTheLookAheadReachesOnlyItsDistance) {
@@ -184,11 +198,13 @@ TEST(ColumnScan, StepInsideTheBandStaysGroundTheLookAheadReachesOnlyItsDistance)
   })});
   for (int k = 25; k < 30; ++k) (*cloud)[pixelOf(*cloud, 0, k)].x = 0.71F;
   const Result result = run(cloud);
-  // k 22 (d 0.65) is steep against the face (0.06 / 0.06) with 3 steep of 10 above it; its
-  // look-ahead ends at 0.65 + 0.208 = 0.858, short of the obstacle at 1.01: nothing there
-  // leaves the band, so the step is ground (the plateau becomes the floor). k 35 is steep
-  // against the obstacle and sees it 0.2 m above the plateau: off the ground there.
-  EXPECT_EQ(columnCodes(*cloud, result, 0), "IIIII" + rep('G', 30) + "00000" + rep('O', 19) + "I");
+  // k 22 (d 0.65) is steep against the face (0.06 / 0.06) with 7 steep of the 10 inclined
+  // pixels above it (the flat plateau pixels have incline 0 and are passed over); its
+  // look-ahead tests up to the first pixel past 0.65 + 0.208 m (k 33, d 0.87), short of the
+  // obstacle at 1.01: nothing leaves the band, so the step is ground (the plateau becomes
+  // the floor). k 35 is steep against the obstacle and sees it 0.2 m above itself: the
+  // column leaves the ground there (k 35 still ground).
+  EXPECT_EQ(columnCodes(*cloud, result, 0), "IIIII" + rep('G', 31) + "0000" + rep('O', 19) + "I");
 }
 
 TEST(ColumnScan, OverhangGetsTheInclineMarker) {
@@ -201,14 +217,16 @@ TEST(ColumnScan, OverhangGetsTheInclineMarker) {
   for (int k = 16; k <= 20; ++k)
     EXPECT_EQ(result.inclines[pixelOf(*cloud, 0, k)], 1000.0F) << "k " << k;
   EXPECT_EQ(result.inclines[pixelOf(*cloud, 0, 15)], 0.0F);
-  // k 16: four of its ten samples are steep, and the look-ahead meets the -0.15 m pixels.
-  EXPECT_EQ(columnCodes(*cloud, result, 0), "IIIII" + rep('G', 11) + "00000" + rep('O', 18) + "I");
+  // k 16: the four inclined pixels above it are all steep, and the look-ahead meets the
+  // -0.15 m pixels: it is the last ground pixel.
+  EXPECT_EQ(columnCodes(*cloud, result, 0), "IIIII" + rep('G', 12) + "0000" + rep('O', 18) + "I");
 }
 
 TEST(ColumnScan, CliffFloorFarBelowTheRobotIsNotGround) {
   // Column 0: the visible floor is 0.5 m below base_link: the first band pixel's slope from
-  // the origin is -0.5 / 0.31 < -tan 30, and so are its samples (d < 0.866); the look-ahead
-  // sees 0.5 m below the floor: every pixel is off the ground, 0.5 / 0.12 -> obstacle.
+  // the origin is -0.5 / 0.31 < -tan 30, a cliff; no pixel above it is steep, so it is no
+  // outlier either: the package records the floor at 100 m there and every pixel from it on
+  // is off the ground by far more than h_ground -> obstacle (its CliffTest).
   // Column 1: 0.1 m below (slope -0.32): ground.
   const auto cloud =
       organized({column(30, [](int) { return -0.5F; }), column(30, [](int) { return -0.1F; })});
@@ -217,48 +235,57 @@ TEST(ColumnScan, CliffFloorFarBelowTheRobotIsNotGround) {
   EXPECT_EQ(columnCodes(*cloud, result, 1), "IIIII" + rep('G', 24) + "I");
 }
 
-TEST(ColumnScan, CliffIsJudgedOnlyOnTheFirstSurfacePixel) {
-  // The original's limitation: once ground is seen, a drop of 0.5 m at d 0.6 is a negative
-  // incline and the lower floor becomes ground.
+TEST(ColumnScan, ADropAfterTheGroundIsAsSteepAsARise) {
+  // A drop of 0.5 m at d 0.61 once ground is seen: k 15-19 see it 5 rows up, |-0.5 / 0.1| is
+  // steep (the package takes the absolute incline), all four inclined pixels above k 15 are
+  // steep, and the look-ahead meets the lower floor 0.5 m below k 15: the column leaves the
+  // ground at k 15; the floor beyond the edge is unknown, the lower floor obstacle.
   const auto cloud = organized({column(30, [](int k) { return k < 20 ? 0.0F : -0.5F; })});
   const Result result = run(cloud);
-  EXPECT_EQ(columnCodes(*cloud, result, 0), "IIIII" + rep('G', 24) + "I");
+  EXPECT_EQ(columnCodes(*cloud, result, 0), "IIIII" + rep('G', 11) + "0000" + rep('O', 9) + "I");
+  EXPECT_NEAR(result.inclines[pixelOf(*cloud, 0, 15)], -5.0, 1e-5);
 }
 
-TEST(ColumnScan, OutlierPixelsStayGroundUntilThreeOfTenAreSteep) {
-  // Ghost pixels 0.2 m below a flat floor (multipath) at k 20, 22, 24, 26. Each ghost is
-  // steep against the floor 5 rows up; the look-ahead from k 20 would see the ghost at k 22
-  // more than 12 cm under the last ground, so only the outlier test keeps columns 1 and 2
-  // on the ground.
-  const auto withGhosts = [](const std::vector<int>& ghosts) {
+TEST(ColumnScan, OutliersStayGroundButBecomeTheFloor) {
+  // Ghost pixels below a flat floor (multipath) at k 20 (22, 24, 26). A steep pixel with
+  // fewer than 3 steep of the 10 inclined pixels above it is an outlier and stays ground, and
+  // the package records its height as the floor like any ground pixel:
+  // - 0.1 m ghosts (inside the band): at k 20 and at 20, 22 every pixel is ground; the floor
+  //   after a ghost is 0.1 m above it, still in the band;
+  // - one 0.2 m ghost at k 20: ground, and the floor 0.2 m above it is beyond h_ground:
+  //   obstacle from k 21 to the top;
+  // - 0.2 m ghosts at 20, 22, 24, 26: k 15 sees 4 steep pixels above (3 needed) and its
+  //   look-ahead meets k 20 0.2 m below: the column leaves the ground at k 15; ghosts are
+  //   0.2 / 0.12 -> obstacle, the floor between and behind them unknown.
+  const auto withGhosts = [](const std::vector<int>& ghosts, float depth) {
     Column c = flat(40);
-    for (int k : ghosts) c[k].z = -0.2F;
+    for (int k : ghosts) c[k].z = -depth;
     return c;
   };
-  const auto cloud = organized({withGhosts({20}), withGhosts({20, 22}), withGhosts({20, 22, 24}),
-                                withGhosts({20, 22, 24, 26})});
+  const auto cloud = organized({withGhosts({20}, 0.1F), withGhosts({20, 22}, 0.1F),
+                                withGhosts({20}, 0.2F), withGhosts({20, 22, 24, 26}, 0.2F)});
   const Result result = run(cloud);
   const std::string all_ground = "IIIII" + rep('G', 34) + "I";
   EXPECT_EQ(columnCodes(*cloud, result, 0), all_ground);
   EXPECT_EQ(columnCodes(*cloud, result, 1), all_ground);
-  EXPECT_EQ(columnCodes(*cloud, result, 2), all_ground);  // 2 of 10 steep: still an outlier
-  // 3 of 10: the column leaves the ground at k 20; ghosts are 0.2 / 0.12 -> obstacle, the
-  // floor between and behind them unknown.
+  EXPECT_EQ(columnCodes(*cloud, result, 2), "IIIII" + rep('G', 16) + rep('O', 18) + "I");
   EXPECT_EQ(columnCodes(*cloud, result, 3),
-            "IIIII" + rep('G', 15) + "O0O0O0O" + rep('0', 12) + "I");
+            "IIIII" + rep('G', 11) + "0000" + "O0O0O0O" + rep('0', 12) + "I");
 }
 
 TEST(ColumnScan, AboveRobotHeightFadesToTheCeiling) {
   // Floor to k 29 (d 0.79), then points from 3 m away at rising heights. Between
   // robot_height 0.5 and the 3 m ceiling the confidence is (3 - h) / 2.5: > 0.9 obstacle,
-  // else elevated; over 3 m above; 150 m is outside (-10, 100): invalid. The floor stays
-  // ground: the steep floor pixels k 28-29 find nothing within the look-ahead.
+  // else elevated; over 3 m above; 150 m is outside (-10, 100): invalid, but still the
+  // incline partner of k 33. k 28 is steep against the 1.5 m point 5 rows up, and its
+  // look-ahead tests the first pixel beyond 0.208 m, the 0.6 m point at d 3.0: the column
+  // leaves the ground at k 28, so k 29 is unknown.
   const std::vector<float> heights = {0.6F, 0.7F, 0.8F, 1.5F, 2.5F, 2.95F, 3.05F, 10.0F, 150.0F};
   Column c = flat(40);
   for (int i = 0; i < 9; ++i) c[30 + i] = at(3.0F + 0.02F * static_cast<float>(i), heights[i]);
   const auto cloud = organized({c});
   const Result result = run(cloud);
-  EXPECT_EQ(columnCodes(*cloud, result, 0), "IIIII" + rep('G', 25) + "OOEEEEAA" + "II");
+  EXPECT_EQ(columnCodes(*cloud, result, 0), "IIIII" + rep('G', 24) + "0" + "OOEEEEAA" + "II");
   EXPECT_NEAR(result.confidences[pixelOf(*cloud, 0, 30)], 2.4 / 2.5, 1e-6);
   EXPECT_NEAR(result.confidences[pixelOf(*cloud, 0, 33)], 1.5 / 2.5, 1e-6);
   EXPECT_EQ(result.confidences[pixelOf(*cloud, 0, 36)], 0.0F);
@@ -268,6 +295,70 @@ TEST(ColumnScan, AboveRobotHeightFadesToTheCeiling) {
   const std::string codes = columnCodes(*cloud, shipped, 0);
   EXPECT_EQ(codes.substr(30), "OOOOEEAAII");
   EXPECT_EQ(codes.substr(0, 10), "IIIIIIIIII");  // d < 0.4 m
+}
+
+TEST(ColumnScan, WithNoPixelAboveTheInclineIsTheOverhangMarker) {
+  // Pixels k 12-19 have no point: k 7-11 find no partner 5 or more rows up, and the package
+  // then measures against the base_link origin (h 0, d 0), which is nearer by more than
+  // 5 cm: 1000. k 6 finds k 11. Invalid pixels have inclines and are partners too: k 8,
+  // moved to d 0.25 (nearer than d_min) and 5 cm up, gives k 3 (d 0.27) 0.05 / 0.02.
+  Column c = flat(20);
+  for (int k = 12; k < 20; ++k) c[k] = at(kNaN, kNaN);
+  c[8] = at(0.25F, 0.05F);
+  const auto cloud = organized({c});
+  const Result result = run(cloud);
+  for (int k = 7; k <= 11; ++k)
+    EXPECT_EQ(result.inclines[pixelOf(*cloud, 0, k)], 1000.0F) << "k " << k;
+  EXPECT_EQ(result.inclines[pixelOf(*cloud, 0, 6)], 0.0F);
+  EXPECT_NEAR(result.inclines[pixelOf(*cloud, 0, 3)], 0.05 / 0.02, 1e-4);
+}
+
+TEST(ColumnScan, AFloorLookedUpNearerThanAnyRecordedOneIsTheLastHeight) {
+  // min_distance_to_ego 0: the first band pixel (k 0, d 0.21, 0.5 m below base_link) is a
+  // cliff, the floor is recorded at 100 m; a point higher in the image but only 0.1 m away
+  // has no recorded distance at or below its own, so its floor is the height recorded last
+  // (100 m, not base_link's 0): confidence 1, obstacle, where a 0 floor would give 0
+  // (unknown).
+  Column c = column(12, [](int) { return -0.5F; });
+  c[8] = at(0.1F, 0.0F);
+  const auto cloud = organized({c});
+  ColumnScanParameters p = builtColumnParameters();
+  p.min_distance_to_ego = 0.0;
+  const Result result = run(cloud, p);
+  EXPECT_EQ(columnCodes(*cloud, result, 0), rep('O', 11) + "I");
+  EXPECT_EQ(result.confidences[pixelOf(*cloud, 0, 8)], 1.0F);
+}
+
+TEST(ColumnScan, ThePipelineFiltersNothingAndItsObstacleCloudIsTheConfidentOnes) {
+  // The step face of StepFaceIsObstacle... beside a floor that reaches 4.2 m: as Intel's
+  // node, -method column_scan scans every point (no Table 2 depth limits: floor beyond 3 m
+  // is ground), and its obstacle cloud holds confidence > 0.9 only, not "elevated".
+  Column face = column(200, [](int k) {
+    if (k < 30) return 0.0F;
+    if (k < 38) return 0.025F * static_cast<float>(k - 29);
+    return k < 48 ? 0.2F : 0.06F;
+  });
+  for (int k = 30; k < 38; ++k) face[k].x = 0.81F;
+  const auto cloud = organized({face, flat(200)});
+  GreenSegPipeline pipeline(GreenSegParameters{}, Method::kColumnScan);
+  pipeline.setExtrinsics(Eigen::Isometry3f::Identity());  // the cloud is in base_link
+  GreenSegResult result;
+  pipeline.compute(*cloud, result);
+  const Result native = run(cloud, ColumnScanParameters::fromTable2(GreenSegParameters{}));
+  for (int k = 0; k < 199; ++k) {
+    const std::size_t i = pixelOf(*cloud, 1, k);
+    const bool near = distanceOf(k) < 0.4F;  // the package's min_distance_to_ego
+    EXPECT_EQ((*result.cloud)[i].label, toValue(near ? Label::kUnknown : Label::kGround)) << k;
+  }
+  std::size_t elevated = 0, confident = 0;
+  for (std::size_t i = 0; i < cloud->size(); ++i) {
+    elevated += native.labels[i] == ColumnScanLabel::kElevated ? 1 : 0;
+    confident += native.labels[i] == ColumnScanLabel::kObstacle ? 1 : 0;
+  }
+  ASSERT_GT(elevated, 0U);
+  ASSERT_EQ(result.obstacle_indices.size(), confident);
+  for (const auto i : result.obstacle_indices)
+    EXPECT_EQ(native.labels[i], ColumnScanLabel::kObstacle);
 }
 
 TEST(ColumnScan, LabelMapping) {
@@ -291,12 +382,12 @@ TEST(ColumnScan, ParameterSets) {
   g.min_distance_filtered = 0.9;  // not Eq. 2's d_min
   const ColumnScanParameters p = ColumnScanParameters::fromTable2(g);
   EXPECT_EQ(p.max_surface_height, 0.07);
-  EXPECT_EQ(p.min_distance_to_ego, 0.45);
+  EXPECT_EQ(p.min_distance_to_ego, 0.4);  // not in Table 2: the package's own value
   EXPECT_EQ(p.max_incline, 12.0);
   EXPECT_EQ(p.robot_height, 1.1);
   const ColumnScanParameters table2 = ColumnScanParameters::fromTable2(GreenSegParameters{});
   EXPECT_EQ(table2.max_surface_height, 0.12);
-  EXPECT_EQ(table2.min_distance_to_ego, 0.3);
+  EXPECT_EQ(table2.min_distance_to_ego, 0.4);
   EXPECT_EQ(table2.max_incline, 30.0);
   EXPECT_EQ(table2.robot_height, 0.5);
   const ColumnScanParameters shipped = ColumnScanParameters::shipped();
@@ -345,10 +436,11 @@ TEST(ColumnScan, PointsOutsideTheIndicesAreUndefined) {
   for (std::size_t i = 0; i < cloud->size(); ++i)
     if (i != pixelOf(*cloud, 0, 15) && i != pixelOf(*cloud, 1, 7) && i != pixelOf(*cloud, 1, 29))
       indices->push_back(static_cast<pcl::index_t>(i));
-  const Result masked = run(cloud, {}, indices);
+  const Result masked = run(cloud, builtColumnParameters(), indices);
   EXPECT_EQ(columnCodes(*cloud, masked, 0), "IIIII" + rep('G', 10) + "U" + rep('G', 13) + "I");
-  // Row 0 stays invalid whether indexed or not.
-  EXPECT_EQ(columnCodes(*cloud, masked, 1), "IIIIIGGUG" + rep('G', 20) + "I");
+  // Row 0 is never scanned: undefined without a point (here: outside the indices), else
+  // invalid.
+  EXPECT_EQ(columnCodes(*cloud, masked, 1), "IIIIIGGUG" + rep('G', 20) + "U");
 }
 
 TEST(ColumnScan, RefusesUnorganizedInputAndBadParameters) {
@@ -379,6 +471,7 @@ TEST(ColumnScan, DeterministicAndNothingLeaksBetweenFrames) {
   const auto step = organized({column(60, [](int k) { return k < 30 ? 0.0F : 0.2F; }), flat(60)});
   const auto other = organized({column(30, [](int) { return -0.5F; }), flat(30), flat(30)});
   ColumnScanSegmentation<pcl::PointXYZL> scan;
+  scan.setParameters(builtColumnParameters());
   std::vector<ColumnScanLabel> first, again, between;
   std::vector<float> first_c, again_c, between_c;
   scan.setInputCloud(step);
@@ -400,7 +493,8 @@ TEST(ColumnScan, DeterministicAndNothingLeaksBetweenFrames) {
 
 TEST(ColumnScan, RealKinectFrameLearn0) {
   // mOSD learn0 (Kinect 640x480, 0.61 m above a table, labelled: 1-9 table, >= 20 objects)
-  // in base_link with its calibrated mount, Table 2 parameters as the paper ran it.
+  // in base_link with its calibrated mount, Table 2 parameters as the paper ran it (the
+  // package's 0.4 m minimum distance, which Table 2 does not set).
   const std::string data = std::string(PCL_GREENSEG_TEST_DATA_DIR) + "/mosd";
   PCDCloud file;
   Cloud camera;
@@ -422,7 +516,7 @@ TEST(ColumnScan, RealKinectFrameLearn0) {
   for (std::size_t i = 0; i < cloud->size(); ++i) {
     const ColumnScanLabel label = result.labels[i];
     undefined += label == ColumnScanLabel::kUndefined ? 1 : 0;
-    if (i >= cloud->width && !pcl::isFinite((*cloud)[i])) ++nan_points;
+    if (!pcl::isFinite((*cloud)[i])) ++nan_points;
     if (truth[i] >= 1 && truth[i] <= 9) {
       ++table_points;
       table_ground += label == ColumnScanLabel::kGround ? 1 : 0;
@@ -434,13 +528,13 @@ TEST(ColumnScan, RealKinectFrameLearn0) {
           label == ColumnScanLabel::kObstacle || label == ColumnScanLabel::kElevated ? 1 : 0;
     }
   }
-  // Measured at this commit: table 140,648 of 153,323 ground (0.917), 12,675 elevated;
-  // objects 1 of 28,969 ground, 20,761 obstacle + 8,207 elevated. No table point is nearer
-  // than d_min. Thresholds sit a margin from those numbers.
-  EXPECT_EQ(undefined, nan_points);  // every NaN outside row 0, nothing else
+  // Measured at this commit: table 129,691 of 153,323 ground (0.846), 12,479 elevated, the
+  // rest nearer than the package's 0.4 m (invalid); objects 2 of 28,969 ground, 28,967
+  // obstacle or elevated. Thresholds sit a margin from those numbers.
+  EXPECT_EQ(undefined, nan_points);  // every NaN, row 0 too, and nothing else
   ASSERT_GT(table_points, 100000U);
   ASSERT_GT(object_points, 20000U);
-  EXPECT_GT(static_cast<double>(table_ground) / table_points, 0.90);
+  EXPECT_GT(static_cast<double>(table_ground) / table_points, 0.82);
   EXPECT_LT(static_cast<double>(object_ground) / object_points, 0.001);
   EXPECT_GT(static_cast<double>(object_off_ground) / object_points, 0.999);
   // The column logic's price: behind an object the rest of the column is off the ground, so

@@ -86,9 +86,16 @@ TEST_P(EveryMethod, KeepsTheImageAndLabelsTheFloorAndTheBoxTop) {
             GetParam() == Method::kOrganizedMultiPlane ? 0.80 : 0.93)
       << name;
   EXPECT_GT(share(t.box_high_obstacle, t.box_high), 0.95) << name;
-  // The comparators' obstacle cloud is exactly their obstacle-labelled points (GreenSeg's
-  // P_obs^RG of Eq. 21 also holds the rejected ground it promoted).
-  if (GetParam() != Method::kGreenSeg) {
+  // PCL's comparators' obstacle cloud is exactly their obstacle-labelled points (GreenSeg's
+  // P_obs^RG of Eq. 21 also holds the rejected ground it promoted); the column scan's, as
+  // Intel's node publishes it, only the confident ones: its "elevated" points are labelled
+  // obstacle but stay out.
+  if (GetParam() == Method::kColumnScan) {
+    EXPECT_GT(result.obstacle_indices.size(), 0U);
+    EXPECT_LT(result.obstacle_indices.size(), result.label_counts[toValue(Label::kObstacle)]);
+    for (const auto i : result.obstacle_indices)
+      EXPECT_EQ((*result.cloud)[i].label, toValue(Label::kObstacle));
+  } else if (GetParam() != Method::kGreenSeg) {
     EXPECT_EQ(result.obstacle_indices.size(), result.label_counts[toValue(Label::kObstacle)]);
   }
 

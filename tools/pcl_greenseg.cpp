@@ -32,8 +32,9 @@ std::vector<tools::OptionSpec> options() {
        "baseline), sac_plane or organized_multiplane (PCL's plane segmentations)",
        "greenseg"},
       {"-column_scan_defaults", "table2|shipped",
-       "column_scan parameters: the paper's Table 2 values, or the package's own YAML "
-       "(0.05 m, 0.4 m, 15 deg, 2.0 m)",
+       "column_scan parameters: the package's YAML with Table 2's three values (0.12 m, "
+       "30 deg, 0.5 m; min_distance_to_ego 0.4 m), or the YAML as shipped (0.05 m, 0.4 m, "
+       "15 deg, 2.0 m)",
        "table2"},
       {"-obstacles", "F.pcd", "also write the obstacle cloud P_obs^RG (Eq. 21)", ""},
       {"-input_dir", "D", "process every .pcd of a folder (with -output_dir)", ""},

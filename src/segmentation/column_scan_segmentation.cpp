@@ -34,9 +34,8 @@ Label toLabel(ColumnScanLabel label) {
 }
 
 ColumnScanParameters ColumnScanParameters::fromTable2(const GreenSegParameters& parameters) {
-  ColumnScanParameters p;
+  ColumnScanParameters p = shipped();
   p.max_surface_height = parameters.max_surface_height;
-  p.min_distance_to_ego = parameters.radial_min_distance;
   p.max_incline = parameters.max_incline;
   p.robot_height = parameters.robot_height;
   return p;

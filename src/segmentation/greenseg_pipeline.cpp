@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include <pcl/common/point_tests.h>
 #include <pcl/point_types.h>
 
 #include "pcl_greenseg/features/halo_surface_refinement.h"
@@ -264,7 +265,15 @@ void GreenSegPipeline::run(GreenSegResult& result, double transform_ms) const {
     ws.range_filter.setDistanceReference(DistanceReference::kRange);
   }
   ws.range_filter.setInputCloud(cloud);
-  ws.range_filter.filter(*ws.valid);
+  if (method_ == Method::kColumnScan) {
+    // Intel's node filters nothing before its scan (its own min_distance_to_ego aside):
+    // every point with coordinates is the column scan's.
+    ws.valid->clear();
+    for (std::size_t i = 0; i < cloud->size(); ++i)
+      if (pcl::isFinite((*cloud)[i])) ws.valid->push_back(static_cast<pcl::index_t>(i));
+  } else {
+    ws.range_filter.filter(*ws.valid);
+  }
   result.valid_points = ws.valid->size();
   clock.lap("range_filter");
 
@@ -275,7 +284,10 @@ void GreenSegPipeline::run(GreenSegResult& result, double transform_ms) const {
     for (const auto i : *ws.valid) {
       const Label label = labelFromValue((*cloud)[i].label);
       if (label == Label::kGround) ++result.base_ground_points;
-      if (label == Label::kObstacle) result.obstacle_indices.push_back(i);
+      // The node's obstacle cloud: confidence > 0.9 only, not its "elevated" points.
+      if (method_ == Method::kColumnScan ? ws.column_labels[i] == ColumnScanLabel::kObstacle
+                                         : label == Label::kObstacle)
+        result.obstacle_indices.push_back(i);
     }
     for (const auto& point : *cloud) ++result.label_counts[toValue(labelFromValue(point.label))];
     return;

@@ -29,11 +29,12 @@ Label toLabel(ColumnScanLabel label);
 
 struct ColumnScanParameters {
   double max_surface_height = 0.12;  ///< [m] Table 2 h_ground
-  double min_distance_to_ego = 0.3;  ///< [m] horizontal, Table 2 / Eq. 2 d_min
+  double min_distance_to_ego = 0.4;  ///< [m] horizontal; not in Table 2: the shipped YAML's
   double max_incline = 30.0;         ///< [deg]
   double robot_height = 0.5;         ///< [m]
-  /// The paper's Table 2 values taken from GreenSegParameters (max_surface_height,
-  /// radial_min_distance, max_incline, robot_height).
+  /// The paper's run of the baseline: its parameter file with the three keys Table 2 gives
+  /// taken from GreenSegParameters (max_surface_height, max_incline, robot_height);
+  /// min_distance_to_ego, which Table 2 does not name, stays the file's 0.4 m.
   static ColumnScanParameters fromTable2(const GreenSegParameters& parameters);
   /// The package's shipped YAML: 0.05 m, 0.4 m, 15 deg, 2.0 m.
   static ColumnScanParameters shipped();
@@ -45,17 +46,21 @@ std::string validate(const ColumnScanParameters& parameters);
 /// The original's fixed constants (not parameters there either).
 namespace column_scan {
 constexpr float kCeiling = 3.0F;            ///< [m] above the floor: "above" with no doubt
-constexpr int kInclineRows = 5;             ///< incline against the first valid pixel >= 5 rows up
+constexpr int kInclineRows = 5;             ///< incline against the first pixel >= 5 rows up
 constexpr float kOverhangDistance = 0.05F;  ///< [m] farther pixel this much closer: overhang
 constexpr float kInclineMarker = 1000.0F;   ///< incline given to an overhang
 constexpr int kOutlierSample = 10;          ///< valid pixels sampled above a steep pixel
 constexpr float kOutlierRatio = 0.25F;      ///< fewer steep ones than this share: an outlier
+constexpr float kFlatEpsilon = 1e-4F;       ///< [m] |dh| below it: flat; |dd| below it: vertical
+constexpr float kCliffFloor = 100.0F;       ///< [m] floor recorded at a cliff: all beyond is off
 }  // namespace column_scan
 
 /// The baseline the paper's tables were measured against: Intel's
-/// pointcloud_groundfloor_segmentation (shared/reference/baseline_column_scan.md). No plane:
-/// every image column is scanned from the bottom row upwards, following the floor's height
-/// profile (h = z, d = sqrt(x^2 + y^2) in base_link) until something leaves the surface band.
+/// pointcloud_groundfloor_segmentation (Monitor.cpp of its public source; docs/baseline.md
+/// lists every behaviour). No plane: every image column is scanned from the bottom row
+/// upwards, following the floor's height profile (h = z, d = sqrt(x^2 + y^2) in base_link)
+/// until something leaves the surface band. Invalid pixels (too near, heights out of range)
+/// are labelled invalid but still take part in the inclines and look-aheads, as there.
 template <typename PointT>
 class ColumnScanSegmentation : public pcl::PCLBase<PointT> {
  public:
@@ -74,9 +79,10 @@ class ColumnScanSegmentation : public pcl::PCLBase<PointT> {
   /// and likewise without input or with invalid parameters.
   bool segment(std::vector<ColumnScanLabel>& labels, std::vector<float>& confidences);
 
-  /// The incline of every pixel in the last segment() (dh / |dd| against the first valid
-  /// pixel >= kInclineRows up, kInclineMarker for an overhang, 0 where nothing is above or
-  /// the pixel is undefined/invalid). Row-major, size = cloud size.
+  /// The incline of every pixel in the last segment(): dh / |dd| against the first pixel
+  /// with a point >= kInclineRows up (below row 0; the base_link origin when there is none),
+  /// kInclineMarker for an overhang, 0 for rows 0-5 and undefined pixels. The scan uses its
+  /// absolute value: a drop is as steep as a rise. Row-major, size = cloud size.
   const std::vector<float>& getInclines() const { return incline_; }
 
  protected:
@@ -90,9 +96,14 @@ class ColumnScanSegmentation : public pcl::PCLBase<PointT> {
   void computeInclines(std::size_t column);
   void scanColumn(std::size_t column, std::vector<ColumnScanLabel>& labels,
                   std::vector<float>& confidences);
-  /// Ground height at the largest recorded distance <= d (0, the base_link floor, if none).
-  float floorAt(float d) const;
+  /// Ground height at the largest recorded distance <= d (`last_height` if none).
+  float floorAt(float d, float last_height) const;
   void recordGround(float d, float h);
+  /// Fewer than kOutlierRatio of the next kOutlierSample inclined pixels above are steep.
+  bool fewSteepAbove(int row, std::size_t column, float tan_incline) const;
+  /// A pixel up the column within look_ahead of this one's distance leaves the band around
+  /// `reference`.
+  bool jumpAhead(int row, std::size_t column, float reference, float look_ahead) const;
   std::size_t pixel(int row, std::size_t column) const {
     return static_cast<std::size_t>(row) * width_ + column;
   }
@@ -103,7 +114,7 @@ class ColumnScanSegmentation : public pcl::PCLBase<PointT> {
   // Frame and column scratch, kept between frames: no allocation in the steady state.
   std::vector<float> h_, d_, incline_;
   std::vector<std::uint8_t> valid_, in_indices_;
-  std::vector<int> valid_at_or_above_;          ///< per row of the column: nearest valid row <= it
+  std::vector<int> defined_at_or_above_;  ///< per row of the column: nearest row <= it with a point
   std::vector<std::pair<float, float>> floor_;  ///< distance -> ground height, sorted by distance
 };
 

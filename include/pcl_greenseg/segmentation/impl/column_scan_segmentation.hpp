@@ -73,56 +73,54 @@ void ColumnScanSegmentation<PointT>::preparePixels() {
     const PointT& p = (*input_)[i];
     h_[i] = p.z;
     d_[i] = std::sqrt(p.x * p.x + p.y * p.y);
-    if (i < width_) {
-      valid_[i] = kPixelInvalid;  // row 0 is always invalid, even where it is NaN
-    } else if (!in_indices_[i] || !std::isfinite(p.x) || !std::isfinite(p.y) ||
-               !std::isfinite(p.z)) {
+    if (!in_indices_[i] || !std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
       valid_[i] = kPixelUndefined;
-    } else if (!(p.z > -10.0F && p.z < 100.0F) || d_[i] < d_min) {
-      valid_[i] = kPixelInvalid;
-    } else {
+    else if (i < width_ || !(p.z > -10.0F && p.z < 100.0F) || d_[i] < d_min)
+      valid_[i] = kPixelInvalid;  // row 0 (7), heights out of range and the robot's own (2)
+    else
       valid_[i] = kPixelValid;
-    }
   }
 }
 
 template <typename PointT>
 void ColumnScanSegmentation<PointT>::computeInclines(std::size_t column) {
   using namespace column_scan;
-  // Nearest valid row at or above each row, so "the first valid pixel at least 5 rows
-  // higher" is one look-up. Row 0 is invalid, so no incline is measured against it.
-  valid_at_or_above_.resize(static_cast<std::size_t>(height_));
+  // The original measures against the first pixel with a height (an invalid one too: too
+  // near, out of range) at least 5 rows up and below row 0; nearest such row per row.
+  defined_at_or_above_.resize(static_cast<std::size_t>(height_));
   int nearest = -1;
   for (int row = 0; row < height_; ++row) {
-    if (valid_[pixel(row, column)] == kPixelValid) nearest = row;
-    valid_at_or_above_[row] = nearest;
+    if (row > 0 && valid_[pixel(row, column)] != kPixelUndefined) nearest = row;
+    defined_at_or_above_[row] = nearest;
   }
-  for (int row = height_ - 1; row >= kInclineRows; --row) {
+  for (int row = height_ - 1; row > kInclineRows; --row) {
     const std::size_t i = pixel(row, column);
-    if (valid_[i] != kPixelValid) continue;
-    const int far_row = valid_at_or_above_[row - kInclineRows];
-    if (far_row < 0) continue;  // nothing valid above: no evidence of an incline (0)
-    const std::size_t j = pixel(far_row, column);
-    const float dd = d_[j] - d_[i], dh = h_[j] - h_[i];
-    if (dd < -kOverhangDistance) {
+    if (valid_[i] == kPixelUndefined) continue;
+    const int far_row = defined_at_or_above_[row - kInclineRows];
+    // Nothing above: the original compares with the base_link origin (h 0, d 0), which is
+    // an overhang for every pixel farther than 5 cm.
+    const float far_d = far_row < 0 ? 0.0F : d_[pixel(far_row, column)];
+    const float far_h = far_row < 0 ? 0.0F : h_[pixel(far_row, column)];
+    const float dd = far_d - d_[i], dh = far_h - h_[i];
+    if (dd < -kOverhangDistance)
       incline_[i] = kInclineMarker;
-    } else if (dd == 0.0F) {
-      // A vertical face: as steep as an overhang upwards, as flat as a drop downwards.
-      incline_[i] = dh > 0.0F ? kInclineMarker : (dh < 0.0F ? -kInclineMarker : 0.0F);
-    } else {
+    else if (std::abs(dh) < kFlatEpsilon)
+      incline_[i] = 0.0F;
+    else if (std::abs(dd) < kFlatEpsilon)
+      incline_[i] = dh > 0.0F ? kInclineMarker : -kInclineMarker;  // a vertical face
+    else
       incline_[i] = dh / std::abs(dd);
-    }
   }
 }
 
 template <typename PointT>
-float ColumnScanSegmentation<PointT>::floorAt(float d) const {
-  // Largest recorded distance not above d; before any, the base_link floor z = 0 (the
-  // robot stands on it, so it is the floor until the column shows another).
+float ColumnScanSegmentation<PointT>::floorAt(float d, float last_height) const {
+  // Largest recorded distance not above d; before any, the height recorded last (the
+  // original's surfaceHeightMax: 0, the base_link floor, until the column records one).
   auto it = std::upper_bound(
       floor_.begin(), floor_.end(), d,
       [](float value, const std::pair<float, float>& entry) { return value < entry.first; });
-  return it == floor_.begin() ? 0.0F : std::prev(it)->second;
+  return it == floor_.begin() ? last_height : std::prev(it)->second;
 }
 
 template <typename PointT>
@@ -139,6 +137,44 @@ void ColumnScanSegmentation<PointT>::recordGround(float d, float h) {
 }
 
 template <typename PointT>
+bool ColumnScanSegmentation<PointT>::fewSteepAbove(int row, std::size_t column,
+                                                   float tan_incline) const {
+  using namespace column_scan;
+  // The next kOutlierSample pixels up the column that have a height and a non-zero incline
+  // (rows 1-5 and flat pixels have none and are passed over), and how many of them are steep.
+  const int allowed =
+      static_cast<int>(std::ceil(static_cast<float>(kOutlierSample) * kOutlierRatio));
+  int sampled = 0, steep = 0;
+  for (int r = row - 1; r >= 1 && sampled < kOutlierSample; --r) {
+    const std::size_t j = pixel(r, column);
+    if (valid_[j] == kPixelUndefined) continue;
+    const float incline = std::abs(incline_[j]);
+    if (incline == 0.0F) continue;
+    ++sampled;
+    if (!(incline < tan_incline)) ++steep;
+  }
+  return steep < allowed;
+}
+
+template <typename PointT>
+bool ColumnScanSegmentation<PointT>::jumpAhead(int row, std::size_t column, float reference,
+                                               float look_ahead) const {
+  using namespace column_scan;
+  // Every pixel with a height further up, until one lies look_ahead beyond this pixel's
+  // distance (that one is still tested, as in the original); nearer ones do not stop it.
+  const float h_surface = static_cast<float>(parameters_.max_surface_height);
+  const float d = d_[pixel(row, column)];
+  float distance = 0.0F;
+  for (int r = row - 1; r >= 1 && distance < look_ahead; --r) {
+    const std::size_t j = pixel(r, column);
+    if (valid_[j] == kPixelUndefined) continue;
+    if (std::abs(h_[j] - reference) > h_surface) return true;
+    distance = d_[j] - d;
+  }
+  return false;
+}
+
+template <typename PointT>
 void ColumnScanSegmentation<PointT>::scanColumn(std::size_t column,
                                                 std::vector<ColumnScanLabel>& labels,
                                                 std::vector<float>& confidences) {
@@ -146,17 +182,19 @@ void ColumnScanSegmentation<PointT>::scanColumn(std::size_t column,
   const auto h_surface = static_cast<float>(parameters_.max_surface_height);
   const auto robot_height = static_cast<float>(parameters_.robot_height);
   const auto tan_incline = static_cast<float>(std::tan(parameters_.max_incline * M_PI / 180.0));
-  // The look-ahead is measured along the column in horizontal distance from the pixel: every
-  // valid pixel further up not farther than d + this, stopping at the first one beyond.
   const float look_ahead = h_surface / tan_incline;
-  const float min_steep = static_cast<float>(kOutlierSample) * kOutlierRatio;
 
   floor_.clear();
   bool on_ground = true;
   bool cliff_checked = false;
-  float last_ground = 0.0F;  // as floorAt(): the base_link floor until ground is recorded
+  float last_height = 0.0F;  // the height recorded last (the original's surfaceHeightMax)
 
-  for (int row = height_ - 1; row >= 0; --row) {
+  // 7: row 0 is not scanned; it keeps "undefined" where it has no point, else "invalid".
+  const std::size_t top = pixel(0, column);
+  labels[top] =
+      valid_[top] == kPixelUndefined ? ColumnScanLabel::kUndefined : ColumnScanLabel::kInvalid;
+  confidences[top] = 0.0F;
+  for (int row = height_ - 1; row >= 1; --row) {
     const std::size_t i = pixel(row, column);
     ColumnScanLabel& label = labels[i];
     float& confidence = confidences[i];
@@ -165,13 +203,12 @@ void ColumnScanSegmentation<PointT>::scanColumn(std::size_t column,
       label = ColumnScanLabel::kUndefined;
       continue;
     }
-    if (valid_[i] == kPixelInvalid) {  // 2 and 7
+    if (valid_[i] == kPixelInvalid) {  // 2
       label = ColumnScanLabel::kInvalid;
       continue;
     }
     const float h = h_[i], d = d_[i];
-    const float floor = floorAt(d);
-    const float above_floor = h - floor;
+    const float above_floor = h - floorAt(d, last_height);
     if (above_floor > kCeiling) {  // 3; confidence 0 keeps it "above" in the final pass
       label = ColumnScanLabel::kAbove;
       continue;
@@ -193,52 +230,33 @@ void ColumnScanSegmentation<PointT>::scanColumn(std::size_t column,
       cliff_checked = true;
       cliff = h < -tan_incline * d;  // slope from the base_link origin below -tan(max_incline)
     }
-    const bool steep = !(incline_[i] < tan_incline);
-    if (on_ground && !steep && !cliff) {
-      label = ColumnScanLabel::kGround;
-      recordGround(d, h);
-      last_ground = h;
+    if (!on_ground) {
+      // Off the ground for good: how far from the floor. Exactly on it gives no evidence
+      // either way and stays unknown (0).
+      confidence = std::min(1.0F, std::abs(floorAt(d, last_height) - h) / h_surface);
+      label = byConfidence(confidence, ColumnScanLabel::kUnknown);
       continue;
     }
-    if (on_ground) {
-      // "Also steep": a sample pixel fails the test that this one failed (the incline, or
-      // the origin slope of the cliff check).
-      int steep_count = 0, sampled = 0;
-      for (int r = row - 1; r >= 0 && sampled < kOutlierSample; --r) {
-        const int up = valid_at_or_above_[r];
-        if (up < 0) break;
-        r = up;
-        const std::size_t j = pixel(r, column);
-        ++sampled;
-        if ((steep && !(incline_[j] < tan_incline)) || (cliff && h_[j] < -tan_incline * d_[j]))
-          ++steep_count;
+    // On the ground, every band pixel becomes the floor here, a steep one too (before it is
+    // judged): so a low outlier lowers the floor the next pixels are measured against.
+    recordGround(d, h);
+    last_height = h;
+    const bool steep = !(std::abs(incline_[i]) < tan_incline);  // up or down
+    if (steep || cliff) {
+      if (fewSteepAbove(row, column, tan_incline)) {
+        if (cliff) {  // a drop with nothing steep above it: the rest of the column is lost
+          recordGround(d, kCliffFloor);
+          last_height = kCliffFloor;
+          on_ground = false;
+        }  // else an outlier: still ground
+      } else if (jumpAhead(row, column, h, look_ahead)) {
+        on_ground = false;
       }
-      bool leaves = false;
-      if (static_cast<float>(steep_count) >= min_steep) {
-        for (int r = row - 1; r >= 0; --r) {
-          const int up = valid_at_or_above_[r];
-          if (up < 0) break;
-          r = up;
-          const std::size_t j = pixel(r, column);
-          if (d_[j] > d + look_ahead) break;
-          if (std::abs(h_[j] - last_ground) > h_surface) {
-            leaves = true;
-            break;
-          }
-        }
-      }
-      if (!leaves) {
-        // An outlier, or a steep patch that stays in the band: ground, but its height is
-        // not trusted as the floor.
-        label = ColumnScanLabel::kGround;
-        continue;
-      }
-      on_ground = false;
     }
-    // Off the ground for good: how far from the floor. Exactly on it gives no evidence
-    // either way and stays unknown (0).
-    confidence = std::min(1.0F, std::abs(floor - h) / h_surface);
-    label = byConfidence(confidence, ColumnScanLabel::kUnknown);
+    // The pixel that leaves the ground keeps its ground flag: against its own height its
+    // confidence is 0 and it stays ground; after a cliff it is 1 (obstacle).
+    confidence = std::min(1.0F, std::abs(last_height - h) / h_surface);
+    label = byConfidence(confidence, ColumnScanLabel::kGround);
   }
 }
 
