@@ -255,16 +255,6 @@ void GreenSegPipeline::run(GreenSegResult& result, double transform_ms) const {
   result.total_ms = transform_ms;
   StageClock clock(result);
 
-  // Eq. 2 and the Table 2 distance limits.
-  ws.range_filter.setParameters(p);
-  const std::optional<Eigen::Isometry3f> pose = extrinsics_ ? extrinsics_ : camera_pose_;
-  if (pose) {
-    ws.range_filter.setCameraPose(*pose);
-    ws.range_filter.setDistanceReference(p.distance_reference);
-  } else {
-    ws.range_filter.setDistanceReference(DistanceReference::kRange);
-  }
-  ws.range_filter.setInputCloud(cloud);
   if (method_ == Method::kColumnScan) {
     // Intel's node filters nothing before its scan (its own min_distance_to_ego aside):
     // every point with coordinates is the column scan's.
@@ -272,6 +262,16 @@ void GreenSegPipeline::run(GreenSegResult& result, double transform_ms) const {
     for (std::size_t i = 0; i < cloud->size(); ++i)
       if (pcl::isFinite((*cloud)[i])) ws.valid->push_back(static_cast<pcl::index_t>(i));
   } else {
+    // Eq. 2 and the Table 2 distance limits.
+    ws.range_filter.setParameters(p);
+    const std::optional<Eigen::Isometry3f> pose = extrinsics_ ? extrinsics_ : camera_pose_;
+    if (pose) {
+      ws.range_filter.setCameraPose(*pose);
+      ws.range_filter.setDistanceReference(p.distance_reference);
+    } else {
+      ws.range_filter.setDistanceReference(DistanceReference::kRange);
+    }
+    ws.range_filter.setInputCloud(cloud);
     ws.range_filter.filter(*ws.valid);
   }
   result.valid_points = ws.valid->size();

@@ -115,8 +115,9 @@ void ColumnScanSegmentation<PointT>::computeInclines(std::size_t column) {
 
 template <typename PointT>
 float ColumnScanSegmentation<PointT>::floorAt(float d, float last_height) const {
-  // Largest recorded distance not above d; before any, the height recorded last (the
-  // original's surfaceHeightMax: 0, the base_link floor, until the column records one).
+  // The height recorded at the largest distance not above d; where none is that near, the
+  // height recorded last (the original's surfaceHeightMax; 0, the base_link floor, before
+  // the column records any).
   auto it = std::upper_bound(
       floor_.begin(), floor_.end(), d,
       [](float value, const std::pair<float, float>& entry) { return value < entry.first; });
