@@ -27,11 +27,16 @@ using gs::python::raise;
 namespace {
 
 /// A keyword value as YAML text: the tools' -<key> value, checked by the same parser.
+/// numpy scalars count as the Python numbers they stand for (np.int64 is no int subclass,
+/// np.float32 no float one), so a value taken out of an array passes as it is.
 std::string yamlValue(const py::handle& value) {
   if (py::isinstance<py::bool_>(value)) return value.cast<bool>() ? "true" : "false";
   if (py::isinstance<py::str>(value)) return value.cast<std::string>();
-  if (py::isinstance<py::int_>(value) || py::isinstance<py::float_>(value))
-    return py::repr(value).cast<std::string>();
+  // __index__: int and numpy's integers; __float__: float and numpy's floating types.
+  if (py::hasattr(value, "__index__"))
+    return py::repr(py::module_::import("operator").attr("index")(value)).cast<std::string>();
+  if (py::hasattr(value, "__float__"))
+    return py::repr(py::float_(py::reinterpret_borrow<py::object>(value))).cast<std::string>();
   raise("parameter values must be numbers, booleans or strings, not " +
         py::repr(py::type::of(value)).cast<std::string>());
 }

@@ -62,6 +62,18 @@ def test_keyword_parameters_are_the_tools_flags(tmp_path, learn0):
     assert not np.array_equal(result.labels, default.labels)
 
 
+def test_numpy_scalars_are_keyword_values_like_python_numbers(learn0):
+    points, _, transform = learn0
+    python = gs.Pipeline(extrinsics=transform, kappa_max=0.0625, n_neighbors=40,
+                         max_step=0.02).segment(points).labels.copy()
+    numpy = gs.Pipeline(extrinsics=transform, kappa_max=np.float32(0.0625),
+                        n_neighbors=np.int64(40), max_step=np.float64(0.02))
+    assert np.array_equal(numpy.segment(points).labels, python)
+    assert not np.array_equal(python, gs.segment(points, transform).labels)
+    with pytest.raises(gs.Error, match="must be numbers"):
+        gs.segment(points, max_step=[0.02])
+
+
 def test_a_pipeline_gives_the_same_labels_every_frame(learn0):
     points, _, transform = learn0
     pipeline = gs.Pipeline(extrinsics=transform)
