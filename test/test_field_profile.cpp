@@ -206,6 +206,68 @@ TEST(FieldProfile, TheKdTreeAndVoxelPathsAcceptTheFarFloorToo) {
   }
 }
 
+// A D435-like mount (0.5 m up, 30 deg down) over a bare floor: at 2.3-2.38 m a sphere of
+// r = 5 cm holds about pi r^2 f^2 h / d^3 = 22-24 floor samples, fewer than n_neighbors =
+// 30 although the floor is perfectly flat; the image rows are still closer than r there
+// (beyond 2.4 m they are not, and no threshold makes a normal of one row).
+const Eigen::Isometry3f kLowMount = fromXyzRpy(0.0, 0.0, 0.5, 0.0, 30.0, 0.0).cast<float>();
+
+GreenSegResult segmentFrom(const Eigen::Isometry3f& mount, const std::vector<Box>& boxes,
+                           const GreenSegParameters& parameters) {
+  GreenSegPipeline pipeline(parameters);
+  pipeline.setExtrinsics(mount);
+  GreenSegResult result;
+  pipeline.compute(renderDepth(kImage, mount, boxes), result);
+  return result;
+}
+
+TEST(FieldProfile, TheSparseFarFloorIsGroundWhenTheNeighbourCountFollowsTheDensity) {
+  const GreenSegParameters paper = profileParameters(Profile::kPaper);
+  GreenSegParameters density = paper;
+  density.density_fill = profileParameters(Profile::kField).density_fill;
+  ASSERT_GT(density.density_fill, 0.0);
+  const GreenSegResult with_paper = segmentFrom(kLowMount, {}, paper);
+  const GreenSegResult with_density = segmentFrom(kLowMount, {}, density);
+  const Share paper_far = floorIn(with_paper, 2.3F, 2.38F, -0.5F, 0.5F);
+  ASSERT_GT(paper_far.points, 150U);
+  EXPECT_LT(paper_far.ground_share(), 0.5);
+  EXPECT_GE(floorIn(with_density, 2.3F, 2.38F, -0.5F, 0.5F).ground_share(), 0.95);
+  // Where the floor is dense (density_fill E_i >= 30 up to about 1.65 m), the threshold
+  // stays n_neighbors: the same labels.
+  EXPECT_GE(floorIn(with_paper, 0.9F, 1.5F, -0.3F, 0.3F).ground_share(), 0.99);
+  EXPECT_GE(floorIn(with_density, 0.9F, 1.5F, -0.3F, 0.3F).ground_share(), 0.99);
+  std::size_t near_differences = 0;
+  for (std::size_t i = 0; i < with_paper.cloud->size(); ++i) {
+    const auto& a = (*with_paper.cloud)[i];
+    if (std::isfinite(a.x) && a.x < 1.5F && a.label != (*with_density.cloud)[i].label)
+      ++near_differences;
+  }
+  EXPECT_EQ(near_differences, 0U);
+}
+
+// The floor beyond the wall of kWallAndLowBox, seen from kMount, holds about 5000 points over
+// more than a square metre. Sized by points it needs min_component_points; by area the same
+// threshold in points no longer matters, only min_component_area.
+TEST(FieldProfile, ComponentsAreSizedByTheirAreaWhenMinComponentAreaIsSet) {
+  const GreenSegParameters field = profileParameters(Profile::kField);
+  ASSERT_GT(field.min_component_area, 0.0);
+  GreenSegParameters by_points = field;
+  by_points.min_component_area = 0.0;  // the paper's value: min_component_points decides
+  by_points.min_component_points = 20000;
+  GreenSegParameters by_area = field;
+  by_area.min_component_points = 20000;
+  const GreenSegResult points = segment(kWallAndLowBox, by_points);
+  const GreenSegResult area = segment(kWallAndLowBox, by_area);
+  const Share far = floorIn(points, 1.6F, 2.3F, -0.5F, 0.5F);
+  ASSERT_GT(far.points, 500U);
+  EXPECT_EQ(far.ground, 0U);
+  EXPECT_GE(floorIn(area, 1.6F, 2.3F, -0.5F, 0.5F).ground_share(), 0.95);
+  EXPECT_EQ(raisedGround(area), 0U);  // the low box's top stays a raised component
+  // A minimum area larger than the far floor's leaves it out again.
+  by_area.min_component_area = 50.0;
+  EXPECT_EQ(floorIn(segment(kWallAndLowBox, by_area), 1.6F, 2.3F, -0.5F, 0.5F).ground, 0U);
+}
+
 TEST(FieldProfile, SameLabelsOnEveryRun) {
   const GreenSegParameters field = profileParameters(Profile::kField);
   const GreenSegResult a = segment(kTallBox, field), b = segment(kTallBox, field);
@@ -231,6 +293,8 @@ TEST(Profiles, PaperIsTable2AndFieldTurnsOnItsAdditions) {
   back.min_component_points = GreenSegParameters().min_component_points;
   back.halo_clearance = GreenSegParameters().halo_clearance;
   back.gap_height = 0.0;
+  back.min_component_area = 0.0;
+  back.density_fill = 0.0;
   EXPECT_EQ(toYaml(back), toYaml(GreenSegParameters()));
   Profile parsed = Profile::kPaper;
   EXPECT_TRUE(fromString("field", parsed));
@@ -249,6 +313,12 @@ TEST(Profiles, NegativeAdditionsAreRejected) {
   p = GreenSegParameters();
   p.min_component_points = 0;
   EXPECT_NE(validate(p).find("min_component_points"), std::string::npos);
+  p = GreenSegParameters();
+  p.min_component_area = -1.0;
+  EXPECT_NE(validate(p).find("min_component_area"), std::string::npos);
+  p = GreenSegParameters();
+  p.density_fill = 1.5;
+  EXPECT_NE(validate(p).find("density_fill"), std::string::npos);
 }
 
 }  // namespace

@@ -62,6 +62,10 @@ std::string validate(const GreenSegParameters& p) {
     return describe("component_band", p.component_band, ">= 0 (0 = the seed's component only)");
   if (!(std::isfinite(p.gap_height) && p.gap_height >= 0.0))
     return describe("gap_height", p.gap_height, ">= 0 (0 = off)");
+  if (!(std::isfinite(p.min_component_area) && p.min_component_area >= 0.0))
+    return describe("min_component_area", p.min_component_area, ">= 0 (0 = count points)");
+  if (!(std::isfinite(p.density_fill) && p.density_fill >= 0.0 && p.density_fill <= 1.0))
+    return describe("density_fill", p.density_fill, "in [0, 1] (0 = n_neighbors everywhere)");
   if (p.min_component_points < 1)
     return describe("min_component_points", p.min_component_points, ">= 1");
   if (p.frame_threads < 0 || p.frame_threads > 256)
@@ -82,6 +86,13 @@ GreenSegParameters profileParameters(Profile profile) {
     p.component_band = 0.02;
     p.min_component_points = 2000;
     p.gap_height = 0.02;  // as max_step: what the robot cannot tell from the floor
+    // Half the samples a sphere of r can hold at the point's depth and angle: a D435's
+    // floor at 2.5-3 m holds 20-40 (far fewer than a table at 1 m), and holes and depth
+    // noise take about half.
+    p.density_fill = 0.5;
+    // The 2000 points above, seen at 1.5 m, cover about 0.04 m^2; by area the same patch
+    // counts as much at 3 m, where it holds a tenth of the points.
+    p.min_component_area = 0.04;
   }
   return p;
 }

@@ -32,11 +32,13 @@ Eigen::Matrix3d scatter(const NeighbourhoodBracket::Moments& s, Eigen::Vector3d&
 NeighbourhoodBracket::Verdict NeighbourhoodBracket::decide(const Moments& inner,
                                                            const Moments& outer,
                                                            const Eigen::Vector3d& n,
-                                                           pcl::Normal& out, int& count) const {
+                                                           pcl::Normal& out, int& count,
+                                                           int needed_low, int needed_high) const {
   constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
   const Thresholds& t = thresholds_;
-  const double n_min = std::max(3, t.n_neighbors);
-  if (outer[0] < n_min) {  // even the superset is too small: no normal, noise
+  const double n_low = std::max(3, needed_low > 0 ? needed_low : t.n_neighbors);
+  const double n_min = std::max(3, needed_high > 0 ? needed_high : t.n_neighbors);
+  if (outer[0] < n_low) {  // even the superset is too small: no normal, noise
     out.normal_x = out.normal_y = out.normal_z = out.curvature = kNaN;
     count = static_cast<int>(std::lround(outer[0]));
     return Verdict::kNoise;

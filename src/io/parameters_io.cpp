@@ -146,6 +146,11 @@ const Field kFields[] = {
      "off"},
     {"min_component_points", &P::min_component_points,
      "smallest component accepted under component_band"},
+    {"min_component_area", &P::min_component_area,
+     "[m^2] organized: size components by the floor they cover, not their points; 0 = points"},
+    {"density_fill", &P::density_fill,
+     "organized: |N_i| needs min(n_neighbors, this share of the samples a sphere of r holds at "
+     "p_i's depth and angle); 0 = n_neighbors everywhere"},
     {"search", &P::search,
      "neighbours for Eqs. 10-19: image grid (organized, exact), its lattice (real time), kd-tree "
      "(the reference) or 1 cm voxels (fast, any cloud)",

@@ -1,5 +1,6 @@
 #include "pcl_greenseg/segmentation/greenseg_pipeline.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -368,6 +369,12 @@ void GreenSegPipeline::runComparator(GreenSegResult& result) const {
 
 namespace {
 
+/// The fewest neighbours any point can need (neededNeighbours): the lattice path estimates
+/// normals down to it and applyDensityThreshold decides each point after.
+int fewestNeededNeighbours(const GreenSegParameters& p) {
+  return neededNeighbours(p.n_neighbors, static_cast<float>(p.density_fill), 0.0F);
+}
+
 /// The thresholds the organized and lattice paths decide labels by (Eqs. 13-16, 21).
 template <typename Decisions>
 Decisions decisionsOf(const GreenSegParameters& p) {
@@ -388,14 +395,18 @@ void GreenSegPipeline::verify(GreenSegResult& result, bool organized) const {
   // Eqs. 10-12, 15 over the base ground, neighbourhoods from P_valid.
   if (organized && p.search == SearchMethod::kLattice) {
     auto& surface = ws.lattice_surface;
-    surface.setDecisions(decisionsOf<LatticeLocalSurfaceEstimation<Point>::Decisions>(p));
+    auto decisions = decisionsOf<LatticeLocalSurfaceEstimation<Point>::Decisions>(p);
+    decisions.n_neighbors = fewestNeededNeighbours(p);
+    surface.setDecisions(decisions);
     surface.setProjection(ws.projection);
     surface.setGroundPlane(result.plane);
     estimateSurface(surface, ws, p, result);
     result.exact_points = surface.getSampledCount();
   } else if (organized) {
     auto& surface = ws.organized_surface;
-    surface.setDecisions(decisionsOf<OrganizedLocalSurfaceEstimation<Point>::Decisions>(p));
+    auto decisions = decisionsOf<OrganizedLocalSurfaceEstimation<Point>::Decisions>(p);
+    decisions.density_fill = static_cast<float>(p.density_fill);  // exact per point
+    surface.setDecisions(decisions);
     surface.setNumberOfThreads(static_cast<unsigned int>(p.frame_threads));
     surface.setProjection(ws.projection);
     surface.setGroundPlane(result.plane);
@@ -410,6 +421,8 @@ void GreenSegPipeline::verify(GreenSegResult& result, bool organized) const {
     surface.setMinNeighbours(p.n_neighbors);
     estimateSurface(surface, ws, p, result);
   }
+  if (organized && p.search == SearchMethod::kLattice && p.density_fill > 0.0)
+    applyDensityThreshold(result);
   for (const auto i : *ws.base_ground)
     result.rho[i] = normalConsistency((*result.normals)[i], result.plane.normal);  // Eq. 13
   clock.lap("local_surface");
@@ -439,15 +452,35 @@ void GreenSegPipeline::verify(GreenSegResult& result, bool organized) const {
   clock.lap("region_growing");
 }
 
+void GreenSegPipeline::applyDensityThreshold(GreenSegResult& result) const {
+  auto& ws = *workspace_;
+  const auto& p = parameters_;
+  constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+  // The lattice path estimated normals down to the fewest neighbours any point may need;
+  // each point's own need follows from the samples its sphere can hold (neededNeighbours).
+  const auto r = static_cast<float>(p.r_neighbors);
+  for (const auto i : *ws.base_ground) {
+    auto& m = (*result.normals)[i];
+    if (!std::isfinite(m.normal_x)) continue;
+    const float expected = ws.projection.expectedNeighbours((*result.cloud)[i].getVector3fMap(),
+                                                            result.plane.normal, r);
+    const int needed =
+        neededNeighbours(p.n_neighbors, static_cast<float>(p.density_fill), expected);
+    if (result.neighbours[i] < static_cast<std::uint32_t>(needed))
+      m.normal_x = m.normal_y = m.normal_z = m.curvature = kNaN;
+  }
+}
+
 void GreenSegPipeline::findHalo(GreenSegResult& result, bool organized) const {
   auto& ws = *workspace_;
   const auto& p = parameters_;
   // The base ground that Eq. 14 or 16 rejects with a normal of its own (enough neighbours).
+  const auto sparse =
+      static_cast<std::uint32_t>(organized ? fewestNeededNeighbours(p) : p.n_neighbors);
   ws.halo_points->clear();
   for (const auto i : *ws.base_ground) {
     const float kappa = (*result.normals)[i].curvature;
-    if (!std::isfinite(kappa) || result.neighbours[i] < static_cast<std::uint32_t>(p.n_neighbors))
-      continue;
+    if (!std::isfinite(kappa) || result.neighbours[i] < sparse) continue;
     if (!(result.rho[i] >= p.rho_min) || !(kappa <= p.kappa_max)) ws.halo_points->push_back(i);
   }
   ws.halo.setParameters(p);

@@ -92,6 +92,15 @@ struct GreenSegParameters {
   /// (PlaneComponents); the seed's component alone when none does.
   double component_band = 0.0;
   int min_component_points = 100;  ///< smallest component accepted under component_band
+  /// [m^2] 0 = components are sized by their points. > 0 (organized path): by the surface
+  /// they cover (each point's pixel footprint on the plane), so that a patch of floor at
+  /// 3 m, a tenth as dense as one at 1 m, counts as much as the same patch near the robot.
+  double min_component_area = 0.0;
+  /// 0 = the paper: |N_i| >= n_neighbors at every depth (Sec. 3.2.1). > 0 (organized path):
+  /// |N_i| >= min(n_neighbors, max(3, density_fill E_i)), E_i = pi r^2 / (the pixel footprint
+  /// at p_i on the plane): the samples a sphere of r can hold there. A D435's floor at
+  /// 2.5-3 m holds 20-40, too few for 30 once holes and depth noise take their share.
+  double density_fill = 0.0;
   /// [m] 0 = the paper. > 0 (organized path): an Eq. 18 link across a gap in the image is
   /// refused when the pixels between hold a point more than gap_height above both ends: the
   /// floor of a bowl is within r_g of the table outside, across its wall.

@@ -42,8 +42,10 @@ class NeighbourhoodBracket {
   /// kUncertain, `out` and `count` are those of `inner` — its normal (z up) and curvature,
   /// its size — and they give the same verdict when filtered like the sphere's would (or a
   /// NaN normal and the size of outer for too few neighbours).
+  /// `needed_low`, `needed_high`: the fewest and the most neighbours the points behind the
+  /// bracket need (they differ under density_fill); 0 = thresholds.n_neighbors.
   Verdict decide(const Moments& inner, const Moments& outer, const Eigen::Vector3d& n,
-                 pcl::Normal& out, int& count) const;
+                 pcl::Normal& out, int& count, int needed_low = 0, int needed_high = 0) const;
 
   /// Relative slack on every threshold: the exact path rounds in float.
   static constexpr double kSlack = 1e-4;

@@ -60,6 +60,8 @@ class OrganizedLocalSurfaceEstimation : public pcl::Feature<PointT, pcl::Normal>
     float rho_min = 0.9F;
     float kappa_max = 0.05F;
     float kappa_noise = 0.25F;
+    /// GreenSegParameters::density_fill: n_neighbors follows the sample density (0 = off).
+    float density_fill = 0.0F;
   };
 
   /// Margins around the thresholds inside which the exact pass decides.
@@ -127,7 +129,14 @@ class OrganizedLocalSurfaceEstimation : public pcl::Feature<PointT, pcl::Normal>
   /// Box estimate of point i; false when it is not certified.
   bool estimateBox(pcl::index_t i, pcl::Normal& out, int& count) const;
   /// Normal, kappa and |N_i| from the sphere's exact moments (Eqs. 11-12, 15).
-  void exactSurface(const double* sums, pcl::Normal& out, int& count) const;
+  void exactSurface(const double* sums, pcl::Normal& out, int& count, int needed) const;
+  /// |N_i| the point p needs (neededNeighbours of its sample density).
+  int neededAt(const Eigen::Vector3f& p) const {
+    if (!(decisions_.density_fill > 0.0F)) return decisions_.n_neighbors;
+    return neededNeighbours(
+        decisions_.n_neighbors, decisions_.density_fill,
+        projection_.expectedNeighbours(p, plane_.normal, static_cast<float>(this->search_radius_)));
+  }
   /// Every index: the box estimate, else its sphere in its image tile's group — settled by
   /// the group's, its quarter's or the point's tile bracket when that proves the label,
   /// else exactly.

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -64,6 +65,22 @@ class OrganizedProjection {
     return true;
   }
 
+  /// Area [m^2] of a surface of unit normal n that the pixel of p covers (p and n in the
+  /// cloud's frame): the pixel's solid angle cos^3(alpha) / (f_x f_y) times d^2 / cos(theta),
+  /// that is z^3 / (f_x f_y |n . c|) with c = p in the camera frame (d = |c|, alpha the
+  /// ray's angle off the optical axis, theta its angle to n). Views more grazing than
+  /// |cos(theta)| = 0.05 count as 0.05.
+  float pixelFootprint(const Eigen::Vector3f& p, const Eigen::Vector3f& n) const {
+    const Eigen::Vector3f c = toCamera(p);
+    const float d = c.norm();
+    const float n_dot_c = std::max(0.05F * d, std::abs((cloud_to_camera_.linear() * n).dot(c)));
+    return c.z() * c.z() * c.z() / (fx_ * fy_ * n_dot_c);
+  }
+  /// The samples a disk of radius r on that surface holds around p, one per footprint.
+  float expectedNeighbours(const Eigen::Vector3f& p, const Eigen::Vector3f& n, float r) const {
+    constexpr float kPi = 3.14159265F;
+    return kPi * r * r / pixelFootprint(p, n);
+  }
   Eigen::Vector3f toCamera(const Eigen::Vector3f& p) const { return cloud_to_camera_ * p; }
   const Eigen::Isometry3f& cloudToCamera() const { return cloud_to_camera_; }
 
@@ -86,5 +103,17 @@ class OrganizedProjection {
   Eigen::Isometry3f cloud_to_camera_ = Eigen::Isometry3f::Identity();
   bool valid_ = false;
 };
+
+/// The |N_i| Sec. 3.2.1 asks of a point whose sphere can hold `expected` samples, under
+/// density_fill (GreenSegParameters): n_neighbors when density_fill is 0, else
+/// density_fill * expected, never below half of n_neighbors (a sphere that holds fewer is
+/// one or two image rows on the floor, too thin for a normal) nor above n_neighbors.
+inline int neededNeighbours(int n_neighbors, float density_fill, float expected) {
+  if (!(density_fill > 0.0F)) return n_neighbors;
+  const int floor = (n_neighbors + 1) / 2;
+  const float wanted = std::ceil(density_fill * expected);
+  if (!(wanted < static_cast<float>(n_neighbors))) return n_neighbors;
+  return std::max(floor, static_cast<int>(wanted));
+}
 
 }  // namespace pcl_greenseg

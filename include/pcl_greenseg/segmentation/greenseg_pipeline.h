@@ -83,6 +83,9 @@ class GreenSegPipeline {
   void filterCandidates(GreenSegResult& result) const;
   /// halo_tolerance > 0: the rejected base ground that passes on its own surface.
   void findHalo(GreenSegResult& result, bool organized) const;
+  /// density_fill > 0 on the lattice path: the Sec. 3.2.1 sparse test at each point's own
+  /// threshold (the organized estimator applies it itself, exactly).
+  void applyDensityThreshold(GreenSegResult& result) const;
   /// Eqs. 10-19 on the organized path or the kd-tree reference.
   void verify(GreenSegResult& result, bool organized) const;
   void fuse(GreenSegResult& result) const;

@@ -318,7 +318,7 @@ bool OrganizedLocalSurfaceEstimation<PointT>::estimateBox(pcl::index_t i, pcl::N
   const double ellipse_area = kPi * quarter_r2 * 4.0 * std::sqrt(inv_det);
   const double box_area = static_cast<double>(2 * a + 1) * (2 * b + 1);
   const double count_estimate = static_cast<double>(box_n) * ellipse_area / box_area;
-  if (count_estimate < margins_.neighbours * decisions_.n_neighbors) return false;
+  if (count_estimate < margins_.neighbours * neededAt(p)) return false;
 
   const Eigen::Matrix3d c = scaledCovariance(s);  // n^2 C, Eq. 11
   const double trace = c.trace();
@@ -404,11 +404,11 @@ bool OrganizedLocalSurfaceEstimation<PointT>::estimateBox(pcl::index_t i, pcl::N
 
 template <typename PointT>
 void OrganizedLocalSurfaceEstimation<PointT>::exactSurface(const double* sums, pcl::Normal& out,
-                                                           int& count) const {
+                                                           int& count, int needed) const {
   constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
   out.normal_x = out.normal_y = out.normal_z = out.curvature = kNaN;
   count = static_cast<int>(std::lround(sums[0]));
-  if (count < decisions_.n_neighbors || count < 3) return;
+  if (count < needed || count < 3) return;
   // Eq. 11: C = E[d d^T] - E[d] E[d]^T about p.
   const double inv_n = 1.0 / sums[0];
   const Eigen::Vector3d mean(sums[1] * inv_n, sums[2] * inv_n, sums[3] * inv_n);
@@ -582,8 +582,16 @@ bool OrganizedLocalSurfaceEstimation<PointT>::settleFromBracket(
     std::size_t begin, std::size_t end, Write& write) const {
   pcl::Normal out;
   int count = 0;
-  if (bracket_.decide(inner, outer, plane_.normal.template cast<double>(), out, count) ==
-      NeighbourhoodBracket::Verdict::kUncertain)
+  int needed_low = decisions_.n_neighbors, needed_high = decisions_.n_neighbors;
+  if (decisions_.density_fill > 0.0F) {
+    needed_low = std::numeric_limits<int>::max(), needed_high = 0;
+    for (std::size_t g = begin; g < end; ++g) {
+      const int needed = neededAt((*this->input_)[grouped_[g].first].getVector3fMap());
+      needed_low = std::min(needed_low, needed), needed_high = std::max(needed_high, needed);
+    }
+  }
+  if (bracket_.decide(inner, outer, plane_.normal.template cast<double>(), out, count, needed_low,
+                      needed_high) == NeighbourhoodBracket::Verdict::kUncertain)
     return false;
   for (std::size_t g = begin; g < end; ++g)
     write(grouped_[g].second, grouped_[g].first, out, count);
@@ -603,11 +611,12 @@ void OrganizedLocalSurfaceEstimation<PointT>::estimatePoint(
   // The point's own bracket of tiles and quads, then the sphere exactly.
   double sums[SphereTileGrid::kChannels] = {}, outer[SphereTileGrid::kChannels] = {};
   grid_.pointBracket(scratch, p, r2, sums, outer);
-  if (exact_only_ || bracket_.decide(sums, outer, plane_.normal.template cast<double>(), out,
-                                     count) == NeighbourhoodBracket::Verdict::kUncertain) {
+  const int needed = neededAt(p);
+  if (exact_only_ || bracket_.decide(sums, outer, plane_.normal.template cast<double>(), out, count,
+                                     needed, needed) == NeighbourhoodBracket::Verdict::kUncertain) {
     // Eq. 10: the kd-tree's sphere, exactly: the straddling quads point by point.
     grid_.addStraddlingPoints(scratch, p, r2, sums);
-    exactSurface(sums, out, count);
+    exactSurface(sums, out, count, needed);
     ++exact;
   }
   write(entry.second, i, out, count);

@@ -238,8 +238,14 @@ void OrganizedSeededRegionGrowing<PointT>::segment(pcl::PointIndices& region) {
   linkGridNeighbours();
   linkAcrossGaps();
   if (components_.enabled()) {
+    components_.setAreasKnown(projection_.valid());
     components_.reset(n);
-    for (const auto i : members_) components_.add(static_cast<std::size_t>(find(i)), delta_[i]);
+    for (const auto i : members_) {
+      const double size = components_.byArea()
+                              ? projection_.pixelFootprint(cloud[i].getVector3fMap(), plane_.normal)
+                              : 1.0;
+      components_.add(static_cast<std::size_t>(find(i)), delta_[i], size);
+    }
     components_.finish();
     bool any = false;
     for (const auto i : members_) any = any || components_.accepted(find(i));
