@@ -207,7 +207,7 @@ TEST(FieldProfile, TheKdTreeAndVoxelPathsAcceptTheFarFloorToo) {
 }
 
 // A D435-like mount (0.5 m up, 30 deg down) over a bare floor: at 2.3-2.38 m a sphere of
-// r = 5 cm holds about pi r^2 f^2 h / d^3 = 22-24 floor samples, fewer than n_neighbors =
+// r = 5 cm holds about pi r^2 f^2 h / d^3 = 21-24 floor samples, fewer than n_neighbors =
 // 30 although the floor is perfectly flat; the image rows are still closer than r there
 // (beyond 2.4 m they are not, and no threshold makes a normal of one row).
 const Eigen::Isometry3f kLowMount = fromXyzRpy(0.0, 0.0, 0.5, 0.0, 30.0, 0.0).cast<float>();
@@ -243,6 +243,16 @@ TEST(FieldProfile, TheSparseFarFloorIsGroundWhenTheNeighbourCountFollowsTheDensi
       ++near_differences;
   }
   EXPECT_EQ(near_differences, 0U);
+  // The lattice path takes the same per-point threshold after its own estimate.
+  GreenSegParameters lattice = density;
+  lattice.search = SearchMethod::kLattice;
+  GreenSegParameters lattice_paper = paper;
+  lattice_paper.search = SearchMethod::kLattice;
+  EXPECT_GE(floorIn(segmentFrom(kLowMount, {}, lattice), 2.3F, 2.38F, -0.5F, 0.5F).ground_share(),
+            0.95);
+  EXPECT_LT(
+      floorIn(segmentFrom(kLowMount, {}, lattice_paper), 2.3F, 2.38F, -0.5F, 0.5F).ground_share(),
+      0.5);
 }
 
 // The floor beyond the wall of kWallAndLowBox, seen from kMount, holds about 5000 points over

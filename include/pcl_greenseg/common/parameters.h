@@ -97,9 +97,10 @@ struct GreenSegParameters {
   /// 3 m, a tenth as dense as one at 1 m, counts as much as the same patch near the robot.
   double min_component_area = 0.0;
   /// 0 = the paper: |N_i| >= n_neighbors at every depth (Sec. 3.2.1). > 0 (organized path):
-  /// |N_i| >= min(n_neighbors, max(3, density_fill E_i)), E_i = pi r^2 / (the pixel footprint
-  /// at p_i on the plane): the samples a sphere of r can hold there. A D435's floor at
-  /// 2.5-3 m holds 20-40, too few for 30 once holes and depth noise take their share.
+  /// |N_i| >= min(n_neighbors, max(n_neighbors / 2, density_fill E_i)), E_i = pi r^2 / (the
+  /// pixel footprint at p_i on the plane): the samples a sphere of r can hold there
+  /// (neededNeighbours). A D435's floor at 2.7-3 m can hold about 23-35, too few for 30 once
+  /// holes and depth noise take their share.
   double density_fill = 0.0;
   /// [m] 0 = the paper. > 0 (organized path): an Eq. 18 link across a gap in the image is
   /// refused when the pixels between hold a point more than gap_height above both ends: the
