@@ -174,6 +174,7 @@ struct FrameFacts {
   std::size_t valid = 0, base_ground = 0, exact = 0;
   std::optional<std::size_t> labels_differing;  ///< organized vs kd-tree reference
   std::size_t lattice_differing = 0;            ///< lattice vs organized
+  std::size_t box_differing = 0;                ///< box vs organized
 };
 
 /// Long runs say what they are doing, on stderr (stdout holds the tables or the JSON).
@@ -222,6 +223,13 @@ Row pipelineRow(const Settings& settings, const SizedFrame& frame, gs::SearchMet
 /// The paper's scenes: the simulated D435 frame 5 s into each trajectory (848x480, noon,
 /// seed 1, docs/simulator.md) on its own mount, organized and lattice rows, labelled
 /// "848x480 greenhouse <trajectory>".
+std::size_t labelsDiffering(const gs::GreenSegResult& a, const gs::GreenSegResult& b) {
+  std::size_t differing = 0;
+  for (std::size_t i = 0; i < a.cloud->size(); ++i)
+    differing += (*a.cloud)[i].label != (*b.cloud)[i].label ? 1 : 0;
+  return differing;
+}
+
 void greenhouseRows(const Settings& settings, std::vector<Row>& rows) {
   namespace sim = pcl_greenseg::sim;
   using Kind = sim::Trajectory::Kind;
@@ -236,21 +244,22 @@ void greenhouseRows(const Settings& settings, std::vector<Row>& rows) {
     Settings scene_settings = settings;
     scene_settings.mount = simulation.mount().cast<float>();
     const std::string label = "848x480 greenhouse " + sim::Trajectory::toString(kind);
-    gs::GreenSegResult organized, lattice;
+    gs::GreenSegResult organized, lattice, box;
     for (const gs::SearchMethod search :
-         {gs::SearchMethod::kOrganized, gs::SearchMethod::kLattice}) {
+         {gs::SearchMethod::kOrganized, gs::SearchMethod::kLattice, gs::SearchMethod::kBox}) {
       std::cerr << kTool << ": " << label << ' ' << gs::toString(search) << std::endl;
-      gs::GreenSegResult& result = search == gs::SearchMethod::kLattice ? lattice : organized;
+      gs::GreenSegResult& result = search == gs::SearchMethod::kLattice ? lattice
+                                   : search == gs::SearchMethod::kBox   ? box
+                                                                        : organized;
       Row row = pipelineRow(scene_settings, frame, search, gs::Method::kGreenSeg, settings.repeat,
                             result);
       row.size = label;
       rows.push_back(std::move(row));
     }
-    std::size_t differing = 0;
-    for (std::size_t i = 0; i < lattice.cloud->size(); ++i)
-      differing += (*lattice.cloud)[i].label != (*organized.cloud)[i].label ? 1 : 0;
-    std::cerr << kTool << ": " << label << ": " << differing << " of " << organized.valid_points
-              << " valid points labelled differently by the lattice" << std::endl;
+    for (const auto* other : {&lattice, &box})
+      std::cerr << kTool << ": " << label << ": " << labelsDiffering(*other, organized) << " of "
+                << organized.valid_points << " valid points labelled differently by the "
+                << other->search << std::endl;
   }
 }
 
@@ -423,6 +432,7 @@ struct Ratios {
   double gradient = kNaN;    ///< organized local_surface / IntegralImage AVERAGE_3D_GRADIENT
   double floor = kNaN;       ///< organized total / floor
   double lattice = kNaN;     ///< organized total / lattice total
+  double box = kNaN;         ///< organized total / box total
   double voxel = kNaN;       ///< kd-tree reference total / voxel total
 };
 
@@ -442,6 +452,7 @@ Ratios ratiosOf(const std::vector<Row>& rows, const std::string& size) {
   r.gradient = over(local, total("IntegralImage AVERAGE_3D_GRADIENT"));
   r.floor = over(total("organized"), total("floor (read depth, write label)"));
   r.lattice = over(total("organized"), total("lattice"));
+  r.box = over(total("organized"), total("box"));
   r.voxel = over(total("kdtree reference"), total("voxel"));
   return r;
 }
@@ -460,15 +471,15 @@ void printTables(std::ostream& out, const Settings& settings, const std::vector<
       << "before the frame and allocations; heap held = buffers kept after the warm-up\n\n";
 
   out << "| size | points | valid | base ground | exact pass | labels organized != kdtree | "
-         "labels lattice != organized | fx | fy | cx | cy |\n"
-         "|---|---|---|---|---|---|---|---|---|---|---|\n";
+         "labels lattice != organized | labels box != organized | fx | fy | cx | cy |\n"
+         "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const FrameFacts& f : facts) {
     const auto& d = f.frame->depth;
     out << "| " << f.frame->size.text() << (f.frame->real ? " (real)" : "") << " | "
         << f.frame->camera->size() << " | " << f.valid << " | " << f.base_ground << " | " << f.exact
         << " | " << (f.labels_differing ? std::to_string(*f.labels_differing) : std::string("-"))
-        << " | " << f.lattice_differing << " | " << number(d.fx) << " | " << number(d.fy) << " | "
-        << number(d.cx) << " | " << number(d.cy) << " |\n";
+        << " | " << f.lattice_differing << " | " << f.box_differing << " | " << number(d.fx)
+        << " | " << number(d.fy) << " | " << number(d.cx) << " | " << number(d.cy) << " |\n";
   }
 
   out << "\n| size | path | frames |";
@@ -489,13 +500,14 @@ void printTables(std::ostream& out, const Settings& settings, const std::vector<
 
   out << "\n| size | kdtree reference / organized | naive PCL / organized | organized "
          "local_surface / IntegralImage COVARIANCE_MATRIX | organized local_surface / "
-         "IntegralImage AVERAGE_3D_GRADIENT | organized / floor | organized / lattice | kdtree "
-         "reference / voxel |\n|---|---|---|---|---|---|---|---|\n";
+         "IntegralImage AVERAGE_3D_GRADIENT | organized / floor | organized / lattice | organized "
+         "/ "
+         "box | kdtree reference / voxel |\n|---|---|---|---|---|---|---|---|---|\n";
   for (const FrameFacts& f : facts) {
     const Ratios r = ratiosOf(rows, f.frame->size.text());
     out << "| " << r.size << " | " << times(r.reference) << " | " << times(r.naive) << " | "
         << times(r.covariance) << " | " << times(r.gradient) << " | " << times(r.floor) << " | "
-        << times(r.lattice) << " | " << times(r.voxel) << " |\n";
+        << times(r.lattice) << " | " << times(r.box) << " | " << times(r.voxel) << " |\n";
   }
 }
 
@@ -528,6 +540,7 @@ void printJson(std::ostream& out, const Settings& settings, const std::vector<Fr
          {"labels_differing", f.labels_differing ? nlohmann::ordered_json(*f.labels_differing)
                                                  : nlohmann::ordered_json()},
          {"lattice_labels_differing", f.lattice_differing},
+         {"box_labels_differing", f.box_differing},
          {"intrinsics", {{"fx", d.fx}, {"fy", d.fy}, {"cx", d.cx}, {"cy", d.cy}}}});
   }
   json["rows"] = nlohmann::ordered_json::array();
@@ -558,6 +571,7 @@ void printJson(std::ostream& out, const Settings& settings, const std::vector<Fr
          {"local_surface_over_integral_average_3d_gradient", finite(r.gradient)},
          {"organized_over_floor", finite(r.floor)},
          {"organized_over_lattice", finite(r.lattice)},
+         {"organized_over_box", finite(r.box)},
          {"kdtree_reference_over_voxel", finite(r.voxel)}});
   }
   out << json.dump(2) << std::endl;
@@ -727,10 +741,12 @@ int run(int argc, char** argv) {
     gs::GreenSegResult lattice;
     size_rows.push_back(pipelineRow(settings, frame, gs::SearchMethod::kLattice,
                                     gs::Method::kGreenSeg, settings.repeat, lattice));
-    std::size_t lattice_differing = 0;
-    for (std::size_t i = 0; i < lattice.cloud->size(); ++i)
-      lattice_differing += (*lattice.cloud)[i].label != (*organized.cloud)[i].label ? 1 : 0;
-    fact.lattice_differing = lattice_differing;
+    fact.lattice_differing = labelsDiffering(lattice, organized);
+    progress(size, "box", settings.repeat);
+    gs::GreenSegResult box;
+    size_rows.push_back(pipelineRow(settings, frame, gs::SearchMethod::kBox, gs::Method::kGreenSeg,
+                                    settings.repeat, box));
+    fact.box_differing = labelsDiffering(box, organized);
     progress(size, "voxel", settings.repeat);
     gs::GreenSegResult voxel;
     size_rows.push_back(pipelineRow(settings, frame, gs::SearchMethod::kVoxel,

@@ -126,6 +126,8 @@ std::string toString(SearchMethod method) {
       return "kdtree";
     case SearchMethod::kLattice:
       return "lattice";
+    case SearchMethod::kBox:
+      return "box";
     case SearchMethod::kVoxel:
       return "voxel";
     case SearchMethod::kAuto:
@@ -180,6 +182,8 @@ bool fromString(const std::string& text, SearchMethod& out) {
     out = SearchMethod::kKdTree;
   else if (text == "lattice")
     out = SearchMethod::kLattice;
+  else if (text == "box")
+    out = SearchMethod::kBox;
   else if (text == "voxel")
     out = SearchMethod::kVoxel;
   else

@@ -4,6 +4,7 @@
 target_sources(pcl_greenseg PRIVATE
   halo_surface_refinement.cpp
   lattice_local_surface_estimation.cpp
+  box_local_surface_estimation.cpp
   local_surface_estimation.cpp
   neighbourhood_bracket.cpp
   organized_local_surface_estimation.cpp

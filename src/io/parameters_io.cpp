@@ -152,9 +152,11 @@ const Field kFields[] = {
      "organized: |N_i| needs min(n_neighbors, this share of the samples a sphere of r holds at "
      "p_i's depth and angle); 0 = n_neighbors everywhere"},
     {"search", &P::search,
-     "neighbours for Eqs. 10-19: image grid (organized, exact), its lattice (real time), kd-tree "
+     "neighbours for Eqs. 10-19: image grid (organized, exact), its lattice or depth-gated boxes "
+     "(real "
+     "time), kd-tree "
      "(the reference) or 1 cm voxels (fast, any cloud)",
-     "auto | organized | kdtree | lattice | voxel"},
+     "auto | organized | kdtree | lattice | box | voxel"},
     {"frame_threads", &P::frame_threads,
      "threads for the organized neighbourhoods of one frame (0 = all; same labels)"},
 };

@@ -10,6 +10,7 @@
 #include <pcl/common/point_tests.h>
 #include <pcl/point_types.h>
 
+#include "pcl_greenseg/features/box_local_surface_estimation.h"
 #include "pcl_greenseg/features/halo_surface_refinement.h"
 #include "pcl_greenseg/features/lattice_local_surface_estimation.h"
 #include "pcl_greenseg/features/local_surface_estimation.h"
@@ -136,6 +137,7 @@ struct GreenSegPipeline::Workspace {
   OrganizedProjection projection;
   OrganizedLocalSurfaceEstimation<Point> organized_surface;
   LatticeLocalSurfaceEstimation<Point> lattice_surface;
+  BoxLocalSurfaceEstimation<Point> box_surface;
   VoxelLocalSurfaceEstimation<Point> voxel_surface;
   VoxelSeededRegionGrowing<Point> voxel_growing;
   OrganizedSeededRegionGrowing<Point> organized_growing;
@@ -216,7 +218,7 @@ bool GreenSegPipeline::chooseOrganized(GreenSegResult& result) const {
       return true;
   }
   if (parameters_.search == SearchMethod::kOrganized ||
-      parameters_.search == SearchMethod::kLattice)
+      parameters_.search == SearchMethod::kLattice || parameters_.search == SearchMethod::kBox)
     throw std::runtime_error("search " + toString(parameters_.search) + ": " + why);
   result.search_note = why;
   return false;
@@ -296,7 +298,7 @@ void GreenSegPipeline::run(GreenSegResult& result, double transform_ms) const {
 
   // Eqs. 3-8.
   ws.fitter.setParameters(p);
-  ws.fitter.setRefineOnSample(p.search == SearchMethod::kLattice);
+  ws.fitter.setRefineOnSample(p.search == SearchMethod::kLattice || p.search == SearchMethod::kBox);
   ws.fitter.setInputCloud(cloud);
   ws.fitter.setIndices(ws.valid);
   result.plane_found = ws.fitter.segment(ws.inliers, ws.coefficients);
@@ -315,7 +317,9 @@ void GreenSegPipeline::run(GreenSegResult& result, double transform_ms) const {
   } else {
     const bool organized = chooseOrganized(result);
     if (organized)
-      result.search = p.search == SearchMethod::kLattice ? "lattice" : "organized";
+      result.search = p.search == SearchMethod::kLattice || p.search == SearchMethod::kBox
+                          ? toString(p.search)
+                          : "organized";
     else
       result.search = p.search == SearchMethod::kKdTree ? "kdtree" : "voxel";
     clock.lap("projection");
@@ -402,6 +406,13 @@ void GreenSegPipeline::verify(GreenSegResult& result, bool organized) const {
     surface.setGroundPlane(result.plane);
     estimateSurface(surface, ws, p, result);
     result.exact_points = surface.getSampledCount();
+  } else if (organized && p.search == SearchMethod::kBox) {
+    auto& surface = ws.box_surface;
+    surface.setMinNeighbours(fewestNeededNeighbours(p));
+    surface.setProjection(ws.projection);
+    surface.setGroundPlane(result.plane);
+    estimateSurface(surface, ws, p, result);
+    result.exact_points = 0;
   } else if (organized) {
     auto& surface = ws.organized_surface;
     auto decisions = decisionsOf<OrganizedLocalSurfaceEstimation<Point>::Decisions>(p);
@@ -421,7 +432,8 @@ void GreenSegPipeline::verify(GreenSegResult& result, bool organized) const {
     surface.setMinNeighbours(p.n_neighbors);
     estimateSurface(surface, ws, p, result);
   }
-  if (organized && p.search == SearchMethod::kLattice && p.density_fill > 0.0)
+  if (organized && (p.search == SearchMethod::kLattice || p.search == SearchMethod::kBox) &&
+      p.density_fill > 0.0)
     applyDensityThreshold(result);
   for (const auto i : *ws.base_ground)
     result.rho[i] = normalConsistency((*result.normals)[i], result.plane.normal);  // Eq. 13

@@ -37,6 +37,9 @@ enum class SearchMethod {
   /// the image grid, normals estimated per lattice cell (LatticeLocalSurfaceEstimation):
   /// the real-time path, whose contract is its measured agreement, not bit-exactness
   kLattice,
+  /// the image grid, normals from depth-gated box sums (BoxLocalSurfaceEstimation): the
+  /// real-time path, by measured agreement with kOrganized
+  kBox,
   /// 1 cm voxels of P_valid and of the candidates (VoxelLocalSurfaceEstimation,
   /// VoxelSeededRegionGrowing): the fast path for clouds without a pixel grid, by measured
   /// agreement with the kd-tree reference

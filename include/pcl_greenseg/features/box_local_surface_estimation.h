@@ -1,0 +1,130 @@
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include <pcl/features/feature.h>
+#include <pcl/point_types.h>
+
+#include "pcl_greenseg/features/organized_projection.h"
+#include "pcl_greenseg/segmentation/ground_plane.h"
+
+namespace pcl_greenseg {
+
+/// The real-time path of LocalSurfaceEstimation (Eqs. 10-12, 15) for organized clouds: the
+/// same outputs — normal m_i (up), kappa_i as `curvature`, |N_i| — from box sums, with no
+/// sphere test at all. Its contract is quality (labels measured against the exact organized
+/// path), not bit-exactness.
+///
+/// - **The box stands for the disk.** Around a point, the sphere of Eq. 10 cuts the ground
+///   in a disk of radius r. The box is the image rectangle whose half widths are setBoxSide
+///   (0.75) times those of that disk's image, quantized to 2 x 2 pixel cells. Its count and
+///   its in-plane spread are rescaled to the disk's (pi r^2 and r^2 / 2) through the
+///   projection's Jacobian on the plane, so that |N_i| and kappa of a plane are the
+///   sphere's whatever the box's shape (Eq. 15 as lambda_0 / (lambda_0 + s (lambda_1 +
+///   lambda_2)), s the disk's spread over the box's).
+/// - **A depth gate instead of a sphere proof.** Eq. 10 keeps only points within r of p_i.
+///   Inside a box, a point of another surface is farther from p_i than r mostly along the
+///   ray: an object's face seen next to the table lies, along its ray, more than r in front
+///   of the table behind it. So the points are split by their distance from the plane along
+///   their own ray (|delta| / |n . ray|, setDepthGate, default r): two summed-area tables
+///   over the cells, the gated points and all points, give each box in O(1). A point within
+///   the gate takes its box over the gated points, any other (the lower part of an object,
+///   which the base band takes in) over all.
+/// - **One box per cell and layer.** The pixels of a cell share the box of the first of
+///   them (index order) on the same layer: boxes are 7-30 pixels wide at Table 2's r, so
+///   a pixel's shift changes them by a few per cent.
+///
+/// Work buffers persist between calls: frames of one size allocate nothing.
+template <typename PointT>
+class BoxLocalSurfaceEstimation : public pcl::Feature<PointT, pcl::Normal> {
+ public:
+  using Ptr = pcl::shared_ptr<BoxLocalSurfaceEstimation<PointT>>;
+  using ConstPtr = pcl::shared_ptr<const BoxLocalSurfaceEstimation<PointT>>;
+  using PointCloudOut = typename pcl::Feature<PointT, pcl::Normal>::PointCloudOut;
+
+  BoxLocalSurfaceEstimation();
+
+  /// n_neighbors: a point with fewer (estimated) neighbours gets no normal (NaN).
+  void setMinNeighbours(int min_neighbours) { min_neighbours_ = min_neighbours; }
+  /// The distance from the plane along the ray beyond which a point is no neighbour of a
+  /// point within it; <= 0 takes the search radius r (Eq. 10's own cut).
+  void setDepthGate(float gate) { gate_ = gate; }
+  /// Box half widths as a share of those of the disk's image (default 0.75; 0.866 gives a
+  /// square of the disk's second moments, whose corners reach 1.22 r).
+  void setBoxSide(double side) { box_side_ = side; }
+  /// P_valid (Eq. 10's domain); without it every finite point counts.
+  void setSurfaceIndices(const pcl::IndicesConstPtr& indices) { surface_indices_ = indices; }
+  void setProjection(const OrganizedProjection& projection) { projection_ = projection; }
+  /// The global ground plane: the surface the box is shaped on and the gate measured from.
+  void setGroundPlane(const GroundPlane& plane) { plane_ = plane; }
+  /// Boxes computed in the last compute (at most two per 2 x 2 cell).
+  std::size_t getBoxCount() const { return box_count_; }
+
+  /// As LocalSurfaceEstimation::computeAligned: one normal (and count) per input point.
+  void computeAligned(pcl::PointCloud<pcl::Normal>& normals,
+                      std::vector<std::uint32_t>* counts = nullptr);
+
+ protected:
+  bool initCompute() override;
+  void computeFeature(PointCloudOut& output) override;
+
+ private:
+  static constexpr int kCell = 2;               ///< pixels per cell side
+  static constexpr int kChannels = 10;          ///< n, x, y, z, xx, xy, xz, yy, yz, zz
+  static constexpr int kEntry = 2 * kChannels;  ///< near-plane layer, then every point
+
+  struct Answer {
+    pcl::Normal normal;
+    std::uint32_t count = 0;
+    Eigen::Vector3f mean = Eigen::Vector3f::Zero();  ///< of the box's points
+  };
+  static constexpr float kOnSurface = 0.5F;  ///< share of the gate: on the box's surface
+
+  void buildTables();
+  /// How far p lies off the plane of a box's answer, along p's ray.
+  float offAlongRay(const Eigen::Vector3f& p, const Answer& answer) const {
+    const Eigen::Vector3f m(answer.normal.normal_x, answer.normal.normal_y, answer.normal.normal_z);
+    const Eigen::Vector3f ray = p - camera_centre_;
+    const float length = ray.norm();
+    const float along = std::max(0.05F * length, std::abs(m.dot(ray)));
+    return std::abs(m.dot(p - answer.mean)) * length / along;
+  }
+  /// How far p lies from the plane along its ray: |delta| / |n . ray| (grazing views
+  /// count as 0.05), the depth error that put it there.
+  float rayDistance(const Eigen::Vector3f& p) const {
+    const Eigen::Vector3f ray = p - camera_centre_;
+    const float length = ray.norm();
+    const float along = std::max(0.05F * length, std::abs(plane_.normal.dot(ray)));
+    return std::abs(plane_.signedDistance(p)) * length / along;
+  }
+  /// The box of point i on a layer (0: near the plane, 1: all points).
+  void estimateBox(pcl::index_t i, int layer, Answer& answer) const;
+  template <typename Write>
+  void estimateAll(Write write);
+
+  int min_neighbours_ = 30;
+  float gate_ = 0.0F;
+  double box_side_ = 0.75;
+  pcl::IndicesConstPtr surface_indices_;
+  OrganizedProjection projection_;
+  GroundPlane plane_;
+  std::size_t box_count_ = 0;
+
+  // Per-frame state, reused across frames.
+  std::vector<std::uint8_t> valid_;  ///< per pixel: 0 none, 1 valid, 3 valid and near the plane
+  std::vector<double> table_;        ///< (cells_u + 1) x (cells_v + 1) x kEntry
+  std::vector<double> row_;          ///< one row of cells' sums while building
+  std::vector<Answer> answers_;      ///< per cell and layer
+  std::vector<std::uint8_t> done_;   ///< per cell: bit 0 layer 0 answered, bit 1 layer 1
+  int cells_u_ = 0, cells_v_ = 0;
+  float gate_used_ = 0.0F;
+  Eigen::Vector3d origin_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3f camera_centre_ = Eigen::Vector3f::Zero();  ///< cloud frame
+  Eigen::Vector3f tangent_u_ = Eigen::Vector3f::UnitX();     ///< plane basis, camera frame
+  Eigen::Vector3f tangent_v_ = Eigen::Vector3f::UnitY();
+};
+
+}  // namespace pcl_greenseg

@@ -1,0 +1,246 @@
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+
+#include "pcl_greenseg/features/box_local_surface_estimation.h"
+#include "pcl_greenseg/features/impl/surface_from_moments.hpp"
+
+namespace pcl_greenseg {
+
+template <typename PointT>
+BoxLocalSurfaceEstimation<PointT>::BoxLocalSurfaceEstimation() {
+  this->feature_name_ = "BoxLocalSurfaceEstimation";
+}
+
+template <typename PointT>
+bool BoxLocalSurfaceEstimation<PointT>::initCompute() {
+  if (!pcl::PCLBase<PointT>::initCompute()) return false;
+  const auto fail = [this](const char* reason) {
+    PCL_ERROR("[pcl_greenseg::%s] %s\n", this->getClassName().c_str(), reason);
+    this->deinitCompute();
+    return false;
+  };
+  if (this->surface_ && this->surface_ != this->input_)
+    return fail("the box path takes its neighbours from the input cloud itself.");
+  this->surface_ = this->input_;
+  this->fake_surface_ = true;
+  const auto& cloud = *this->input_;
+  if (cloud.height <= 1 || static_cast<std::size_t>(cloud.width) * cloud.height != cloud.size())
+    return fail("the input cloud is not organized.");
+  if (!projection_.valid()) return fail("no image projection was set.");
+  if (!(this->search_radius_ > 0.0)) return fail("the search radius r must be positive.");
+
+  gate_used_ = gate_ > 0.0F ? gate_ : static_cast<float>(this->search_radius_);
+  valid_.assign(cloud.size(), 0);
+  camera_centre_ = projection_.cloudToCamera().inverse().translation();
+  const auto mark = [&](std::size_t i) {
+    const Eigen::Vector3f p = cloud[i].getVector3fMap();
+    if (!p.allFinite()) return;
+    valid_[i] = rayDistance(p) <= gate_used_ ? 3 : 1;
+  };
+  if (surface_indices_) {
+    for (const auto i : *surface_indices_)
+      if (i >= 0 && static_cast<std::size_t>(i) < cloud.size()) mark(static_cast<std::size_t>(i));
+  } else {
+    for (std::size_t i = 0; i < cloud.size(); ++i) mark(i);
+  }
+  // Any orthonormal basis of the plane: the box's half widths are the norms of the
+  // projection's Jacobian rows on the plane, which do not depend on the basis.
+  const Eigen::Vector3f n = projection_.cloudToCamera().linear() * plane_.normal;
+  tangent_u_ = n.unitOrthogonal();
+  tangent_v_ = n.cross(tangent_u_).normalized();
+  buildTables();
+  const std::size_t cells = static_cast<std::size_t>(cells_u_) * cells_v_;
+  answers_.resize(2 * cells);
+  done_.assign(cells, 0);
+  return true;
+}
+
+template <typename PointT>
+void BoxLocalSurfaceEstimation<PointT>::buildTables() {
+  const auto& cloud = *this->input_;
+  const int width = static_cast<int>(cloud.width), height = static_cast<int>(cloud.height);
+  cells_u_ = (width + kCell - 1) / kCell;
+  cells_v_ = (height + kCell - 1) / kCell;
+  const std::size_t stride = static_cast<std::size_t>(cells_u_ + 1) * kEntry;
+  table_.resize(stride * (cells_v_ + 1));
+  std::fill_n(table_.begin(), stride, 0.0);
+  row_.resize(static_cast<std::size_t>(cells_u_) * kEntry);
+  // Moments about a point of the frame: double keeps the box covariances' cancellation
+  // (|p| ~ metres, spreads ~ millimetres) far below the noise.
+  origin_.setZero();
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    if (valid_[i]) {
+      origin_ = cloud[i].getVector3fMap().template cast<double>();
+      break;
+    }
+  }
+  for (int cv = 0; cv < cells_v_; ++cv) {
+    std::fill(row_.begin(), row_.end(), 0.0);
+    const int v_end = std::min(height, (cv + 1) * kCell);
+    for (int v = cv * kCell; v < v_end; ++v) {
+      const std::size_t row_start = static_cast<std::size_t>(v) * width;
+      for (int u = 0; u < width; ++u) {
+        const std::uint8_t flag = valid_[row_start + u];
+        if (!flag) continue;
+        const Eigen::Vector3d q =
+            cloud[row_start + u].getVector3fMap().template cast<double>() - origin_;
+        const double m[kChannels] = {1.0,           q.x(),         q.y(),         q.z(),
+                                     q.x() * q.x(), q.x() * q.y(), q.x() * q.z(), q.y() * q.y(),
+                                     q.y() * q.z(), q.z() * q.z()};
+        double* s = &row_[static_cast<std::size_t>(u / kCell) * kEntry];
+        for (int c = 0; c < kChannels; ++c) s[kChannels + c] += m[c];
+        if (flag == 3)
+          for (int c = 0; c < kChannels; ++c) s[c] += m[c];
+      }
+    }
+    const double* above = &table_[static_cast<std::size_t>(cv) * stride];
+    double* here = &table_[static_cast<std::size_t>(cv + 1) * stride];
+    std::fill_n(here, kEntry, 0.0);
+    double running[kEntry] = {};
+    for (int cu = 0; cu < cells_u_; ++cu) {
+      const double* s = &row_[static_cast<std::size_t>(cu) * kEntry];
+      double* out = here + static_cast<std::size_t>(cu + 1) * kEntry;
+      const double* up = above + static_cast<std::size_t>(cu + 1) * kEntry;
+      for (int c = 0; c < kEntry; ++c) {
+        running[c] += s[c];
+        out[c] = up[c] + running[c];
+      }
+    }
+  }
+}
+
+template <typename PointT>
+void BoxLocalSurfaceEstimation<PointT>::estimateBox(pcl::index_t i, int layer,
+                                                    Answer& answer) const {
+  answer.normal = surface_detail::noNormal();
+  answer.count = 0;
+  const auto& cloud = *this->input_;
+  const int width = static_cast<int>(cloud.width);
+  const Eigen::Vector3f c = projection_.toCamera(cloud[i].getVector3fMap());
+  if (!(c.z() > 0.0F)) return;
+  // The projection's Jacobian on the plane's tangents: image offset per metre on the plane.
+  const float inv_z = 1.0F / c.z(), tx = c.x() * inv_z, ty = c.y() * inv_z;
+  const auto du = [&](const Eigen::Vector3f& e) {
+    return projection_.fx() * (e.x() - tx * e.z()) * inv_z;
+  };
+  const auto dv = [&](const Eigen::Vector3f& e) {
+    return projection_.fy() * (e.y() - ty * e.z()) * inv_z;
+  };
+  Eigen::Matrix2d jacobian;
+  jacobian << du(tangent_u_), du(tangent_v_), dv(tangent_u_), dv(tangent_v_);
+  const double det = std::abs(jacobian.determinant());
+  if (!(det > 0.0)) return;
+  const double r = this->search_radius_;
+  const float half_u = static_cast<float>(box_side_ * r * jacobian.row(0).norm());
+  const float half_v = static_cast<float>(box_side_ * r * jacobian.row(1).norm());
+  // Cell edges nearest to the box's (pixel centres at u + 0.5), at least the point's cell.
+  const int column = static_cast<int>(i % width), row = static_cast<int>(i / width);
+  const float pu = static_cast<float>(column) + 0.5F;
+  const float pv = static_cast<float>(row) + 0.5F;
+  const auto edges = [](float centre, float half, int& first, int& last) {
+    first = static_cast<int>(std::lround((centre - half) / kCell));
+    last = static_cast<int>(std::lround((centre + half) / kCell)) - 1;
+    const int own = static_cast<int>(centre) / kCell;
+    first = std::min(first, own);
+    last = std::max(last, own);
+  };
+  int cu0 = 0, cu1 = 0, cv0 = 0, cv1 = 0;
+  edges(pu, half_u, cu0, cu1);
+  edges(pv, half_v, cv0, cv1);
+  // The quantized box on the plane: its area and in-plane spread against the disk's
+  // (pi r^2 and r^2 / 2), for |N_i| and for the spread kappa divides by. Beyond the image's
+  // edge there are no points, as for the sphere.
+  const double box_u = 0.5 * (cu1 - cu0 + 1) * kCell, box_v = 0.5 * (cv1 - cv0 + 1) * kCell;
+  const double count_scale = 3.14159265358979 * r * r * det / (4.0 * box_u * box_v);
+  const Eigen::Matrix2d inverse = jacobian.inverse();
+  const Eigen::Matrix2d spread =
+      inverse * Eigen::Vector2d(box_u * box_u / 3.0, box_v * box_v / 3.0).asDiagonal() *
+      inverse.transpose();
+  const double spread_scale = 0.5 * r * r / spread.trace();
+  cu0 = std::max(cu0, 0);
+  cv0 = std::max(cv0, 0);
+  cu1 = std::min(cu1, cells_u_ - 1);
+  cv1 = std::min(cv1, cells_v_ - 1);
+  const std::size_t stride = static_cast<std::size_t>(cells_u_ + 1) * kEntry;
+  const int offset = layer * kChannels;
+  const double* a = &table_[static_cast<std::size_t>(cv0) * stride + std::size_t(cu0) * kEntry];
+  const double* b = &table_[static_cast<std::size_t>(cv0) * stride + std::size_t(cu1 + 1) * kEntry];
+  const double* e = &table_[static_cast<std::size_t>(cv1 + 1) * stride + std::size_t(cu0) * kEntry];
+  const double* d =
+      &table_[static_cast<std::size_t>(cv1 + 1) * stride + std::size_t(cu1 + 1) * kEntry];
+  double sums[kChannels];
+  for (int k = 0; k < kChannels; ++k)
+    sums[k] = d[offset + k] - b[offset + k] - e[offset + k] + a[offset + k];
+  answer.count = static_cast<std::uint32_t>(std::lround(std::max(0.0, sums[0] * count_scale)));
+  if (answer.count < static_cast<std::uint32_t>(std::max(min_neighbours_, 0))) return;
+  if (!surface_detail::surfaceOfMoments(sums, answer.normal)) return;  // Eqs. 11, 12
+  answer.mean = (origin_ + Eigen::Vector3d(sums[1], sums[2], sums[3]) / sums[0]).cast<float>();
+  // Eq. 15 over the disk's spread: lambda_0 / (lambda_0 + s (lambda_1 + lambda_2)).
+  const double kappa = answer.normal.curvature;
+  answer.normal.curvature = static_cast<float>(kappa / (kappa + (1.0 - kappa) * spread_scale));
+}
+
+template <typename PointT>
+template <typename Write>
+void BoxLocalSurfaceEstimation<PointT>::estimateAll(Write write) {
+  const auto& cloud = *this->input_;
+  const std::size_t width = cloud.width;
+  box_count_ = 0;
+  for (std::size_t k = 0; k < this->indices_->size(); ++k) {
+    const pcl::index_t i = (*this->indices_)[k];
+    const Eigen::Vector3f p = cloud[i].getVector3fMap();
+    if (!p.allFinite()) {
+      write(k, i, surface_detail::noNormal(), 0U);
+      continue;
+    }
+    const std::size_t cell =
+        (static_cast<std::size_t>(i) / width / kCell) * cells_u_ + (i % width) / kCell;
+    const auto answerOf = [&](int layer) -> const Answer& {
+      Answer& answer = answers_[2 * cell + layer];
+      if (!(done_[cell] & (1U << layer))) {
+        done_[cell] |= static_cast<std::uint8_t>(1U << layer);
+        estimateBox(i, layer, answer);
+        ++box_count_;
+      }
+      return answer;
+    };
+    // A point within the gate takes its box among the gated points when it lies on the
+    // surface that box found (within half the gate along its ray); off it (the foot of a
+    // wall, a few centimetres up) its sphere reaches the points the gate left out, and
+    // it takes its box among all points, as does every point beyond the gate.
+    if (valid_[i] == 3) {
+      const Answer& gated = answerOf(0);
+      if (std::isfinite(gated.normal.normal_x) &&
+          offAlongRay(p, gated) <= kOnSurface * gate_used_) {
+        write(k, i, gated.normal, gated.count);
+        continue;
+      }
+    }
+    const Answer& answer = answerOf(1);
+    write(k, i, answer.normal, answer.count);
+  }
+}
+
+template <typename PointT>
+void BoxLocalSurfaceEstimation<PointT>::computeFeature(PointCloudOut& output) {
+  estimateAll([&](std::size_t k, pcl::index_t, const pcl::Normal& normal, std::uint32_t) {
+    output[k] = normal;
+  });
+}
+
+template <typename PointT>
+void BoxLocalSurfaceEstimation<PointT>::computeAligned(pcl::PointCloud<pcl::Normal>& normals,
+                                                       std::vector<std::uint32_t>* counts) {
+  surface_detail::resetAligned(this->input_.get(), normals, counts);
+  box_count_ = 0;
+  if (!initCompute()) return;
+  estimateAll([&](std::size_t, pcl::index_t i, const pcl::Normal& normal, std::uint32_t count) {
+    normals[i] = normal;
+    if (counts) (*counts)[i] = count;
+  });
+  this->deinitCompute();
+}
+
+}  // namespace pcl_greenseg

@@ -1,0 +1,284 @@
+// The box path (-search box, issue 18) on ray-cast depth images: depth-gated box sums
+// instead of spheres. Its contract is agreement with the exact organized path and with
+// the truth, measured here on built scenes and in docs/box.md on every real frame.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+
+#include <pcl/common/transforms.h>
+#include <pcl/point_types.h>
+#include <Eigen/Eigenvalues>
+
+#include "pcl_greenseg/common/labels.h"
+#include "pcl_greenseg/features/box_local_surface_estimation.h"
+#include "pcl_greenseg/features/organized_projection.h"
+#include "pcl_greenseg/io/extrinsics.h"
+#include "pcl_greenseg/segmentation/greenseg_pipeline.h"
+#include "ray_cast_scene.h"
+
+namespace pcl_greenseg::test {
+namespace {
+
+using Cloud = pcl::PointCloud<pcl::PointXYZL>;
+
+constexpr int kWidth = 320, kHeight = 240;
+constexpr float kF = 280.0F, kCx = 159.5F, kCy = 119.5F;
+const Eigen::Isometry3f kMount = fromXyzRpy(0.0, 0.0, 1.0, 0.0, 45.0, 0.0).cast<float>();
+
+/// A floor seen from 1 m at 45 degrees down with a box [1.0, 1.2] x [-0.1, 0.1] x [0, 0.3]
+/// and a second, low one [1.3, 1.5] x [0.2, 0.4] x [0, 0.08], depth noise `noise_m`.
+Cloud renderBoxes(float noise_m) {
+  const std::vector<Box> boxes = {{{1.0F, -0.1F, 0.0F}, {1.2F, 0.1F, 0.3F}},
+                                  {{1.3F, 0.2F, 0.0F}, {1.5F, 0.4F, 0.08F}}};
+  return renderDepth(PinholeImage{kWidth, kHeight, kF, kCx, kCy}, kMount, boxes, {}, noise_m);
+}
+
+GreenSegResult runPipeline(const Cloud& camera, SearchMethod search) {
+  GreenSegParameters parameters;
+  parameters.search = search;
+  GreenSegPipeline pipeline(parameters);
+  pipeline.setExtrinsics(kMount);
+  GreenSegResult result;
+  pipeline.compute(camera, result);
+  return result;
+}
+
+struct Estimate {
+  pcl::PointCloud<pcl::Normal> normals;
+  std::vector<std::uint32_t> counts;
+  pcl::IndicesPtr valid = pcl::make_shared<pcl::Indices>();
+  pcl::PointCloud<pcl::PointXYZL>::Ptr cloud = pcl::make_shared<Cloud>();
+};
+
+/// The box estimator alone on the base_link cloud of `camera`, the plane z = 0.
+Estimate estimate(const Cloud& camera) {
+  Estimate e;
+  pcl::transformPointCloud(camera, *e.cloud, kMount);
+  for (std::size_t i = 0; i < e.cloud->size(); ++i)
+    if (std::isfinite((*e.cloud)[i].z)) e.valid->push_back(static_cast<pcl::index_t>(i));
+  OrganizedProjection projection;
+  EXPECT_TRUE(projection.fit(*e.cloud, *e.valid, kMount));
+  BoxLocalSurfaceEstimation<pcl::PointXYZL> box;
+  box.setInputCloud(e.cloud);
+  box.setIndices(e.valid);
+  box.setSurfaceIndices(e.valid);
+  box.setRadiusSearch(0.05);
+  box.setProjection(projection);
+  box.setGroundPlane(GroundPlane());
+  box.computeAligned(e.normals, &e.counts);
+  return e;
+}
+
+TEST(BoxLocalSurfaceEstimation, AFloorGetsItsNormalAndTheDisksCount) {
+  // A bare floor without noise: the normal is the floor's, kappa 0 and |N_i| the disk's
+  // points, pi r^2 times the floor's sample density, whatever the box's shape.
+  const Cloud camera = renderDepth(PinholeImage{kWidth, kHeight, kF, kCx, kCy}, kMount, {});
+  const Estimate e = estimate(camera);
+  ASSERT_EQ(e.normals.size(), e.cloud->size());
+  EXPECT_EQ(e.normals.width, e.cloud->width);
+  EXPECT_EQ(e.normals.height, e.cloud->height);
+  std::size_t checked = 0, close = 0;
+  for (const auto i : *e.valid) {
+    const pcl::PointXYZL& p = (*e.cloud)[i];
+    const float ground_range = std::hypot(p.x, p.y);
+    const int u = i % kWidth, v = i / kWidth;
+    if (ground_range < 0.6F || ground_range > 2.5F || u < 30 || u >= kWidth - 30 || v < 20 ||
+        v >= kHeight - 20)
+      continue;  // boxes inside the image, not grazing
+    ASSERT_TRUE(std::isfinite(e.normals[i].normal_z)) << i;
+    EXPECT_GT(e.normals[i].normal_z, 0.9999F) << i;
+    EXPECT_LT(e.normals[i].curvature, 1e-4F) << i;
+    const Eigen::Vector3f c = kMount.inverse() * p.getVector3fMap();
+    const float pixel = c.z() / kF;
+    const float cos_incidence = std::abs(c.normalized().dot(kMount.linear().transpose().col(2)));
+    const float disk = 3.14159265F * 0.05F * 0.05F * cos_incidence / (pixel * pixel);
+    EXPECT_NEAR(static_cast<float>(e.counts[i]), disk, 0.25F * disk) << i;
+    close += std::abs(static_cast<float>(e.counts[i]) - disk) <= 0.1F * disk ? 1 : 0;
+    ++checked;
+  }
+  EXPECT_GT(checked, 15000U);
+  EXPECT_GT(close, checked * 85 / 100);  // the rest: boxes quantized to 2 x 2 pixel cells
+}
+
+TEST(BoxLocalSurfaceEstimation, ANoisyFloorHasTheSpheresKappa) {
+  // Depth noise: kappa of a box is rescaled to the disk's spread, so it is the exact
+  // sphere's kappa (here the covariance of the points within r, computed directly) within
+  // the sampling's own scatter.
+  const Cloud camera =
+      renderDepth(PinholeImage{kWidth, kHeight, kF, kCx, kCy}, kMount, {}, {}, 0.004F);
+  const Estimate e = estimate(camera);
+  double ratio_sum = 0.0;
+  int samples = 0;
+  for (int v = 60; v < kHeight - 40; v += 20) {
+    for (int u = 60; u < kWidth - 60; u += 20) {
+      const std::size_t i = static_cast<std::size_t>(v) * kWidth + u;
+      const Eigen::Vector3f p = (*e.cloud)[i].getVector3fMap();
+      if (!p.allFinite()) continue;
+      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+      Eigen::Matrix3d second = Eigen::Matrix3d::Zero();
+      int n = 0;
+      for (const auto j : *e.valid) {
+        const Eigen::Vector3f q = (*e.cloud)[j].getVector3fMap();
+        if ((q - p).squaredNorm() > 0.05F * 0.05F) continue;
+        mean += q.cast<double>();
+        second += q.cast<double>() * q.cast<double>().transpose();
+        ++n;
+      }
+      mean /= n;
+      const Eigen::Matrix3d covariance = second / n - mean * mean.transpose();
+      const Eigen::Vector3d eigen =
+          Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(covariance).eigenvalues();
+      const double kappa = eigen(0) / eigen.sum();
+      ASSERT_TRUE(std::isfinite(e.normals[i].curvature)) << u << ' ' << v;
+      ratio_sum += e.normals[i].curvature / kappa;
+      ++samples;
+    }
+  }
+  ASSERT_GT(samples, 30);
+  EXPECT_NEAR(ratio_sum / samples, 1.0, 0.15);
+}
+
+TEST(BoxPipeline, AgreesWithTheExactOrganizedPath) {
+  for (const float noise : {0.0F, 0.002F}) {
+    const Cloud camera = renderBoxes(noise);
+    const GreenSegResult exact = runPipeline(camera, SearchMethod::kOrganized);
+    const GreenSegResult box = runPipeline(camera, SearchMethod::kBox);
+    ASSERT_EQ(box.search, "box");
+    ASSERT_EQ(box.cloud->size(), exact.cloud->size());
+    EXPECT_EQ(box.cloud->width, static_cast<std::uint32_t>(kWidth));
+    EXPECT_EQ(box.cloud->height, static_cast<std::uint32_t>(kHeight));
+    std::size_t valid = 0, same = 0, both_ground = 0, either_ground = 0;
+    for (std::size_t i = 0; i < exact.cloud->size(); ++i) {
+      const Label a = labelFromValue((*exact.cloud)[i].label);
+      const Label b = labelFromValue((*box.cloud)[i].label);
+      ASSERT_EQ(a == Label::kUnknown, b == Label::kUnknown) << i;
+      if (a == Label::kUnknown) continue;
+      ++valid;
+      same += a == b ? 1 : 0;
+      both_ground += (a == Label::kGround && b == Label::kGround) ? 1 : 0;
+      either_ground += (a == Label::kGround || b == Label::kGround) ? 1 : 0;
+    }
+    ASSERT_GT(valid, 40000U);
+    EXPECT_GE(static_cast<double>(same) / valid, 0.98) << "noise " << noise;
+    EXPECT_GE(static_cast<double>(both_ground) / either_ground, 0.98) << "noise " << noise;
+  }
+}
+
+TEST(BoxPipeline, WallsInTheBandAreObstacleAndNoBoxTopIsGround) {
+  // The lower 12 cm of the walls are base ground by Eq. 6. A wall point off the surface of
+  // its gated box (the floor's) takes its box among all points, the wall's, and is
+  // rejected: the walls are obstacle from 2.5 cm up; of their first 2.5 cm (as far off the
+  // floor along their rays as the floor's own noise at 3 m) the corners and the low box's
+  // face seen edge-on keep a few points. The low top (8 cm) is flat but its rim's boxes
+  // reach the walls: nothing joins it to the floor.
+  const Cloud camera = renderBoxes(0.0F);
+  const GreenSegResult box = runPipeline(camera, SearchMethod::kBox);
+  std::size_t walls = 0, foot = 0, foot_ground = 0, floor = 0, floor_ground = 0;
+  for (const pcl::PointXYZL& p : *box.cloud) {
+    const Label label = labelFromValue(p.label);
+    if (label == Label::kUnknown) continue;
+    const bool tall = p.x > 0.998F && p.x < 1.202F && std::abs(p.y) < 0.102F && p.z > 0.01F;
+    const bool low = p.x > 1.298F && p.x < 1.502F && p.y > 0.198F && p.y < 0.402F && p.z > 0.01F;
+    if ((tall || low) && p.z < 0.025F) {
+      ++foot;
+      foot_ground += label == Label::kGround ? 1 : 0;
+    } else if (tall && p.z < 0.1F) {
+      ++walls;
+      EXPECT_EQ(label, Label::kObstacle) << p.x << ' ' << p.y << ' ' << p.z;
+    } else if (low && p.z < 0.075F) {
+      // The low box is all foot: its 8 cm walls are counted with the feet.
+      ++foot;
+      foot_ground += label == Label::kGround ? 1 : 0;
+    } else if (tall || low) {
+      EXPECT_NE(label, Label::kGround) << p.x << ' ' << p.y << ' ' << p.z;
+    } else if (std::abs(p.z) < 0.001F && std::hypot(p.x, p.y) < 2.0F) {
+      ++floor;
+      floor_ground += label == Label::kGround ? 1 : 0;
+    }
+  }
+  EXPECT_GT(walls, 200U);
+  EXPECT_GT(foot, 150U);
+  EXPECT_LT(foot_ground * 5, foot) << foot_ground << " of " << foot;
+  EXPECT_GT(floor, 20000U);
+  EXPECT_GT(floor_ground, floor * 97 / 100);  // the halo: floor within about r of a wall
+}
+
+TEST(BoxPipeline, TheGateKeepsTheFloorBesideATallBox) {
+  // Without the gate (every point in every box) the floor beside the tall box takes the
+  // box's face into its box and is lost; the gate keeps what the sphere keeps.
+  const Cloud camera = renderBoxes(0.0F);
+  const GreenSegResult exact = runPipeline(camera, SearchMethod::kOrganized);
+  const GreenSegResult gated = runPipeline(camera, SearchMethod::kBox);
+  auto cloud = pcl::make_shared<Cloud>();
+  pcl::transformPointCloud(camera, *cloud, kMount);
+  auto valid = pcl::make_shared<pcl::Indices>();
+  for (std::size_t i = 0; i < cloud->size(); ++i)
+    if (std::isfinite((*cloud)[i].z)) valid->push_back(static_cast<pcl::index_t>(i));
+  OrganizedProjection projection;
+  ASSERT_TRUE(projection.fit(*cloud, *valid, kMount));
+  const auto floorRejected = [&](float gate) {
+    BoxLocalSurfaceEstimation<pcl::PointXYZL> box;
+    box.setInputCloud(cloud);
+    box.setIndices(valid);
+    box.setSurfaceIndices(valid);
+    box.setRadiusSearch(0.05);
+    box.setProjection(projection);
+    box.setGroundPlane(GroundPlane());
+    box.setDepthGate(gate);
+    pcl::PointCloud<pcl::Normal> normals;
+    box.computeAligned(normals);
+    std::size_t rejected = 0;
+    for (const auto i : *valid) {
+      const pcl::PointXYZL& p = (*cloud)[i];
+      if (std::abs(p.z) > 0.001F || labelFromValue((*exact.cloud)[i].label) != Label::kGround)
+        continue;  // the floor the exact sphere keeps
+      rejected += !(normals[i].normal_z >= 0.9F && normals[i].curvature <= 0.05F) ? 1 : 0;
+    }
+    return rejected;
+  };
+  const std::size_t with_gate = floorRejected(0.0F), without = floorRejected(10.0F);
+  EXPECT_LT(with_gate * 3, without) << with_gate << " vs " << without;
+  EXPECT_GT(without, 300U);
+  EXPECT_EQ(gated.search, "box");
+}
+
+TEST(BoxPipeline, SameLabelsRunAfterRunAndFrameAfterFrame) {
+  const Cloud camera = renderBoxes(0.002F);
+  GreenSegParameters parameters;
+  parameters.search = SearchMethod::kBox;
+  GreenSegPipeline pipeline(parameters);
+  pipeline.setExtrinsics(kMount);
+  GreenSegResult first, second;
+  pipeline.compute(camera, first);
+  pipeline.compute(camera, second);
+  const GreenSegResult fresh = runPipeline(camera, SearchMethod::kBox);
+  for (std::size_t i = 0; i < first.cloud->size(); ++i) {
+    ASSERT_EQ((*first.cloud)[i].label, (*second.cloud)[i].label) << i;
+    ASSERT_EQ((*first.cloud)[i].label, (*fresh.cloud)[i].label) << i;
+  }
+  EXPECT_EQ(0, std::memcmp(first.rho.data(), second.rho.data(), first.rho.size() * sizeof(float)));
+}
+
+TEST(BoxPipeline, NeedsAPixelGrid) {
+  Cloud camera = renderBoxes(0.0F);
+  camera.width = static_cast<std::uint32_t>(camera.size());
+  camera.height = 1;
+  GreenSegParameters parameters;
+  parameters.search = SearchMethod::kBox;
+  GreenSegPipeline pipeline(parameters);
+  pipeline.setExtrinsics(kMount);
+  GreenSegResult result;
+  EXPECT_THROW(pipeline.compute(camera, result), std::runtime_error);
+}
+
+TEST(SearchMethodNames, BoxRoundTrips) {
+  SearchMethod method = SearchMethod::kAuto;
+  ASSERT_TRUE(fromString("box", method));
+  EXPECT_EQ(method, SearchMethod::kBox);
+  EXPECT_EQ(toString(SearchMethod::kBox), "box");
+}
+
+}  // namespace
+}  // namespace pcl_greenseg::test
