@@ -17,33 +17,12 @@
 #include "pcl_greenseg/io/extrinsics.h"
 #include "pcl_greenseg/segmentation/greenseg_pipeline.h"
 #include "ray_cast_scene.h"
+#include "two_box_scene.h"
 
 namespace pcl_greenseg::test {
 namespace {
 
-using Cloud = pcl::PointCloud<pcl::PointXYZL>;
-
-constexpr int kWidth = 320, kHeight = 240;
-constexpr float kF = 280.0F, kCx = 159.5F, kCy = 119.5F;
-const Eigen::Isometry3f kMount = fromXyzRpy(0.0, 0.0, 1.0, 0.0, 45.0, 0.0).cast<float>();
-
-/// A floor seen from 1 m at 45 degrees down with a box [1.0, 1.2] x [-0.1, 0.1] x [0, 0.3]
-/// and a second, low one [1.3, 1.5] x [0.2, 0.4] x [0, 0.08], depth noise `noise_m`.
-Cloud renderBoxes(float noise_m) {
-  const std::vector<Box> boxes = {{{1.0F, -0.1F, 0.0F}, {1.2F, 0.1F, 0.3F}},
-                                  {{1.3F, 0.2F, 0.0F}, {1.5F, 0.4F, 0.08F}}};
-  return renderDepth(PinholeImage{kWidth, kHeight, kF, kCx, kCy}, kMount, boxes, {}, noise_m);
-}
-
-GreenSegResult runPipeline(const Cloud& camera, SearchMethod search) {
-  GreenSegParameters parameters;
-  parameters.search = search;
-  GreenSegPipeline pipeline(parameters);
-  pipeline.setExtrinsics(kMount);
-  GreenSegResult result;
-  pipeline.compute(camera, result);
-  return result;
-}
+using namespace two_box;  // NOLINT(google-build-using-namespace): the shared scene
 
 struct Estimate {
   pcl::PointCloud<pcl::Normal> normals;
@@ -74,7 +53,7 @@ Estimate estimate(const Cloud& camera) {
 TEST(BoxLocalSurfaceEstimation, AFloorGetsItsNormalAndTheDisksCount) {
   // A bare floor without noise: the normal is the floor's, kappa 0 and |N_i| the disk's
   // points, pi r^2 times the floor's sample density, whatever the box's shape.
-  const Cloud camera = renderDepth(PinholeImage{kWidth, kHeight, kF, kCx, kCy}, kMount, {});
+  const Cloud camera = renderFloor();
   const Estimate e = estimate(camera);
   ASSERT_EQ(e.normals.size(), e.cloud->size());
   EXPECT_EQ(e.normals.width, e.cloud->width);

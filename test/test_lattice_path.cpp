@@ -17,33 +17,12 @@
 #include "pcl_greenseg/segmentation/greenseg_pipeline.h"
 #include "pcl_greenseg/segmentation/ground_plane_fitter.h"
 #include "ray_cast_scene.h"
+#include "two_box_scene.h"
 
 namespace pcl_greenseg::test {
 namespace {
 
-using Cloud = pcl::PointCloud<pcl::PointXYZL>;
-
-constexpr int kWidth = 320, kHeight = 240;
-constexpr float kF = 280.0F, kCx = 159.5F, kCy = 119.5F;
-const Eigen::Isometry3f kMount = fromXyzRpy(0.0, 0.0, 1.0, 0.0, 45.0, 0.0).cast<float>();
-
-/// A floor seen from 1 m at 45 degrees down with a box [1.0, 1.2] x [-0.1, 0.1] x [0, 0.3]
-/// and a second, low one [1.3, 1.5] x [0.2, 0.4] x [0, 0.08], depth noise `noise_m`.
-Cloud renderBoxes(float noise_m) {
-  const std::vector<Box> boxes = {{{1.0F, -0.1F, 0.0F}, {1.2F, 0.1F, 0.3F}},
-                                  {{1.3F, 0.2F, 0.0F}, {1.5F, 0.4F, 0.08F}}};
-  return renderDepth(PinholeImage{kWidth, kHeight, kF, kCx, kCy}, kMount, boxes, {}, noise_m);
-}
-
-GreenSegResult runPipeline(const Cloud& camera, SearchMethod search) {
-  GreenSegParameters parameters;
-  parameters.search = search;
-  GreenSegPipeline pipeline(parameters);
-  pipeline.setExtrinsics(kMount);
-  GreenSegResult result;
-  pipeline.compute(camera, result);
-  return result;
-}
+using namespace two_box;  // NOLINT(google-build-using-namespace): the shared scene
 
 bool onBox(const pcl::PointXYZL& p, float x0, float x1, float y0, float y1) {
   // Walls included: ray-cast points lie on the faces to float precision.
@@ -54,7 +33,7 @@ bool onBox(const pcl::PointXYZL& p, float x0, float x1, float y0, float y1) {
 TEST(LatticeLocalSurfaceEstimation, AFloorGetsItsNormalAndTheDisksCount) {
   // A bare floor without noise: every window is one clean plane, the normal is the floor's
   // and |N_i| the points of the disk of radius r (compared with the exact organized count).
-  const Cloud camera = renderDepth(PinholeImage{kWidth, kHeight, kF, kCx, kCy}, kMount, {});
+  const Cloud camera = renderFloor();
   auto cloud = pcl::make_shared<Cloud>();
   pcl::transformPointCloud(camera, *cloud, kMount);
   auto valid = pcl::make_shared<pcl::Indices>();

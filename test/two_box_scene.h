@@ -1,0 +1,48 @@
+#pragma once
+
+// The built scene the fast-path tests share (lattice, box): a floor seen from 1 m at 45
+// degrees down with a tall and a low box, ray-cast (ray_cast_scene.h), and the pipeline run
+// on it with one search method.
+
+#include <vector>
+
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+
+#include "pcl_greenseg/io/extrinsics.h"
+#include "pcl_greenseg/segmentation/greenseg_pipeline.h"
+#include "ray_cast_scene.h"
+
+namespace pcl_greenseg::test::two_box {
+
+using Cloud = pcl::PointCloud<pcl::PointXYZL>;
+
+constexpr int kWidth = 320, kHeight = 240;
+constexpr float kF = 280.0F, kCx = 159.5F, kCy = 119.5F;
+inline const Eigen::Isometry3f kMount = fromXyzRpy(0.0, 0.0, 1.0, 0.0, 45.0, 0.0).cast<float>();
+
+/// The floor with a box [1.0, 1.2] x [-0.1, 0.1] x [0, 0.3] and a second, low one
+/// [1.3, 1.5] x [0.2, 0.4] x [0, 0.08], depth noise `noise_m`.
+inline Cloud renderBoxes(float noise_m) {
+  const std::vector<Box> boxes = {{{1.0F, -0.1F, 0.0F}, {1.2F, 0.1F, 0.3F}},
+                                  {{1.3F, 0.2F, 0.0F}, {1.5F, 0.4F, 0.08F}}};
+  return renderDepth(PinholeImage{kWidth, kHeight, kF, kCx, kCy}, kMount, boxes, {}, noise_m);
+}
+
+/// The bare floor, no noise.
+inline Cloud renderFloor() {
+  return renderDepth(PinholeImage{kWidth, kHeight, kF, kCx, kCy}, kMount, {});
+}
+
+/// Table 2 with `search`, the scene's mount.
+inline GreenSegResult runPipeline(const Cloud& camera, SearchMethod search) {
+  GreenSegParameters parameters;
+  parameters.search = search;
+  GreenSegPipeline pipeline(parameters);
+  pipeline.setExtrinsics(kMount);
+  GreenSegResult result;
+  pipeline.compute(camera, result);
+  return result;
+}
+
+}  // namespace pcl_greenseg::test::two_box
