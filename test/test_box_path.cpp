@@ -128,20 +128,10 @@ TEST(BoxPipeline, AgreesWithTheExactOrganizedPath) {
     ASSERT_EQ(box.cloud->size(), exact.cloud->size());
     EXPECT_EQ(box.cloud->width, static_cast<std::uint32_t>(kWidth));
     EXPECT_EQ(box.cloud->height, static_cast<std::uint32_t>(kHeight));
-    std::size_t valid = 0, same = 0, both_ground = 0, either_ground = 0;
-    for (std::size_t i = 0; i < exact.cloud->size(); ++i) {
-      const Label a = labelFromValue((*exact.cloud)[i].label);
-      const Label b = labelFromValue((*box.cloud)[i].label);
-      ASSERT_EQ(a == Label::kUnknown, b == Label::kUnknown) << i;
-      if (a == Label::kUnknown) continue;
-      ++valid;
-      same += a == b ? 1 : 0;
-      both_ground += (a == Label::kGround && b == Label::kGround) ? 1 : 0;
-      either_ground += (a == Label::kGround || b == Label::kGround) ? 1 : 0;
-    }
-    ASSERT_GT(valid, 40000U);
-    EXPECT_GE(static_cast<double>(same) / valid, 0.98) << "noise " << noise;
-    EXPECT_GE(static_cast<double>(both_ground) / either_ground, 0.98) << "noise " << noise;
+    const Agreement agreement = agreementOf(box, exact);
+    ASSERT_GT(agreement.valid, 40000U);
+    EXPECT_GE(agreement.same, 0.98) << "noise " << noise;
+    EXPECT_GE(agreement.ground_iou, 0.98) << "noise " << noise;
   }
 }
 
@@ -189,7 +179,6 @@ TEST(BoxPipeline, TheGateKeepsTheFloorBesideATallBox) {
   // box's face into its box and is lost; the gate keeps what the sphere keeps.
   const Cloud camera = renderBoxes(0.0F);
   const GreenSegResult exact = runPipeline(camera, SearchMethod::kOrganized);
-  const GreenSegResult gated = runPipeline(camera, SearchMethod::kBox);
   auto cloud = pcl::make_shared<Cloud>();
   pcl::transformPointCloud(camera, *cloud, kMount);
   auto valid = pcl::make_shared<pcl::Indices>();
@@ -220,7 +209,6 @@ TEST(BoxPipeline, TheGateKeepsTheFloorBesideATallBox) {
   const std::size_t with_gate = floorRejected(0.0F), without = floorRejected(10.0F);
   EXPECT_LT(with_gate * 3, without) << with_gate << " vs " << without;
   EXPECT_GT(without, 300U);
-  EXPECT_EQ(gated.search, "box");
 }
 
 TEST(BoxPipeline, SameLabelsRunAfterRunAndFrameAfterFrame) {

@@ -90,20 +90,10 @@ TEST(LatticePipeline, AgreesWithTheExactOrganizedPath) {
     ASSERT_EQ(lattice.cloud->size(), exact.cloud->size());
     EXPECT_EQ(lattice.cloud->width, static_cast<std::uint32_t>(kWidth));
     EXPECT_EQ(lattice.cloud->height, static_cast<std::uint32_t>(kHeight));
-    std::size_t valid = 0, same = 0, both_ground = 0, either_ground = 0;
-    for (std::size_t i = 0; i < exact.cloud->size(); ++i) {
-      const Label a = labelFromValue((*exact.cloud)[i].label);
-      const Label b = labelFromValue((*lattice.cloud)[i].label);
-      ASSERT_EQ(a == Label::kUnknown, b == Label::kUnknown) << i;  // the same valid points
-      if (a == Label::kUnknown) continue;
-      ++valid;
-      same += a == b ? 1 : 0;
-      both_ground += (a == Label::kGround && b == Label::kGround) ? 1 : 0;
-      either_ground += (a == Label::kGround || b == Label::kGround) ? 1 : 0;
-    }
-    ASSERT_GT(valid, 40000U);
-    EXPECT_GE(static_cast<double>(same) / valid, 0.99) << "noise " << noise;
-    EXPECT_GE(static_cast<double>(both_ground) / either_ground, 0.99) << "noise " << noise;
+    const Agreement agreement = agreementOf(lattice, exact);
+    ASSERT_GT(agreement.valid, 40000U);
+    EXPECT_GE(agreement.same, 0.99) << "noise " << noise;
+    EXPECT_GE(agreement.ground_iou, 0.99) << "noise " << noise;
   }
 }
 

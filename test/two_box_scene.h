@@ -6,9 +6,12 @@
 
 #include <vector>
 
+#include <gtest/gtest.h>
+
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 
+#include "pcl_greenseg/common/labels.h"
 #include "pcl_greenseg/io/extrinsics.h"
 #include "pcl_greenseg/segmentation/greenseg_pipeline.h"
 #include "ray_cast_scene.h"
@@ -43,6 +46,31 @@ inline GreenSegResult runPipeline(const Cloud& camera, SearchMethod search) {
   GreenSegResult result;
   pipeline.compute(camera, result);
   return result;
+}
+
+/// Label agreement of a candidate with a reference over the valid points, and their
+/// ground IoU; both must have the same valid points (a failed assertion otherwise).
+struct Agreement {
+  std::size_t valid = 0;
+  double same = 0.0;        ///< share of valid points with the same label
+  double ground_iou = 0.0;  ///< both ground / either ground
+};
+inline Agreement agreementOf(const GreenSegResult& candidate, const GreenSegResult& reference) {
+  Agreement out;
+  std::size_t same = 0, both = 0, either = 0;
+  for (std::size_t i = 0; i < reference.cloud->size(); ++i) {
+    const Label a = labelFromValue((*reference.cloud)[i].label);
+    const Label b = labelFromValue((*candidate.cloud)[i].label);
+    EXPECT_EQ(a == Label::kUnknown, b == Label::kUnknown) << i;  // the same valid points
+    if (a == Label::kUnknown) continue;
+    ++out.valid;
+    same += a == b ? 1 : 0;
+    both += (a == Label::kGround && b == Label::kGround) ? 1 : 0;
+    either += (a == Label::kGround || b == Label::kGround) ? 1 : 0;
+  }
+  out.same = out.valid ? static_cast<double>(same) / out.valid : 0.0;
+  out.ground_iou = either ? static_cast<double>(both) / either : 0.0;
+  return out;
 }
 
 }  // namespace pcl_greenseg::test::two_box

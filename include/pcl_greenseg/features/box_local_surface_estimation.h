@@ -84,21 +84,18 @@ class BoxLocalSurfaceEstimation : public pcl::Feature<PointT, pcl::Normal> {
   static constexpr float kOnSurface = 0.5F;  ///< share of the gate: on the box's surface
 
   void buildTables();
-  /// How far p lies off the plane of a box's answer, along p's ray.
-  float offAlongRay(const Eigen::Vector3f& p, const Answer& answer) const {
-    const Eigen::Vector3f m(answer.normal.normal_x, answer.normal.normal_y, answer.normal.normal_z);
+  /// How far p lies off the plane (normal m through `on`) along p's ray: |m . (p - on)| /
+  /// |m . ray| (grazing views count as 0.05), the depth error that would put it there.
+  float offAlongRay(const Eigen::Vector3f& p, const Eigen::Vector3f& m,
+                    const Eigen::Vector3f& on) const {
     const Eigen::Vector3f ray = p - camera_centre_;
     const float length = ray.norm();
     const float along = std::max(0.05F * length, std::abs(m.dot(ray)));
-    return std::abs(m.dot(p - answer.mean)) * length / along;
+    return std::abs(m.dot(p - on)) * length / along;
   }
-  /// How far p lies from the plane along its ray: |delta| / |n . ray| (grazing views
-  /// count as 0.05), the depth error that put it there.
+  /// The same from the global plane.
   float rayDistance(const Eigen::Vector3f& p) const {
-    const Eigen::Vector3f ray = p - camera_centre_;
-    const float length = ray.norm();
-    const float along = std::max(0.05F * length, std::abs(plane_.normal.dot(ray)));
-    return std::abs(plane_.signedDistance(p)) * length / along;
+    return offAlongRay(p, plane_.normal, -plane_.d * plane_.normal);
   }
   /// The box of point i on a layer (0: near the plane, 1: all points).
   void estimateBox(pcl::index_t i, int layer, Answer& answer) const;

@@ -213,7 +213,8 @@ void BoxLocalSurfaceEstimation<PointT>::estimateAll(Write write) {
     if (valid_[i] == 3) {
       const Answer& gated = answerOf(0);
       if (std::isfinite(gated.normal.normal_x) &&
-          offAlongRay(p, gated) <= kOnSurface * gate_used_) {
+          offAlongRay(p, gated.normal.getNormalVector3fMap(), gated.mean) <=
+              kOnSurface * gate_used_) {
         write(k, i, gated.normal, gated.count);
         continue;
       }
