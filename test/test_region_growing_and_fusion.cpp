@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <random>
 
 #include "pcl_greenseg/common/labels.h"
 #include "pcl_greenseg/common/parameters.h"
@@ -214,6 +215,65 @@ TEST(SeededRegionGrowing, StepLimitSeparatesTheLowTop) {
   growLowTop(scene, 0.01, SeedRule::kBand, kdtree, organized);
   EXPECT_EQ(kdtree, scene.floor);
   EXPECT_EQ(organized, scene.floor);
+}
+
+// Noisy ground as the greenhouse frames give it: half the pixels fail Eq. 18 (ii), so nearly
+// every candidate is a border and the grid leaves hundreds of components that only links
+// across gaps join. The organized grower's skipping of same-component runs and its one test
+// per pair must find the kd-tree grower's region exactly. Camera as in LowTopScene, 160 x 80
+// pixels, depth noise of 1 cm (seeded).
+TEST(OrganizedSeededRegionGrowing, SpeckledFloorGivesTheKdTreeRegion) {
+  constexpr int kWidth = 160, kHeight = 80;
+  constexpr float kF = 100.0F, kCx = 79.25F, kCy = 39.25F;
+  Eigen::Isometry3f mount = Eigen::Isometry3f::Identity();
+  mount.linear() = Eigen::Vector3f(1.0F, -1.0F, -1.0F).asDiagonal();
+  mount.translation() = Eigen::Vector3f(0.8F, 0.0F, 1.0F);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> noise(-0.01F, 0.01F), coin(0.0F, 1.0F);
+  auto cloud = pcl::make_shared<Cloud>();
+  auto normals = verticalNormals(static_cast<std::size_t>(kWidth) * kHeight);
+  for (int v = 0; v < kHeight; ++v)
+    for (int u = 0; u < kWidth; ++u) {
+      const float depth = 1.0F + noise(rng);
+      const Eigen::Vector3f p =
+          mount * Eigen::Vector3f((u - kCx) / kF * depth, (v - kCy) / kF * depth, depth);
+      if (coin(rng) < 0.55F) {  // rho = 0.5 < rho_min: not a candidate
+        auto& normal = (*normals)[cloud->size()];
+        normal.normal_x = 0.866F;
+        normal.normal_z = 0.5F;
+      }
+      cloud->push_back(point(p.x(), p.y(), p.z()));
+    }
+  cloud->width = kWidth;
+  cloud->height = kHeight;
+  GroundPlane plane;
+  plane.normal = Eigen::Vector3f::UnitZ();
+  OrganizedProjection projection;
+  projection.set(kF, kF, kCx, kCy, mount);
+
+  for (const double max_step : {0.0, 0.006}) {
+    GreenSegParameters parameters;
+    parameters.max_step = max_step;
+    parameters.r_growing = 0.025;  // gaps of one or two pixels break the grid, not the region
+    pcl::PointIndices reference_region, organized_region;
+    SeededRegionGrowing<pcl::PointXYZL> reference;
+    reference.setParameters(parameters);
+    reference.setInputCloud(cloud);
+    reference.setInputNormals(normals);
+    reference.setGroundPlane(plane);
+    reference.segment(reference_region);
+    OrganizedSeededRegionGrowing<pcl::PointXYZL> organized;
+    organized.setParameters(parameters);
+    organized.setInputCloud(cloud);
+    organized.setInputNormals(normals);
+    organized.setGroundPlane(plane);
+    organized.setProjection(projection);
+    organized.segment(organized_region);
+    // The scene is what it claims: most candidates are borders, the region is most of them.
+    EXPECT_GT(organized.getBorderCount(), 4000U) << max_step;
+    EXPECT_GT(reference_region.indices.size(), 3000U) << max_step;
+    EXPECT_EQ(organized_region.indices, reference_region.indices) << max_step;
+  }
 }
 
 TEST(SeededRegionGrowing, NoCandidatesGiveNoRegion) {

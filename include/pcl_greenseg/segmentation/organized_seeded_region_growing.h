@@ -28,6 +28,10 @@ namespace pcl_greenseg {
 /// SeededRegionGrowing's, so both give the same region when they find the same components.
 /// A step limit (setMaxStep) applies to both kinds of link; a grid neighbour it refuses
 /// makes the pixel a border, so the window search still looks across the step.
+/// The window search tests each pair once (from its first pixel in raster order: the
+/// windows are conservative both ways) and skips whole runs of a row's border pixels that
+/// are already in the searcher's component, so noisy ground, nearly all border and nearly
+/// all one component, costs a few runs per window row rather than every pixel in it.
 ///
 /// Work buffers persist between calls: frames of one size allocate nothing.
 template <typename PointT>
@@ -101,6 +105,8 @@ class OrganizedSeededRegionGrowing : public pcl::PCLBase<PointT> {
   std::vector<std::uint32_t> in_band_;   ///< per root
   std::vector<int> border_columns_;      ///< border pixels' columns, row after row
   std::vector<pcl::index_t> row_start_;  ///< where each row's run starts in border_columns_
+  std::vector<pcl::index_t> run_root_;   ///< per border entry: its grid component's root
+  std::vector<pcl::index_t> run_end_;    ///< per border entry: end of its same-root run
 };
 
 }  // namespace pcl_greenseg

@@ -135,6 +135,18 @@ void OrganizedSeededRegionGrowing<PointT>::linkAcrossGaps() {
     row_start_[v + 1] = static_cast<pcl::index_t>(border_columns_.size());
   }
   border_count_ = border_columns_.size();
+  // Runs of consecutive border entries of a row that share a grid component: a run whose
+  // component is already i's cannot join anything, so it is skipped whole (noisy ground is
+  // nearly all border, and nearly all of it one component).
+  run_root_.resize(border_count_);
+  run_end_.resize(border_count_);
+  for (int v = 0; v < height; ++v) {
+    const pcl::index_t first = row_start_[v], last = row_start_[v + 1];
+    for (pcl::index_t k = first; k < last; ++k)
+      run_root_[k] = find(static_cast<pcl::index_t>(v) * width + border_columns_[k]);
+    for (pcl::index_t k = last - 1; k >= first; --k)
+      run_end_[k] = (k + 1 < last && run_root_[k + 1] == run_root_[k]) ? run_end_[k + 1] : k + 1;
+  }
   for (const auto i : members_) {
     if (!border_[i]) continue;
     const int u = i % width, v = i / width;
@@ -142,16 +154,28 @@ void OrganizedSeededRegionGrowing<PointT>::linkAcrossGaps() {
     int half_u = 0, half_v = 0;
     projection_.window(p, r_g_, half_u, half_v);
     const int u0 = std::max(0, u - std::min(half_u, width)), u1 = std::min(width - 1, u + half_u);
-    const int v0 = std::max(0, v - std::min(half_v, height)), v1 = std::min(height - 1, v + half_v);
-    for (int y = v0; y <= v1; ++y) {
-      const auto first = border_columns_.begin() + row_start_[y];
-      const auto last = border_columns_.begin() + row_start_[y + 1];
-      for (auto it = std::lower_bound(first, last, u0); it != last && *it <= u1; ++it) {
-        const pcl::index_t j = y * width + *it;
+    const int v1 = std::min(height - 1, v + half_v);
+    pcl::index_t root_i = find(i);
+    // Each pair once, from its first pixel in raster order: the windows are conservative, so
+    // j within r_g of p_i lies in i's window and i in j's.
+    for (int y = v; y <= v1; ++y) {
+      const auto begin = border_columns_.begin();
+      const pcl::index_t last = row_start_[y + 1];
+      auto k = static_cast<pcl::index_t>(
+          std::lower_bound(begin + row_start_[y], begin + last, y == v ? u + 1 : u0) - begin);
+      while (k < last && border_columns_[k] <= u1) {
+        if (find(run_root_[k]) == root_i) {
+          k = run_end_[k];
+          continue;
+        }
+        const pcl::index_t j = y * width + border_columns_[k];
         if (organized_detail::squaredDistance(cloud[j].getVector3fMap(), p) < r2 &&
             stepAllowed(i, j) &&
-            (gap_height_ <= 0.0F || find(i) == find(j) || !crossesRaisedSurface(i, j)))
+            (gap_height_ <= 0.0F || !crossesRaisedSurface(i, j) || !crossesRaisedSurface(j, i))) {
           join(i, j);
+          root_i = find(i);
+        }
+        ++k;
       }
     }
   }
