@@ -32,7 +32,7 @@ struct Estimate {
 };
 
 /// The box estimator alone on the base_link cloud of `camera`, the plane z = 0.
-Estimate estimate(const Cloud& camera) {
+Estimate estimate(const Cloud& camera, int sphere_step = 2) {
   Estimate e;
   pcl::transformPointCloud(camera, *e.cloud, kMount);
   for (std::size_t i = 0; i < e.cloud->size(); ++i)
@@ -46,6 +46,7 @@ Estimate estimate(const Cloud& camera) {
   box.setRadiusSearch(0.05);
   box.setProjection(projection);
   box.setGroundPlane(GroundPlane());
+  box.setSphereStep(sphere_step);
   box.computeAligned(e.normals, &e.counts);
   return e;
 }
@@ -119,6 +120,41 @@ TEST(BoxLocalSurfaceEstimation, ANoisyFloorHasTheSpheresKappa) {
   EXPECT_NEAR(ratio_sum / samples, 1.0, 0.15);
 }
 
+TEST(BoxLocalSurfaceEstimation, APointBeyondTheGateTakesItsSphere) {
+  // The tall box's face from 6 to 12 cm up: beyond the gate along its rays (the camera
+  // looks 45 degrees down). With a sphere step of 1 its |N_i|, normal and kappa are those of
+  // Eq. 10's sphere computed directly; with the default step of 2, |N_i| within 15 %.
+  const Cloud camera = renderBoxes(0.0F);
+  const Estimate every = estimate(camera, 1), sampled = estimate(camera, 2);
+  int samples = 0;
+  for (const auto i : *every.valid) {
+    const Eigen::Vector3f p = (*every.cloud)[i].getVector3fMap();
+    if (!(p.x() < 1.001F && std::abs(p.y()) < 0.05F && p.z() > 0.06F && p.z() < 0.12F)) continue;
+    if (i % 7 != 0) continue;  // a sample of the face
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    Eigen::Matrix3d second = Eigen::Matrix3d::Zero();
+    std::uint32_t n = 0;
+    for (const auto j : *every.valid) {
+      const Eigen::Vector3f q = (*every.cloud)[j].getVector3fMap();
+      if (!((q - p).squaredNorm() < 0.05F * 0.05F)) continue;
+      mean += q.cast<double>();
+      second += q.cast<double>() * q.cast<double>().transpose();
+      ++n;
+    }
+    mean /= n;
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(second / n -
+                                                                mean * mean.transpose());
+    const Eigen::Vector3d normal = solver.eigenvectors().col(0);
+    ASSERT_EQ(every.counts[i], n);
+    EXPECT_NEAR(every.normals[i].curvature, solver.eigenvalues()(0) / solver.eigenvalues().sum(),
+                1e-4);
+    EXPECT_GT(std::abs(normal.dot(every.normals[i].getNormalVector3fMap().cast<double>())), 0.9999);
+    EXPECT_NEAR(static_cast<double>(sampled.counts[i]), n, 0.15 * n);
+    ++samples;
+  }
+  EXPECT_GT(samples, 20);
+}
+
 TEST(BoxPipeline, AgreesWithTheExactOrganizedPath) {
   for (const float noise : {0.0F, 0.002F}) {
     const Cloud camera = renderBoxes(noise);
@@ -137,11 +173,11 @@ TEST(BoxPipeline, AgreesWithTheExactOrganizedPath) {
 
 TEST(BoxPipeline, WallsInTheBandAreObstacleAndNoBoxTopIsGround) {
   // The lower 12 cm of the walls are base ground by Eq. 6. A wall point off the surface of
-  // its gated box (the floor's) takes its box among all points, the wall's, and is
-  // rejected: the walls are obstacle from 2.5 cm up; of their first 2.5 cm (as far off the
-  // floor along their rays as the floor's own noise at 3 m) the corners and the low box's
-  // face seen edge-on keep a few points. The low top (8 cm) is flat but its rim's boxes
-  // reach the walls: nothing joins it to the floor.
+  // its gated box (the floor's) takes its sphere, which holds the wall, and is rejected: the walls
+  // are obstacle from 2.5 cm up; of their first 2.5 cm (as far off the floor along their rays as
+  // the floor's own noise at 3 m) the corners and the low box's face seen edge-on keep a few
+  // points. The low top (8 cm) is flat but its rim's spheres reach its walls: nothing joins it to
+  // the floor.
   const Cloud camera = renderBoxes(0.0F);
   const GreenSegResult box = runPipeline(camera, SearchMethod::kBox);
   std::size_t walls = 0, foot = 0, foot_ground = 0, floor = 0, floor_ground = 0;
@@ -226,6 +262,44 @@ TEST(BoxPipeline, SameLabelsRunAfterRunAndFrameAfterFrame) {
     ASSERT_EQ((*first.cloud)[i].label, (*fresh.cloud)[i].label) << i;
   }
   EXPECT_EQ(0, std::memcmp(first.rho.data(), second.rho.data(), first.rho.size() * sizeof(float)));
+}
+
+TEST(BoxPipeline, ALowRailIsObstacleAsOnTheExactPath) {
+  // The greenhouse's rails: 4 cm high, 3 cm wide, 1 to 3 m ahead, seen by a
+  // camera 0.6 m up looking 20 degrees down (a D435 on a rover: rays graze the floor). The
+  // rail's points lie beyond the depth gate along their rays; a box over all points there is
+  // a strip of floor with a slice of rail, a gentle ramp that passes rho and kappa. They
+  // take the sphere of Eq. 10 (sampled), which sees the rail's face, as the exact path does.
+  const Eigen::Isometry3f mount = fromXyzRpy(0.0, 0.0, 0.6, 0.0, 20.0, 0.0).cast<float>();
+  const std::vector<Box> rails = {{{1.0F, -0.43F, 0.0F}, {3.0F, -0.40F, 0.04F}},
+                                  {{1.0F, 0.40F, 0.0F}, {3.0F, 0.43F, 0.04F}}};
+  const Cloud camera =
+      renderDepth(PinholeImage{kWidth, kHeight, kF, kCx, kCy}, mount, rails, {}, 0.0F);
+  GreenSegParameters parameters;
+  GreenSegResult exact, box;
+  for (const SearchMethod search : {SearchMethod::kOrganized, SearchMethod::kBox}) {
+    parameters.search = search;
+    GreenSegPipeline pipeline(parameters);
+    pipeline.setExtrinsics(mount);
+    pipeline.compute(camera, search == SearchMethod::kBox ? box : exact);
+  }
+  std::size_t rail = 0, rail_ground_exact = 0, rail_ground_box = 0, rail_same = 0;
+  for (std::size_t i = 0; i < box.cloud->size(); ++i) {
+    const pcl::PointXYZL& p = (*box.cloud)[i];
+    if (!(p.z > 0.005F) || labelFromValue(p.label) == Label::kUnknown) continue;  // the rails
+    ++rail;
+    const pcl::PointXYZL& q = (*exact.cloud)[i];
+    rail_ground_exact += labelFromValue(q.label) == Label::kGround ? 1 : 0;
+    rail_ground_box += labelFromValue(p.label) == Label::kGround ? 1 : 0;
+    rail_same += p.label == q.label ? 1 : 0;
+  }
+  ASSERT_GT(rail, 1000U);
+  EXPECT_EQ(rail_ground_exact, 0U);
+  // The box over all points (before the sphere) called 1,430 of these 1,824 ground.
+  EXPECT_LT(rail_ground_box * 4, rail) << rail_ground_box << " of " << rail;
+  EXPECT_GT(rail_same * 5, rail * 4) << rail_same << " of " << rail;
+  // Most of the rest: floor beside the rails, which the gated boxes keep (a narrower halo).
+  EXPECT_GE(agreementOf(box, exact).same, 0.95);
 }
 
 TEST(BoxPipeline, NeedsAPixelGrid) {

@@ -28,14 +28,19 @@ namespace pcl_greenseg {
 /// - **A depth gate instead of a sphere proof.** Eq. 10 keeps only points within r of p_i.
 ///   Inside a box, a point of another surface is farther from p_i than r mostly along the
 ///   ray: an object's face seen next to the table lies, along its ray, more than r in front
-///   of the table behind it. So the points are split by their distance from the plane along
-///   their own ray (|delta| / |n . ray|, setDepthGate, default r): two summed-area tables
-///   over the cells, the gated points and all points, give each box in O(1). A point within
-///   the gate takes its box over the gated points, any other (the lower part of an object,
-///   which the base band takes in) over all.
-/// - **One box per cell and layer.** The pixels of a cell share the box of the first of
-///   them (index order) on the same layer: boxes are 7-30 pixels wide at Table 2's r, so
-///   a pixel's shift changes them by a few per cent.
+///   of the table behind it. So the box sums only the points within a distance of the plane
+///   along their own ray (|delta| / |n . ray|, setDepthGate, default r): one summed-area
+///   table over the cells gives each box in O(1).
+/// - **The sphere where no box stands for it.** A point beyond the gate (the lower part of
+///   an object, which the base band takes in), or off the surface its box found (the foot
+///   of a wall, a rail a few centimetres high), takes Eq. 10's sphere itself, from every
+///   setSphereStep-th pixel (2) of its conservative window, the count scaled by the step's
+///   square. A box over all points would be a strip of ground with a slice of the object,
+///   whose fit is a gentle ramp where the sphere sees the object's face.
+/// - **One box per cell.** The pixels of a 2 x 2 cell share the box of the first of them in
+///   index order that needs it: boxes are 7-30 pixels wide at Table 2's r, so a pixel's
+///   shift changes them by a few per cent. Spheres are not shared (a cell on a flat top's
+///   rim would take the answer of a pixel on the top and join it to the floor).
 ///
 /// Work buffers persist between calls: frames of one size allocate nothing.
 template <typename PointT>
@@ -60,8 +65,11 @@ class BoxLocalSurfaceEstimation : public pcl::Feature<PointT, pcl::Normal> {
   void setProjection(const OrganizedProjection& projection) { projection_ = projection; }
   /// The global ground plane: the surface the box is shaped on and the gate measured from.
   void setGroundPlane(const GroundPlane& plane) { plane_ = plane; }
-  /// Boxes computed in the last compute (at most two per 2 x 2 cell).
+  /// Every step-th pixel of a sphere's window, in both directions (1: every pixel).
+  void setSphereStep(int step) { sphere_step_ = std::max(1, step); }
+  /// Boxes (at most one per 2 x 2 cell) and spheres computed in the last compute.
   std::size_t getBoxCount() const { return box_count_; }
+  std::size_t getSphereCount() const { return sphere_count_; }
 
   /// As LocalSurfaceEstimation::computeAligned: one normal (and count) per input point.
   void computeAligned(pcl::PointCloud<pcl::Normal>& normals,
@@ -72,9 +80,9 @@ class BoxLocalSurfaceEstimation : public pcl::Feature<PointT, pcl::Normal> {
   void computeFeature(PointCloudOut& output) override;
 
  private:
-  static constexpr int kCell = 2;               ///< pixels per cell side
-  static constexpr int kChannels = 10;          ///< n, x, y, z, xx, xy, xz, yy, yz, zz
-  static constexpr int kEntry = 2 * kChannels;  ///< near-plane layer, then every point
+  static constexpr int kCell = 2;           ///< pixels per cell side
+  static constexpr int kChannels = 10;      ///< n, x, y, z, xx, xy, xz, yy, yz, zz
+  static constexpr int kEntry = kChannels;  ///< the gated points' moments
 
   struct Answer {
     pcl::Normal normal;
@@ -97,25 +105,28 @@ class BoxLocalSurfaceEstimation : public pcl::Feature<PointT, pcl::Normal> {
   float rayDistance(const Eigen::Vector3f& p) const {
     return offAlongRay(p, plane_.normal, -plane_.d * plane_.normal);
   }
-  /// The box of point i on a layer (0: near the plane, 1: all points).
-  void estimateBox(pcl::index_t i, int layer, Answer& answer) const;
+  /// The box of point i among the gated points.
+  void estimateBox(pcl::index_t i, Answer& answer) const;
+  /// Eq. 10's sphere of point i over every sphere_step_-th pixel of its window.
+  void estimateSphere(pcl::index_t i, Answer& answer) const;
   template <typename Write>
   void estimateAll(Write write);
 
   int min_neighbours_ = 30;
   float gate_ = 0.0F;
   double box_side_ = 0.75;
+  int sphere_step_ = 2;
   pcl::IndicesConstPtr surface_indices_;
   OrganizedProjection projection_;
   GroundPlane plane_;
-  std::size_t box_count_ = 0;
+  std::size_t box_count_ = 0, sphere_count_ = 0;
 
   // Per-frame state, reused across frames.
   std::vector<std::uint8_t> valid_;  ///< per pixel: 0 none, 1 valid, 3 valid and near the plane
   std::vector<double> table_;        ///< (cells_u + 1) x (cells_v + 1) x kEntry
   std::vector<double> row_;          ///< one row of cells' sums while building
-  std::vector<Answer> answers_;      ///< per cell and layer
-  std::vector<std::uint8_t> done_;   ///< per cell: bit 0 layer 0 answered, bit 1 layer 1
+  std::vector<Answer> answers_;      ///< per cell: its box
+  std::vector<std::uint8_t> done_;   ///< per cell: its box answered
   int cells_u_ = 0, cells_v_ = 0;
   float gate_used_ = 0.0F;
   Eigen::Vector3d origin_ = Eigen::Vector3d::Zero();

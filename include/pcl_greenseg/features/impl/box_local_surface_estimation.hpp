@@ -52,7 +52,7 @@ bool BoxLocalSurfaceEstimation<PointT>::initCompute() {
   tangent_v_ = n.cross(tangent_u_).normalized();
   buildTables();
   const std::size_t cells = static_cast<std::size_t>(cells_u_) * cells_v_;
-  answers_.resize(2 * cells);
+  answers_.resize(cells);
   done_.assign(cells, 0);
   return true;
 }
@@ -82,17 +82,14 @@ void BoxLocalSurfaceEstimation<PointT>::buildTables() {
     for (int v = cv * kCell; v < v_end; ++v) {
       const std::size_t row_start = static_cast<std::size_t>(v) * width;
       for (int u = 0; u < width; ++u) {
-        const std::uint8_t flag = valid_[row_start + u];
-        if (!flag) continue;
+        if (valid_[row_start + u] != 3) continue;  // the gated points only
         const Eigen::Vector3d q =
             cloud[row_start + u].getVector3fMap().template cast<double>() - origin_;
         const double m[kChannels] = {1.0,           q.x(),         q.y(),         q.z(),
                                      q.x() * q.x(), q.x() * q.y(), q.x() * q.z(), q.y() * q.y(),
                                      q.y() * q.z(), q.z() * q.z()};
         double* s = &row_[static_cast<std::size_t>(u / kCell) * kEntry];
-        for (int c = 0; c < kChannels; ++c) s[kChannels + c] += m[c];
-        if (flag == 3)
-          for (int c = 0; c < kChannels; ++c) s[c] += m[c];
+        for (int c = 0; c < kChannels; ++c) s[c] += m[c];
       }
     }
     const double* above = &table_[static_cast<std::size_t>(cv) * stride];
@@ -112,8 +109,7 @@ void BoxLocalSurfaceEstimation<PointT>::buildTables() {
 }
 
 template <typename PointT>
-void BoxLocalSurfaceEstimation<PointT>::estimateBox(pcl::index_t i, int layer,
-                                                    Answer& answer) const {
+void BoxLocalSurfaceEstimation<PointT>::estimateBox(pcl::index_t i, Answer& answer) const {
   answer.normal = surface_detail::noNormal();
   answer.count = 0;
   const auto& cloud = *this->input_;
@@ -164,15 +160,13 @@ void BoxLocalSurfaceEstimation<PointT>::estimateBox(pcl::index_t i, int layer,
   cu1 = std::min(cu1, cells_u_ - 1);
   cv1 = std::min(cv1, cells_v_ - 1);
   const std::size_t stride = static_cast<std::size_t>(cells_u_ + 1) * kEntry;
-  const int offset = layer * kChannels;
   const double* a = &table_[static_cast<std::size_t>(cv0) * stride + std::size_t(cu0) * kEntry];
   const double* b = &table_[static_cast<std::size_t>(cv0) * stride + std::size_t(cu1 + 1) * kEntry];
   const double* e = &table_[static_cast<std::size_t>(cv1 + 1) * stride + std::size_t(cu0) * kEntry];
   const double* d =
       &table_[static_cast<std::size_t>(cv1 + 1) * stride + std::size_t(cu1 + 1) * kEntry];
   double sums[kChannels];
-  for (int k = 0; k < kChannels; ++k)
-    sums[k] = d[offset + k] - b[offset + k] - e[offset + k] + a[offset + k];
+  for (int k = 0; k < kChannels; ++k) sums[k] = d[k] - b[k] - e[k] + a[k];
   answer.count = static_cast<std::uint32_t>(std::lround(std::max(0.0, sums[0] * count_scale)));
   if (answer.count < static_cast<std::uint32_t>(std::max(min_neighbours_, 0))) return;
   if (!surface_detail::surfaceOfMoments(sums, answer.normal)) return;  // Eqs. 11, 12
@@ -183,11 +177,49 @@ void BoxLocalSurfaceEstimation<PointT>::estimateBox(pcl::index_t i, int layer,
 }
 
 template <typename PointT>
+void BoxLocalSurfaceEstimation<PointT>::estimateSphere(pcl::index_t i, Answer& answer) const {
+  answer.normal = surface_detail::noNormal();
+  answer.count = 0;
+  const auto& cloud = *this->input_;
+  const int width = static_cast<int>(cloud.width), height = static_cast<int>(cloud.height);
+  const Eigen::Vector3f p = cloud[i].getVector3fMap();
+  const float r = static_cast<float>(this->search_radius_), r2 = r * r;
+  int half_u = 0, half_v = 0;
+  projection_.window(p, r, half_u, half_v);  // holds every point within r
+  const int step = sphere_step_;
+  const int column = static_cast<int>(i % width), row = static_cast<int>(i / width);
+  // The pixels of the point's own lattice of the step: the sample does not depend on
+  // where the window starts, and the point is one of them.
+  const auto first = [step](int centre, int half) {
+    return centre - std::min(half, centre) / step * step;
+  };
+  const int u_end = std::min(width - 1, column + half_u);
+  const int v_end = std::min(height - 1, row + half_v);
+  double sums[kChannels] = {};  // about p: the moments of a 5 cm sphere need no origin shift
+  for (int v = first(row, half_v); v <= v_end; v += step) {
+    const std::size_t start = static_cast<std::size_t>(v) * width;
+    for (int u = first(column, half_u); u <= u_end; u += step) {
+      if (!valid_[start + u]) continue;
+      const Eigen::Vector3f d = cloud[start + u].getVector3fMap() - p;
+      if (!(d.squaredNorm() < r2)) continue;  // Eq. 10
+      const double x = d.x(), y = d.y(), z = d.z();
+      sums[0] += 1.0, sums[1] += x, sums[2] += y, sums[3] += z;
+      sums[4] += x * x, sums[5] += x * y, sums[6] += x * z;
+      sums[7] += y * y, sums[8] += y * z, sums[9] += z * z;
+    }
+  }
+  answer.count = static_cast<std::uint32_t>(sums[0]) * static_cast<std::uint32_t>(step * step);
+  if (answer.count < static_cast<std::uint32_t>(std::max(min_neighbours_, 0))) return;
+  if (!surface_detail::surfaceOfMoments(sums, answer.normal)) return;  // Eqs. 11, 12, 15
+  answer.mean = p + (Eigen::Vector3d(sums[1], sums[2], sums[3]) / sums[0]).cast<float>();
+}
+
+template <typename PointT>
 template <typename Write>
 void BoxLocalSurfaceEstimation<PointT>::estimateAll(Write write) {
   const auto& cloud = *this->input_;
   const std::size_t width = cloud.width;
-  box_count_ = 0;
+  box_count_ = sphere_count_ = 0;
   for (std::size_t k = 0; k < this->indices_->size(); ++k) {
     const pcl::index_t i = (*this->indices_)[k];
     const Eigen::Vector3f p = cloud[i].getVector3fMap();
@@ -197,21 +229,20 @@ void BoxLocalSurfaceEstimation<PointT>::estimateAll(Write write) {
     }
     const std::size_t cell =
         (static_cast<std::size_t>(i) / width / kCell) * cells_u_ + (i % width) / kCell;
-    const auto answerOf = [&](int layer) -> const Answer& {
-      Answer& answer = answers_[2 * cell + layer];
-      if (!(done_[cell] & (1U << layer))) {
-        done_[cell] |= static_cast<std::uint8_t>(1U << layer);
-        estimateBox(i, layer, answer);
+    // A point within the gate takes its box among the gated points when it lies on the
+    // surface that box found (within half the gate along its ray). Off it (the foot of a
+    // wall, a rail a few centimetres high), and beyond the gate (the lower part of an
+    // object, which the base band takes in), no box stands for its sphere: a box over all
+    // points is a strip of ground with a slice of the object, whose fit is a gentle ramp
+    // where the sphere sees the object's face. Those points take Eq. 10's sphere itself,
+    // sampled.
+    if (valid_[i] == 3) {
+      Answer& gated = answers_[cell];
+      if (!(done_[cell] & 1U)) {
+        done_[cell] |= 1U;
+        estimateBox(i, gated);
         ++box_count_;
       }
-      return answer;
-    };
-    // A point within the gate takes its box among the gated points when it lies on the
-    // surface that box found (within half the gate along its ray); off it (the foot of a
-    // wall, a few centimetres up) its sphere reaches the points the gate left out, and
-    // it takes its box among all points, as does every point beyond the gate.
-    if (valid_[i] == 3) {
-      const Answer& gated = answerOf(0);
       if (std::isfinite(gated.normal.normal_x) &&
           offAlongRay(p, gated.normal.getNormalVector3fMap(), gated.mean) <=
               kOnSurface * gate_used_) {
@@ -219,8 +250,12 @@ void BoxLocalSurfaceEstimation<PointT>::estimateAll(Write write) {
         continue;
       }
     }
-    const Answer& answer = answerOf(1);
-    write(k, i, answer.normal, answer.count);
+    // Each its own: a sphere shared by a cell joins a flat top to the floor through the
+    // cells on its rim, which take the answer of a pixel on the top.
+    Answer sphere;
+    estimateSphere(i, sphere);
+    ++sphere_count_;
+    write(k, i, sphere.normal, sphere.count);
   }
 }
 
@@ -235,7 +270,7 @@ template <typename PointT>
 void BoxLocalSurfaceEstimation<PointT>::computeAligned(pcl::PointCloud<pcl::Normal>& normals,
                                                        std::vector<std::uint32_t>* counts) {
   surface_detail::resetAligned(this->input_.get(), normals, counts);
-  box_count_ = 0;
+  box_count_ = sphere_count_ = 0;
   if (!initCompute()) return;
   estimateAll([&](std::size_t, pcl::index_t i, const pcl::Normal& normal, std::uint32_t count) {
     normals[i] = normal;
