@@ -156,19 +156,7 @@ TEST(BoxLocalSurfaceEstimation, APointBeyondTheGateTakesItsSphere) {
 }
 
 TEST(BoxPipeline, AgreesWithTheExactOrganizedPath) {
-  for (const float noise : {0.0F, 0.002F}) {
-    const Cloud camera = renderBoxes(noise);
-    const GreenSegResult exact = runPipeline(camera, SearchMethod::kOrganized);
-    const GreenSegResult box = runPipeline(camera, SearchMethod::kBox);
-    ASSERT_EQ(box.search, "box");
-    ASSERT_EQ(box.cloud->size(), exact.cloud->size());
-    EXPECT_EQ(box.cloud->width, static_cast<std::uint32_t>(kWidth));
-    EXPECT_EQ(box.cloud->height, static_cast<std::uint32_t>(kHeight));
-    const Agreement agreement = agreementOf(box, exact);
-    ASSERT_GT(agreement.valid, 40000U);
-    EXPECT_GE(agreement.same, 0.98) << "noise " << noise;
-    EXPECT_GE(agreement.ground_iou, 0.98) << "noise " << noise;
-  }
+  expectAgreementWithExact(SearchMethod::kBox, 0.98);
 }
 
 TEST(BoxPipeline, WallsInTheBandAreObstacleAndNoBoxTopIsGround) {
@@ -184,8 +172,7 @@ TEST(BoxPipeline, WallsInTheBandAreObstacleAndNoBoxTopIsGround) {
   for (const pcl::PointXYZL& p : *box.cloud) {
     const Label label = labelFromValue(p.label);
     if (label == Label::kUnknown) continue;
-    const bool tall = p.x > 0.998F && p.x < 1.202F && std::abs(p.y) < 0.102F && p.z > 0.01F;
-    const bool low = p.x > 1.298F && p.x < 1.502F && p.y > 0.198F && p.y < 0.402F && p.z > 0.01F;
+    const bool tall = onTallBox(p), low = onLowBox(p);
     if ((tall || low) && p.z < 0.025F) {
       ++foot;
       foot_ground += label == Label::kGround ? 1 : 0;

@@ -24,12 +24,6 @@ namespace {
 
 using namespace two_box;  // NOLINT(google-build-using-namespace): the shared scene
 
-bool onBox(const pcl::PointXYZL& p, float x0, float x1, float y0, float y1) {
-  // Walls included: ray-cast points lie on the faces to float precision.
-  return p.x > x0 - 0.002F && p.x < x1 + 0.002F && p.y > y0 - 0.002F && p.y < y1 + 0.002F &&
-         p.z > 0.01F;
-}
-
 TEST(LatticeLocalSurfaceEstimation, AFloorGetsItsNormalAndTheDisksCount) {
   // A bare floor without noise: every window is one clean plane, the normal is the floor's
   // and |N_i| the points of the disk of radius r (compared with the exact organized count).
@@ -81,20 +75,7 @@ TEST(LatticeLocalSurfaceEstimation, AFloorGetsItsNormalAndTheDisksCount) {
 }
 
 TEST(LatticePipeline, AgreesWithTheExactOrganizedPath) {
-  for (const float noise : {0.0F, 0.002F}) {
-    const Cloud camera = renderBoxes(noise);
-    const GreenSegResult exact = runPipeline(camera, SearchMethod::kOrganized);
-    const GreenSegResult lattice = runPipeline(camera, SearchMethod::kLattice);
-    ASSERT_EQ(lattice.search, "lattice");
-    ASSERT_EQ(exact.search, "organized");
-    ASSERT_EQ(lattice.cloud->size(), exact.cloud->size());
-    EXPECT_EQ(lattice.cloud->width, static_cast<std::uint32_t>(kWidth));
-    EXPECT_EQ(lattice.cloud->height, static_cast<std::uint32_t>(kHeight));
-    const Agreement agreement = agreementOf(lattice, exact);
-    ASSERT_GT(agreement.valid, 40000U);
-    EXPECT_GE(agreement.same, 0.99) << "noise " << noise;
-    EXPECT_GE(agreement.ground_iou, 0.99) << "noise " << noise;
-  }
+  expectAgreementWithExact(SearchMethod::kLattice, 0.99);
 }
 
 TEST(LatticePipeline, BoxWallsBelowTheBandAreObstacleAndNoBoxTopIsGround) {
@@ -107,8 +88,7 @@ TEST(LatticePipeline, BoxWallsBelowTheBandAreObstacleAndNoBoxTopIsGround) {
   std::size_t walls = 0;
   for (const pcl::PointXYZL& p : *lattice.cloud) {
     if (labelFromValue(p.label) == Label::kUnknown) continue;
-    const bool tall = onBox(p, 1.0F, 1.2F, -0.1F, 0.1F);
-    const bool low = onBox(p, 1.3F, 1.5F, 0.2F, 0.4F);
+    const bool tall = onTallBox(p), low = onLowBox(p);
     if (!tall && !low) continue;
     EXPECT_NE(labelFromValue(p.label), Label::kGround) << p.x << ' ' << p.y << ' ' << p.z;
     if (tall && p.z < 0.1F) {

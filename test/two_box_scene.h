@@ -73,4 +73,32 @@ inline Agreement agreementOf(const GreenSegResult& candidate, const GreenSegResu
   return out;
 }
 
+/// On the tall box (x 1.0-1.2, y -0.1-0.1) or the low one (x 1.3-1.5, y 0.2-0.4), walls
+/// included: ray-cast points lie on the faces to float precision.
+inline bool onTallBox(const pcl::PointXYZL& p) {
+  return p.x > 0.998F && p.x < 1.202F && p.y > -0.102F && p.y < 0.102F && p.z > 0.01F;
+}
+inline bool onLowBox(const pcl::PointXYZL& p) {
+  return p.x > 1.298F && p.x < 1.502F && p.y > 0.198F && p.y < 0.402F && p.z > 0.01F;
+}
+
+/// A fast path against the exact organized path on the scene, without and with 2 mm of
+/// depth noise: the same image, and label agreement and ground IoU of at least `bar`.
+inline void expectAgreementWithExact(SearchMethod search, double bar) {
+  for (const float noise : {0.0F, 0.002F}) {
+    const Cloud camera = renderBoxes(noise);
+    const GreenSegResult exact = runPipeline(camera, SearchMethod::kOrganized);
+    const GreenSegResult fast = runPipeline(camera, search);
+    ASSERT_EQ(fast.search, toString(search));
+    ASSERT_EQ(exact.search, "organized");
+    ASSERT_EQ(fast.cloud->size(), exact.cloud->size());
+    EXPECT_EQ(fast.cloud->width, static_cast<std::uint32_t>(kWidth));
+    EXPECT_EQ(fast.cloud->height, static_cast<std::uint32_t>(kHeight));
+    const Agreement agreement = agreementOf(fast, exact);
+    ASSERT_GT(agreement.valid, 40000U);
+    EXPECT_GE(agreement.same, bar) << "noise " << noise;
+    EXPECT_GE(agreement.ground_iou, bar) << "noise " << noise;
+  }
+}
+
 }  // namespace pcl_greenseg::test::two_box

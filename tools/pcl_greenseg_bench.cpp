@@ -220,15 +220,17 @@ Row pipelineRow(const Settings& settings, const SizedFrame& frame, gs::SearchMet
   return row;
 }
 
-/// The paper's scenes: the simulated D435 frame 5 s into each trajectory (848x480, noon,
-/// seed 1, docs/simulator.md) on its own mount, organized and lattice rows, labelled
-/// "848x480 greenhouse <trajectory>".
+/// Points labelled differently by two runs on the same frame.
 std::size_t labelsDiffering(const gs::GreenSegResult& a, const gs::GreenSegResult& b) {
   std::size_t differing = 0;
   for (std::size_t i = 0; i < a.cloud->size(); ++i)
     differing += (*a.cloud)[i].label != (*b.cloud)[i].label ? 1 : 0;
   return differing;
 }
+
+/// The paper's scenes: the simulated D435 frame 5 s into each trajectory (848x480, noon,
+/// seed 1, docs/simulator.md) on its own mount, organized, lattice and box rows, labelled
+/// "848x480 greenhouse <trajectory>".
 
 void greenhouseRows(const Settings& settings, std::vector<Row>& rows) {
   namespace sim = pcl_greenseg::sim;
@@ -500,9 +502,8 @@ void printTables(std::ostream& out, const Settings& settings, const std::vector<
 
   out << "\n| size | kdtree reference / organized | naive PCL / organized | organized "
          "local_surface / IntegralImage COVARIANCE_MATRIX | organized local_surface / "
-         "IntegralImage AVERAGE_3D_GRADIENT | organized / floor | organized / lattice | organized "
-         "/ "
-         "box | kdtree reference / voxel |\n|---|---|---|---|---|---|---|---|---|\n";
+         "IntegralImage AVERAGE_3D_GRADIENT | organized / floor | organized / lattice | "
+         "organized / box | kdtree reference / voxel |\n|---|---|---|---|---|---|---|---|---|\n";
   for (const FrameFacts& f : facts) {
     const Ratios r = ratiosOf(rows, f.frame->size.text());
     out << "| " << r.size << " | " << times(r.reference) << " | " << times(r.naive) << " | "
@@ -731,11 +732,10 @@ int run(int argc, char** argv) {
       size_rows.push_back(pipelineRow(settings, frame, gs::SearchMethod::kOrganized,
                                       gs::Method::kGreenSeg, settings.repeat, threaded,
                                       settings.frame_threads));
-      for (std::size_t i = 0; i < threaded.cloud->size(); ++i)
-        if ((*threaded.cloud)[i].label != (*organized.cloud)[i].label)
-          throw std::runtime_error(size.text() + ": frame_threads " +
-                                   std::to_string(settings.frame_threads) +
-                                   " labelled a point differently");
+      if (labelsDiffering(threaded, organized) != 0)
+        throw std::runtime_error(size.text() + ": frame_threads " +
+                                 std::to_string(settings.frame_threads) +
+                                 " labelled a point differently");
     }
     progress(size, "lattice", settings.repeat);
     gs::GreenSegResult lattice;
@@ -763,10 +763,7 @@ int run(int argc, char** argv) {
       gs::GreenSegResult reference;
       size_rows.push_back(pipelineRow(settings, frame, gs::SearchMethod::kKdTree, gs::Method::kBase,
                                       settings.reference_repeat, reference));
-      std::size_t differing = 0;
-      for (std::size_t i = 0; i < reference.cloud->size(); ++i)
-        differing += (*reference.cloud)[i].label != (*organized.cloud)[i].label ? 1 : 0;
-      fact.labels_differing = differing;
+      fact.labels_differing = labelsDiffering(reference, organized);
       progress(size, "naive PCL composition", 1);
       size_rows.push_back(naiveRow(settings, frame, fact.valid));
     }

@@ -5,6 +5,7 @@
 
 #include "pcl_greenseg/features/box_local_surface_estimation.h"
 #include "pcl_greenseg/features/impl/surface_from_moments.hpp"
+#include "pcl_greenseg/features/impl/surface_input.hpp"
 
 namespace pcl_greenseg {
 
@@ -16,35 +17,20 @@ BoxLocalSurfaceEstimation<PointT>::BoxLocalSurfaceEstimation() {
 template <typename PointT>
 bool BoxLocalSurfaceEstimation<PointT>::initCompute() {
   if (!pcl::PCLBase<PointT>::initCompute()) return false;
-  const auto fail = [this](const char* reason) {
-    PCL_ERROR("[pcl_greenseg::%s] %s\n", this->getClassName().c_str(), reason);
+  if (!surface_detail::takeInputAsSurface<PointT>(this->getClassName(), this->input_,
+                                                  this->surface_, this->fake_surface_,
+                                                  this->search_radius_, &projection_)) {
     this->deinitCompute();
     return false;
-  };
-  if (this->surface_ && this->surface_ != this->input_)
-    return fail("the box path takes its neighbours from the input cloud itself.");
-  this->surface_ = this->input_;
-  this->fake_surface_ = true;
+  }
   const auto& cloud = *this->input_;
-  if (cloud.height <= 1 || static_cast<std::size_t>(cloud.width) * cloud.height != cloud.size())
-    return fail("the input cloud is not organized.");
-  if (!projection_.valid()) return fail("no image projection was set.");
-  if (!(this->search_radius_ > 0.0)) return fail("the search radius r must be positive.");
-
   gate_used_ = gate_ > 0.0F ? gate_ : static_cast<float>(this->search_radius_);
   valid_.assign(cloud.size(), 0);
   camera_centre_ = projection_.cloudToCamera().inverse().translation();
-  const auto mark = [&](std::size_t i) {
+  surface_detail::forEachSurfacePoint(cloud, surface_indices_, [&](std::size_t i) {
     const Eigen::Vector3f p = cloud[i].getVector3fMap();
-    if (!p.allFinite()) return;
-    valid_[i] = rayDistance(p) <= gate_used_ ? 3 : 1;
-  };
-  if (surface_indices_) {
-    for (const auto i : *surface_indices_)
-      if (i >= 0 && static_cast<std::size_t>(i) < cloud.size()) mark(static_cast<std::size_t>(i));
-  } else {
-    for (std::size_t i = 0; i < cloud.size(); ++i) mark(i);
-  }
+    if (p.allFinite()) valid_[i] = rayDistance(p) <= gate_used_ ? 3 : 1;
+  });
   // Any orthonormal basis of the plane: the box's half widths are the norms of the
   // projection's Jacobian rows on the plane, which do not depend on the basis.
   const Eigen::Vector3f n = projection_.cloudToCamera().linear() * plane_.normal;

@@ -9,6 +9,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "pcl_greenseg/common/thread_team.h"
+#include "pcl_greenseg/features/impl/surface_input.hpp"
 #include "pcl_greenseg/features/organized_local_surface_estimation.h"
 #include "pcl_greenseg/features/sphere_tile_grid.h"
 
@@ -73,29 +74,16 @@ OrganizedLocalSurfaceEstimation<PointT>::OrganizedLocalSurfaceEstimation() {
 template <typename PointT>
 bool OrganizedLocalSurfaceEstimation<PointT>::initCompute() {
   if (!pcl::PCLBase<PointT>::initCompute()) return false;
-  const auto fail = [this](const char* reason) {
-    PCL_ERROR("[pcl_greenseg::%s] %s\n", this->getClassName().c_str(), reason);
+  if (!surface_detail::takeInputAsSurface<PointT>(this->getClassName(), this->input_,
+                                                  this->surface_, this->fake_surface_,
+                                                  this->search_radius_, &projection_)) {
     this->deinitCompute();
     return false;
-  };
-  if (this->surface_ && this->surface_ != this->input_)
-    return fail("the organized path takes its neighbours from the input cloud itself.");
-  this->surface_ = this->input_;
-  this->fake_surface_ = true;
-  const auto& cloud = *this->input_;
-  if (cloud.height <= 1 || static_cast<std::size_t>(cloud.width) * cloud.height != cloud.size())
-    return fail("the input cloud is not organized.");
-  if (!projection_.valid()) return fail("no image projection was set.");
-  if (!(this->search_radius_ > 0.0)) return fail("the search radius r must be positive.");
-
-  valid_.assign(cloud.size(), 0);
-  if (surface_indices_) {
-    for (const auto i : *surface_indices_)
-      if (i >= 0 && static_cast<std::size_t>(i) < cloud.size()) valid_[i] = 1;
-  } else {
-    for (std::size_t i = 0; i < cloud.size(); ++i)
-      valid_[i] = cloud[i].getVector3fMap().allFinite() ? 1 : 0;
   }
+  const auto& cloud = *this->input_;
+  valid_.assign(cloud.size(), 0);
+  surface_detail::forEachSurfacePoint(cloud, surface_indices_,
+                                      [&](std::size_t i) { valid_[i] = 1; });
   buildMomentTables();
   grid_.reset(static_cast<int>(cloud.width), static_cast<int>(cloud.height), origin_);
   for (std::size_t i = 0; i < cloud.size(); ++i)

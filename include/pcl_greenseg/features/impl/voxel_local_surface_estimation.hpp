@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "pcl_greenseg/features/impl/surface_from_moments.hpp"
+#include "pcl_greenseg/features/impl/surface_input.hpp"
 #include "pcl_greenseg/features/voxel_local_surface_estimation.h"
 
 namespace pcl_greenseg {
@@ -16,17 +17,18 @@ VoxelLocalSurfaceEstimation<PointT>::VoxelLocalSurfaceEstimation() {
 template <typename PointT>
 bool VoxelLocalSurfaceEstimation<PointT>::initCompute() {
   if (!pcl::PCLBase<PointT>::initCompute()) return false;
-  const auto fail = [this](const char* reason) {
-    PCL_ERROR("[pcl_greenseg::%s] %s\n", this->getClassName().c_str(), reason);
+  if (!surface_detail::takeInputAsSurface<PointT>(this->getClassName(), this->input_,
+                                                  this->surface_, this->fake_surface_,
+                                                  this->search_radius_, nullptr)) {
     this->deinitCompute();
     return false;
-  };
-  if (this->surface_ && this->surface_ != this->input_)
-    return fail("the voxel path takes its neighbours from the input cloud itself.");
-  this->surface_ = this->input_;
-  this->fake_surface_ = true;
-  if (!(this->search_radius_ > 0.0)) return fail("the search radius r must be positive.");
-  if (!(voxel_size_ > 0.0F)) return fail("the voxel size must be positive.");
+  }
+  if (!(voxel_size_ > 0.0F)) {
+    PCL_ERROR("[pcl_greenseg::%s] the voxel size must be positive.\n",
+              this->getClassName().c_str());
+    this->deinitCompute();
+    return false;
+  }
   buildVoxels();
   return true;
 }
