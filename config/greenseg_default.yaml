@@ -35,6 +35,7 @@ kappa_noise: 0.25                   # rejected ground above this kappa becomes n
 halo_tolerance: 0.0                 # [m] rejected ground re-estimated from its own surface (|delta_j - delta_i| <= this); 0 = off
 halo_clearance: 0.01                # [m] ... unless another surface lies this close along the plane
 component_band: 0.0                 # [m] accept every Eq. 18 component whose mean delta is this close to the lowest large one's; 0 = the seed's only
+component_depth: 0.0                # [m] ... and every one whose mean delta lies up to this far below it; 0 = the band on both sides
 gap_height: 0.0                     # [m] organized: no Eq. 18 link across a gap that holds a point this far above both ends; 0 = off
 min_component_points: 100           # smallest component accepted under component_band
 min_component_area: 0.0             # [m^2] organized: size components by the floor they cover, not their points; 0 = points

@@ -197,6 +197,44 @@ TEST(FieldProfile, TheFloorOfAnOpenBoxIsNotJoinedAcrossItsWall) {
   EXPECT_EQ(field.ground, 0U);
 }
 
+// A concrete corridor 5 cm above the floor beside it takes most of the view (y < 0.7 m);
+// the lower floor is a strip along its right edge, cut from it by the step (max_step).
+// On the corridor stands a box 7 cm high. The corridor is the reference (the lowest of the
+// large components): the strip lies below it, outside a 2 cm band on both sides (the plane
+// Eq. 7 fits to both tilts towards the strip: 3.1 cm below in delta).
+const std::vector<Box> kCorridorAndLowerFloor = {{{-1.0F, -5.0F, 0.0F}, {4.0F, 0.7F, 0.05F}},
+                                                 {{1.2F, -0.3F, 0.05F}, {1.4F, -0.1F, 0.12F}}};
+
+TEST(FieldProfile, FloorLowerThanTheReferenceIsGroundAndATopOnItIsNot) {
+  const GreenSegParameters field = profileParameters(Profile::kField);
+  ASSERT_GT(field.component_depth, field.component_band);
+  GreenSegParameters both_sides = field;
+  both_sides.component_depth = 0.0;  // the paper's value: the band on both sides
+  const GreenSegResult with_depth = segment(kCorridorAndLowerFloor, field);
+  const GreenSegResult without = segment(kCorridorAndLowerFloor, both_sides);
+  const Share strip = floorIn(with_depth, 0.8F, 2.4F, 0.75F, 3.0F);
+  ASSERT_GT(strip.points, 2000U);
+  EXPECT_GE(strip.ground_share(), 0.9) << strip.ground << " of " << strip.points;
+  EXPECT_LT(floorIn(without, 0.8F, 2.4F, 0.75F, 3.0F).ground_share(), 0.05);
+  const auto corridorAndTop = [](const GreenSegResult& result, Share& corridor) {
+    std::size_t top_ground = 0;
+    for (const auto& p : *result.cloud) {
+      if (!std::isfinite(p.z) || labelFromValue(p.label) == Label::kUnknown) continue;
+      const bool ground = labelFromValue(p.label) == Label::kGround;
+      if (std::abs(p.z - 0.12F) < 0.002F) top_ground += ground;
+      if (std::abs(p.z - 0.05F) < 0.002F && p.y < 0.6F && (p.x < 1.1F || p.x > 1.5F)) {
+        ++corridor.points;
+        corridor.ground += ground;
+      }
+    }
+    return top_ground;
+  };
+  Share corridor;
+  EXPECT_EQ(corridorAndTop(with_depth, corridor), 0U);  // 7 cm above the reference
+  ASSERT_GT(corridor.points, 10000U);
+  EXPECT_GE(corridor.ground_share(), 0.95);
+}
+
 TEST(FieldProfile, TheKdTreeAndVoxelPathsAcceptTheFarFloorToo) {
   for (const SearchMethod search : {SearchMethod::kKdTree, SearchMethod::kVoxel}) {
     const GreenSegResult field =
@@ -305,6 +343,7 @@ TEST(Profiles, PaperIsTable2AndFieldTurnsOnItsAdditions) {
   back.gap_height = 0.0;
   back.min_component_area = 0.0;
   back.density_fill = 0.0;
+  back.component_depth = 0.0;
   EXPECT_EQ(toYaml(back), toYaml(GreenSegParameters()));
   Profile parsed = Profile::kPaper;
   EXPECT_TRUE(fromString("field", parsed));
@@ -329,6 +368,9 @@ TEST(Profiles, NegativeAdditionsAreRejected) {
   p = GreenSegParameters();
   p.density_fill = 1.5;
   EXPECT_NE(validate(p).find("density_fill"), std::string::npos);
+  p = GreenSegParameters();
+  p.component_depth = -0.01;
+  EXPECT_NE(validate(p).find("component_depth"), std::string::npos);
 }
 
 }  // namespace

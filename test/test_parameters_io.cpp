@@ -58,6 +58,7 @@ GreenSegParameters nonDefault() {
   p.component_band = 0.03;
   p.min_component_points = 7;
   p.gap_height = 0.015;
+  p.component_depth = 0.045;
   return p;
 }
 

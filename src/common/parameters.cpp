@@ -60,6 +60,8 @@ std::string validate(const GreenSegParameters& p) {
     return describe("halo_clearance", p.halo_clearance, ">= 0");
   if (!(std::isfinite(p.component_band) && p.component_band >= 0.0))
     return describe("component_band", p.component_band, ">= 0 (0 = the seed's component only)");
+  if (!(std::isfinite(p.component_depth) && p.component_depth >= 0.0))
+    return describe("component_depth", p.component_depth, ">= 0 (0 = the band on both sides)");
   if (!(std::isfinite(p.gap_height) && p.gap_height >= 0.0))
     return describe("gap_height", p.gap_height, ">= 0 (0 = off)");
   if (!(std::isfinite(p.min_component_area) && p.min_component_area >= 0.0))
@@ -85,6 +87,8 @@ GreenSegParameters profileParameters(Profile profile) {
     // seen through an open ring or cup is less.
     p.component_band = 0.02;
     p.min_component_points = 2000;
+    // Every candidate component below the floor's: Eq. 6 keeps candidates within h_ground.
+    p.component_depth = p.max_surface_height;
     p.gap_height = 0.02;  // as max_step: what the robot cannot tell from the floor
     // Half the samples a sphere of r can hold at the point's depth and angle: a D435's
     // floor at 2.5-3 m holds 20-40 (far fewer than a table at 1 m), and holes and depth

@@ -141,6 +141,9 @@ const Field kFields[] = {
      "[m] accept every Eq. 18 component whose mean delta is this close to the lowest large one's; "
      "0 = the "
      "seed's only"},
+    {"component_depth", &P::component_depth,
+     "[m] ... and every one whose mean delta lies up to this far below it; 0 = the band on both "
+     "sides"},
     {"gap_height", &P::gap_height,
      "[m] organized: no Eq. 18 link across a gap that holds a point this far above both ends; 0 = "
      "off"},

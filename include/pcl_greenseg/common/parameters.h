@@ -95,6 +95,11 @@ struct GreenSegParameters {
   /// (PlaneComponents); the seed's component alone when none does.
   double component_band = 0.0;
   int min_component_points = 100;  ///< smallest component accepted under component_band
+  /// [m] 0 = the band holds on both sides of the reference. > 0: a component whose mean
+  /// delta lies up to this far below the reference is ground too. Things stand on the
+  /// floor, so nothing lower than it is a raised top: it is floor that lies lower there (a
+  /// sand aisle 1 cm and a soil bed 2 cm below a concrete corridor, a floor dipping away).
+  double component_depth = 0.0;
   /// [m^2] 0 = components are sized by their points. > 0 (organized path): by the surface
   /// they cover (each point's pixel footprint on the plane), so that a patch of floor at
   /// 3 m, a tenth as dense as one at 1 m, counts as much as the same patch near the robot.
