@@ -32,7 +32,7 @@ struct Estimate {
 };
 
 /// The box estimator alone on the base_link cloud of `camera`, the plane z = 0.
-Estimate estimate(const Cloud& camera, int sphere_step = 2) {
+Estimate estimate(const Cloud& camera, int sphere_step = 2, int sphere_samples = 12) {
   Estimate e;
   pcl::transformPointCloud(camera, *e.cloud, kMount);
   for (std::size_t i = 0; i < e.cloud->size(); ++i)
@@ -47,6 +47,7 @@ Estimate estimate(const Cloud& camera, int sphere_step = 2) {
   box.setProjection(projection);
   box.setGroundPlane(GroundPlane());
   box.setSphereStep(sphere_step);
+  box.setSphereSamples(sphere_samples);
   box.computeAligned(e.normals, &e.counts);
   return e;
 }
@@ -123,9 +124,14 @@ TEST(BoxLocalSurfaceEstimation, ANoisyFloorHasTheSpheresKappa) {
 TEST(BoxLocalSurfaceEstimation, APointBeyondTheGateTakesItsSphere) {
   // The tall box's face from 6 to 12 cm up: beyond the gate along its rays (the camera
   // looks 45 degrees down). With a sphere step of 1 its |N_i|, normal and kappa are those of
-  // Eq. 10's sphere computed directly; with the default step of 2, |N_i| within 15 %.
+  // Eq. 10's sphere computed directly; with the default step of 2, |N_i| within 15 %. With
+  // at most 2 samples from the centre to the window's edge (half widths of 5-6 pixels
+  // here: step 3), the count is a multiple of the step's square and still within 35 %.
   const Cloud camera = renderBoxes(0.0F);
-  const Estimate every = estimate(camera, 1), sampled = estimate(camera, 2);
+  const Estimate every = estimate(camera, 1, 0), sampled = estimate(camera, 2);
+  const Estimate coarse = estimate(camera, 2, 2);
+  OrganizedProjection projection;
+  ASSERT_TRUE(projection.fit(*every.cloud, *every.valid, kMount));
   int samples = 0;
   for (const auto i : *every.valid) {
     const Eigen::Vector3f p = (*every.cloud)[i].getVector3fMap();
@@ -150,6 +156,13 @@ TEST(BoxLocalSurfaceEstimation, APointBeyondTheGateTakesItsSphere) {
                 1e-4);
     EXPECT_GT(std::abs(normal.dot(every.normals[i].getNormalVector3fMap().cast<double>())), 0.9999);
     EXPECT_NEAR(static_cast<double>(sampled.counts[i]), n, 0.15 * n);
+    int half_u = 0, half_v = 0;
+    projection.window(p, 0.05F, half_u, half_v);
+    const auto step = static_cast<std::uint32_t>(std::max(2, (std::max(half_u, half_v) + 1) / 2));
+    EXPECT_GT(step, 2U);
+    EXPECT_EQ(coarse.counts[i] % (step * step), 0U) << coarse.counts[i] << " at step " << step;
+    EXPECT_NEAR(static_cast<double>(coarse.counts[i]), n, 0.35 * n);  // of some 36 samples
+    EXPECT_GT(std::abs(normal.dot(coarse.normals[i].getNormalVector3fMap().cast<double>())), 0.99);
     ++samples;
   }
   EXPECT_GT(samples, 20);

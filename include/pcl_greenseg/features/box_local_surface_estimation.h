@@ -34,8 +34,8 @@ namespace pcl_greenseg {
 /// - **The sphere where no box stands for it.** A point beyond the gate (the lower part of
 ///   an object, which the base band takes in), or off the surface its box found (the foot
 ///   of a wall, a rail a few centimetres high), takes Eq. 10's sphere itself, from every
-///   setSphereStep-th pixel (2) of its conservative window, the count scaled by the step's
-///   square. A box over all points would be a strip of ground with a slice of the object,
+///   setSphereStep-th pixel (2) of its conservative window, coarser where the window is
+///   wide (setSphereSamples), the count scaled by the step's square. A box over all points would be a strip of ground with a slice of the object,
 ///   whose fit is a gentle ramp where the sphere sees the object's face.
 /// - **One box per cell.** The pixels of a 2 x 2 cell share the box of the first of them in
 ///   index order that needs it: boxes are 7-30 pixels wide at Table 2's r, so a pixel's
@@ -67,6 +67,10 @@ class BoxLocalSurfaceEstimation : public pcl::Feature<PointT, pcl::Normal> {
   void setGroundPlane(const GroundPlane& plane) { plane_ = plane; }
   /// Every step-th pixel of a sphere's window, in both directions (1: every pixel).
   void setSphereStep(int step) { sphere_step_ = std::max(1, step); }
+  /// A sphere takes at most about this many samples from its centre to its window's edge
+  /// (default 12: 25 x 25 a sphere; 0 = every sphere_step-th pixel whatever the window). On
+  /// a 640x480 mOSD frame the 7k spheres' windows are 60-80 pixels wide at step 2.
+  void setSphereSamples(int per_half) { sphere_samples_ = std::max(0, per_half); }
   /// Boxes (at most one per 2 x 2 cell) and spheres computed in the last compute.
   std::size_t getBoxCount() const { return box_count_; }
   std::size_t getSphereCount() const { return sphere_count_; }
@@ -107,7 +111,8 @@ class BoxLocalSurfaceEstimation : public pcl::Feature<PointT, pcl::Normal> {
   }
   /// The box of point i among the gated points.
   void estimateBox(pcl::index_t i, Answer& answer) const;
-  /// Eq. 10's sphere of point i over every sphere_step_-th pixel of its window.
+  /// Eq. 10's sphere of point i over every step-th pixel of its window (sphere_step_,
+  /// sphere_samples_).
   void estimateSphere(pcl::index_t i, Answer& answer) const;
   template <typename Write>
   void estimateAll(Write write);
@@ -116,6 +121,7 @@ class BoxLocalSurfaceEstimation : public pcl::Feature<PointT, pcl::Normal> {
   float gate_ = 0.0F;
   double box_side_ = 0.75;
   int sphere_step_ = 2;
+  int sphere_samples_ = 12;
   pcl::IndicesConstPtr surface_indices_;
   OrganizedProjection projection_;
   GroundPlane plane_;

@@ -172,7 +172,12 @@ void BoxLocalSurfaceEstimation<PointT>::estimateSphere(pcl::index_t i, Answer& a
   const float r = static_cast<float>(this->search_radius_), r2 = r * r;
   int half_u = 0, half_v = 0;
   projection_.window(p, r, half_u, half_v);  // holds every point within r
-  const int step = sphere_step_;
+  // At least sphere_step_, and coarser where the window is wide (a point near the camera):
+  // about 2 sphere_samples_ + 1 samples across, which a 5 cm patch's moments do not miss.
+  const int wide = std::max(half_u, half_v);
+  const int step = sphere_samples_ > 0
+                       ? std::max(sphere_step_, (wide + sphere_samples_ - 1) / sphere_samples_)
+                       : sphere_step_;
   const int column = static_cast<int>(i % width), row = static_cast<int>(i / width);
   // The pixels of the point's own lattice of the step: the sample does not depend on
   // where the window starts, and the point is one of them.
