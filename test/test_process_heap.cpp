@@ -1,0 +1,90 @@
+// The tools' heap preparation (tools/process_heap.h): frames' buffers come from a heap
+// advised for transparent huge pages, and freed memory stays for the next frame.
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <string>
+
+#include "process_heap.h"
+
+#if defined(__SANITIZE_ADDRESS__)
+#define PCL_GREENSEG_OWN_ALLOCATOR 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define PCL_GREENSEG_OWN_ALLOCATOR 1
+#endif
+#endif
+
+namespace {
+
+/// Whether a mapping holds `address`, and whether it is advised for huge pages.
+struct Mapping {
+  bool found = false;
+  bool huge_advised = false;  ///< VmFlags has "hg" (MADV_HUGEPAGE)
+};
+
+Mapping mappingOf(const void* address) {
+  const auto at = reinterpret_cast<std::uintptr_t>(address);
+  std::ifstream smaps("/proc/self/smaps");
+  Mapping mapping;
+  std::string line;
+  bool inside = false;
+  while (std::getline(smaps, line)) {
+    std::uintptr_t begin = 0, end = 0;
+    char dash = 0;
+    std::istringstream head(line);
+    if (head >> std::hex >> begin >> dash >> end && dash == '-') {
+      inside = at >= begin && at < end;
+      mapping.found = mapping.found || inside;
+      continue;
+    }
+    if (inside && line.rfind("VmFlags:", 0) == 0)
+      mapping.huge_advised = (" " + line + " ").find(" hg ") != std::string::npos;
+  }
+  return mapping;
+}
+
+bool transparentHugePagesOffered() {
+  std::ifstream mode("/sys/kernel/mm/transparent_hugepage/enabled");
+  std::string text;
+  std::getline(mode, text);
+  return text.find("[always]") != std::string::npos || text.find("[madvise]") != std::string::npos;
+}
+
+TEST(ProcessHeap, PlainHeapWhenAskedFor) {
+  ASSERT_EQ(setenv("PCL_GREENSEG_PLAIN_HEAP", "1", 1), 0);
+  EXPECT_FALSE(pcl_greenseg::tools::prepareProcessHeap());
+  ASSERT_EQ(unsetenv("PCL_GREENSEG_PLAIN_HEAP"), 0);
+}
+
+TEST(ProcessHeap, AFramesBufferLiesOnTheAdvisedHeap) {
+#ifdef PCL_GREENSEG_OWN_ALLOCATOR
+  GTEST_SKIP() << "the sanitizer's allocator does not use glibc's heap";
+#endif
+  if (!transparentHugePagesOffered()) GTEST_SKIP() << "no transparent huge pages here";
+  ASSERT_TRUE(pcl_greenseg::tools::prepareProcessHeap());
+  // 8 MiB: above glibc's default mmap threshold (128 KiB), below the tools' 32 MiB, so it
+  // comes from the main heap's advised range and not from a fresh mapping of its own.
+  constexpr std::size_t kBytes = 8U << 20;
+  const auto allocate = [] {
+    return std::unique_ptr<char, void (*)(void*)>(static_cast<char*>(std::malloc(kBytes)),
+                                                  std::free);
+  };
+  auto buffer = allocate();
+  ASSERT_NE(buffer, nullptr);
+  std::memset(buffer.get(), 1, kBytes);
+  const Mapping mapping = mappingOf(buffer.get() + kBytes / 2);
+  EXPECT_TRUE(mapping.found);
+  EXPECT_TRUE(mapping.huge_advised);
+  const auto address = reinterpret_cast<std::uintptr_t>(buffer.get());
+  buffer.reset();
+  // Freed, the memory stays with the process: the same block again, no fresh pages.
+  EXPECT_EQ(reinterpret_cast<std::uintptr_t>(allocate().get()), address);
+}
+
+}  // namespace
