@@ -8,9 +8,12 @@
 #include <fstream>
 #include <limits>
 #include <random>
+#include <sstream>
 #include <string>
 
 #include <pcl/conversions.h>
+#include <pcl/io/pcd_io.h>
+#include <pcl/point_types.h>
 
 #include "pcl_greenseg/io/pcd_io.h"
 #include "temp_folder.h"
@@ -106,6 +109,33 @@ TEST_F(PcdIo, RoundTripsAnOrganizedCloud) {
     }
     EXPECT_EQ(xyzl[i].label, 0U) << "the file's own labels are never copied";
   }
+}
+
+TEST_F(PcdIo, WritesTheBytesOfPclsCompressedWriter) {
+  // A labelled 64 x 48 cloud with GreenSeg's output fields, some NaN, and struct padding
+  // (PointXYZRGBL's "_" bytes are not fields): the file is PCL's writeBinaryCompressed's.
+  pcl::PointCloud<pcl::PointXYZRGBL> cloud(64, 48);
+  std::mt19937 random(7);
+  std::uniform_real_distribution<float> coordinate(-2.0F, 2.0F);
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    cloud[i].x = coordinate(random);
+    cloud[i].y = coordinate(random);
+    cloud[i].z = i % 11 == 0 ? std::numeric_limits<float>::quiet_NaN() : coordinate(random);
+    cloud[i].rgba = static_cast<std::uint32_t>(random());
+    cloud[i].label = static_cast<std::uint32_t>(i % 5);
+  }
+  pcl::PCLPointCloud2 blob;
+  pcl::toPCLPointCloud2(cloud, blob);
+  const Eigen::Vector4f origin(0.4F, 0.0F, 0.5F, 0.0F);
+  const Eigen::Quaternionf orientation(0.92388F, 0.0F, 0.382683F, 0.0F);
+  std::ostringstream pcl_bytes;
+  ASSERT_EQ(pcl::PCDWriter().writeBinaryCompressed(pcl_bytes, blob, origin, orientation), 0);
+  const std::string path = (dir_ / "compressed.pcd").string();
+  std::string error, ours;
+  ASSERT_TRUE(savePCDAtomic(path, blob, origin, orientation, error)) << error;
+  ASSERT_TRUE(readTextFile(path, ours, error)) << error;
+  EXPECT_EQ(ours.size(), pcl_bytes.str().size());
+  EXPECT_TRUE(ours == pcl_bytes.str());
 }
 
 TEST_F(PcdIo, SaveReplacesAnExistingFile) {

@@ -22,6 +22,7 @@
 
 #include <pcl/common/io.h>
 #include <pcl/console/print.h>
+#include <pcl/io/lzf.h>
 #include <pcl/io/pcd_io.h>
 
 #include "pcl_greenseg/io/parameters_io.h"
@@ -573,6 +574,54 @@ bool toXYZL(const pcl::PCLPointCloud2& blob, pcl::PointCloud<pcl::PointXYZL>& cl
   return true;
 }
 
+namespace {
+
+/// The file PCDWriter::writeBinaryCompressed writes, byte for byte, built in memory: PCL's
+/// stream version hands its body to the stream one character at a time (ostream_iterator),
+/// a third of a single-file pcl_greenseg run. Body: the fields one after another (all the
+/// points' x, then all y, ...; "_" padding left out), LZF-compressed, after the compressed
+/// and the raw size as 32-bit words. False when PCL's writer would fail too.
+bool encodeBinaryCompressed(const pcl::PCLPointCloud2& blob, const Eigen::Vector4f& origin,
+                            const Eigen::Quaternionf& orientation, std::string& out) {
+  std::vector<const pcl::PCLPointField*> fields;
+  std::vector<std::size_t> sizes;
+  std::size_t point_bytes = 0;
+  for (const pcl::PCLPointField& field : blob.fields) {
+    if (field.name == "_") continue;
+    fields.push_back(&field);
+    sizes.push_back(std::size_t{field.count} * pcl::getFieldSize(field.datatype));
+    point_bytes += sizes.back();
+  }
+  const std::size_t points = std::size_t{blob.width} * blob.height;
+  const std::size_t raw = point_bytes * points;
+  if (raw == 0 || raw * 3 / 2 > std::numeric_limits<std::uint32_t>::max()) return false;
+  std::vector<char> by_field(raw);
+  std::size_t start = 0;
+  for (std::size_t f = 0; f < fields.size(); ++f) {
+    char* to = by_field.data() + start;
+    const std::uint8_t* from = blob.data.data() + fields[f]->offset;
+    for (std::size_t i = 0; i < points; ++i, to += sizes[f], from += blob.point_step)
+      std::memcpy(to, from, sizes[f]);
+    start += sizes[f] * points;
+  }
+  pcl::PCDWriter writer;
+  out = writer.generateHeaderBinaryCompressed(blob, origin, orientation);
+  out += "DATA binary_compressed\n";
+  const std::size_t head = out.size();
+  const auto capacity = static_cast<unsigned int>(raw * 3 / 2);
+  out.resize(head + 8 + capacity);
+  const unsigned int compressed =
+      pcl::lzfCompress(by_field.data(), static_cast<unsigned int>(raw), &out[head + 8], capacity);
+  if (compressed == 0) return false;
+  const auto raw_size = static_cast<std::uint32_t>(raw);
+  std::memcpy(&out[head], &compressed, 4);
+  std::memcpy(&out[head + 4], &raw_size, 4);
+  out.resize(head + 8 + compressed);
+  return true;
+}
+
+}  // namespace
+
 bool savePCDAtomic(const std::string& path, const pcl::PCLPointCloud2& blob,
                    const Eigen::Vector4f& sensor_origin,
                    const Eigen::Quaternionf& sensor_orientation, std::string& error) {
@@ -596,16 +645,15 @@ bool savePCDAtomic(const std::string& path, const pcl::PCLPointCloud2& blob,
                       " points of " + std::to_string(blob.point_step) + " bytes");
 
     QuietPcl quiet;
-    pcl::PCDWriter writer;
-    std::ostringstream bytes;
+    std::string bytes;
     if (points == 0) {
       // PCL refuses to compress nothing; an empty binary body is still a valid PCD file.
-      bytes << writer.generateHeaderBinary(blob, sensor_origin, sensor_orientation)
-            << "DATA binary\n";
-    } else if (writer.writeBinaryCompressed(bytes, blob, sensor_origin, sensor_orientation) != 0) {
+      bytes = pcl::PCDWriter().generateHeaderBinary(blob, sensor_origin, sensor_orientation) +
+              "DATA binary\n";
+    } else if (!encodeBinaryCompressed(blob, sensor_origin, sensor_orientation, bytes)) {
       return fail(error, path, "PCL could not encode the cloud");
     }
-    return writeFileAtomic(path, bytes.str(), error);
+    return writeFileAtomic(path, bytes, error);
   } catch (const std::exception& e) {
     return fail(error, path, std::string("cannot write: ") + e.what());
   }
