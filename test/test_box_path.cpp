@@ -32,7 +32,8 @@ struct Estimate {
 };
 
 /// The box estimator alone on the base_link cloud of `camera`, the plane z = 0.
-Estimate estimate(const Cloud& camera, int sphere_step = 2, int sphere_samples = 12) {
+Estimate estimate(const Cloud& camera, int sphere_step = 2, int sphere_samples = 12,
+                  unsigned int threads = 1) {
   Estimate e;
   pcl::transformPointCloud(camera, *e.cloud, kMount);
   for (std::size_t i = 0; i < e.cloud->size(); ++i)
@@ -48,6 +49,7 @@ Estimate estimate(const Cloud& camera, int sphere_step = 2, int sphere_samples =
   box.setGroundPlane(GroundPlane());
   box.setSphereStep(sphere_step);
   box.setSphereSamples(sphere_samples);
+  box.setNumberOfThreads(threads);
   box.computeAligned(e.normals, &e.counts);
   return e;
 }
@@ -119,6 +121,23 @@ TEST(BoxLocalSurfaceEstimation, ANoisyFloorHasTheSpheresKappa) {
   }
   ASSERT_GT(samples, 30);
   EXPECT_NEAR(ratio_sum / samples, 1.0, 0.15);
+}
+
+TEST(BoxLocalSurfaceEstimation, TheSameOutputOnAnyNumberOfThreads) {
+  // Runs of whole cell rows: every cell's box is that of its first pixel either way.
+  const Cloud camera = renderBoxes(0.002F);
+  const Estimate one = estimate(camera);
+  for (const unsigned int threads : {2U, 3U, 7U}) {
+    const Estimate many = estimate(camera, 2, 12, threads);
+    ASSERT_EQ(many.counts, one.counts) << threads;
+    std::size_t differing = 0, finite = 0;
+    for (std::size_t i = 0; i < one.normals.size(); ++i) {
+      finite += std::isfinite(one.normals[i].curvature);
+      differing += std::memcmp(&one.normals[i], &many.normals[i], sizeof(pcl::Normal)) != 0;
+    }
+    EXPECT_GT(finite, 10000U);
+    EXPECT_EQ(differing, 0U) << threads;
+  }
 }
 
 TEST(BoxLocalSurfaceEstimation, APointBeyondTheGateTakesItsSphere) {

@@ -409,6 +409,7 @@ void GreenSegPipeline::verify(GreenSegResult& result, bool organized) const {
   } else if (organized && p.search == SearchMethod::kBox) {
     auto& surface = ws.box_surface;
     surface.setMinNeighbours(fewestNeededNeighbours(p));
+    surface.setNumberOfThreads(static_cast<unsigned int>(p.frame_threads));
     surface.setProjection(ws.projection);
     surface.setGroundPlane(result.plane);
     estimateSurface(surface, ws, p, result);

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -8,6 +9,7 @@
 #include <pcl/features/feature.h>
 #include <pcl/point_types.h>
 
+#include "pcl_greenseg/common/thread_team.h"
 #include "pcl_greenseg/features/organized_projection.h"
 #include "pcl_greenseg/segmentation/ground_plane.h"
 
@@ -35,8 +37,9 @@ namespace pcl_greenseg {
 ///   an object, which the base band takes in), or off the surface its box found (the foot
 ///   of a wall, a rail a few centimetres high), takes Eq. 10's sphere itself, from every
 ///   setSphereStep-th pixel (2) of its conservative window, coarser where the window is
-///   wide (setSphereSamples), the count scaled by the step's square. A box over all points would be a strip of ground with a slice of the object,
-///   whose fit is a gentle ramp where the sphere sees the object's face.
+///   wide (setSphereSamples), the count scaled by the step's square. A box over all points would be
+///   a strip of ground with a slice of the object, whose fit is a gentle ramp where the sphere sees
+///   the object's face.
 /// - **One box per cell.** The pixels of a 2 x 2 cell share the box of the first of them in
 ///   index order that needs it: boxes are 7-30 pixels wide at Table 2's r, so a pixel's
 ///   shift changes them by a few per cent. Spheres are not shared (a cell on a flat top's
@@ -71,6 +74,10 @@ class BoxLocalSurfaceEstimation : public pcl::Feature<PointT, pcl::Normal> {
   /// (default 12: 25 x 25 a sphere; 0 = every sphere_step-th pixel whatever the window). On
   /// a 640x480 mOSD frame the 7k spheres' windows are 60-80 pixels wide at step 2.
   void setSphereSamples(int per_half) { sphere_samples_ = std::max(0, per_half); }
+  /// Threads for one call (0 = one per hardware thread; default 1). The input is cut into
+  /// runs of whole cell rows, so every cell's box is still that of its first pixel in index
+  /// order: the output is the same bit for bit whatever the number.
+  void setNumberOfThreads(unsigned int threads) { threads_ = threads; }
   /// Boxes (at most one per 2 x 2 cell) and spheres computed in the last compute.
   std::size_t getBoxCount() const { return box_count_; }
   std::size_t getSphereCount() const { return sphere_count_; }
@@ -126,6 +133,10 @@ class BoxLocalSurfaceEstimation : public pcl::Feature<PointT, pcl::Normal> {
   OrganizedProjection projection_;
   GroundPlane plane_;
   std::size_t box_count_ = 0, sphere_count_ = 0;
+  unsigned int threads_ = 1;
+  ThreadTeam team_;                                          ///< kept for the next frame
+  std::array<std::size_t, kMaxThreadTeam + 1> run_start_{};  ///< k where each thread's run starts
+  std::array<std::size_t, kMaxThreadTeam> run_boxes_{}, run_spheres_{};
 
   // Per-frame state, reused across frames.
   std::vector<std::uint8_t> valid_;  ///< per pixel: 0 none, 1 valid, 3 valid and near the plane

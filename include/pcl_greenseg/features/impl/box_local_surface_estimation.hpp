@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <thread>
 
 #include "pcl_greenseg/features/box_local_surface_estimation.h"
 #include "pcl_greenseg/features/impl/surface_from_moments.hpp"
@@ -210,43 +211,68 @@ template <typename Write>
 void BoxLocalSurfaceEstimation<PointT>::estimateAll(Write write) {
   const auto& cloud = *this->input_;
   const std::size_t width = cloud.width;
-  box_count_ = sphere_count_ = 0;
-  for (std::size_t k = 0; k < this->indices_->size(); ++k) {
-    const pcl::index_t i = (*this->indices_)[k];
-    const Eigen::Vector3f p = cloud[i].getVector3fMap();
-    if (!p.allFinite()) {
-      write(k, i, surface_detail::noNormal(), 0U);
-      continue;
-    }
-    const std::size_t cell =
-        (static_cast<std::size_t>(i) / width / kCell) * cells_u_ + (i % width) / kCell;
-    // A point within the gate takes its box among the gated points when it lies on the
-    // surface that box found (within half the gate along its ray). Off it (the foot of a
-    // wall, a rail a few centimetres high), and beyond the gate (the lower part of an
-    // object, which the base band takes in), no box stands for its sphere: a box over all
-    // points is a strip of ground with a slice of the object, whose fit is a gentle ramp
-    // where the sphere sees the object's face. Those points take Eq. 10's sphere itself,
-    // sampled.
-    if (valid_[i] == 3) {
-      Answer& gated = answers_[cell];
-      if (!(done_[cell] & 1U)) {
-        done_[cell] |= 1U;
-        estimateBox(i, gated);
-        ++box_count_;
-      }
-      if (std::isfinite(gated.normal.normal_x) &&
-          offAlongRay(p, gated.normal.getNormalVector3fMap(), gated.mean) <=
-              kOnSurface * gate_used_) {
-        write(k, i, gated.normal, gated.count);
+  const auto& indices = *this->indices_;
+  const std::size_t hardware = std::max(1U, std::thread::hardware_concurrency());
+  std::size_t threads = std::min<std::size_t>(
+      {threads_ == 0 ? hardware : threads_, kMaxThreadTeam, std::max<std::size_t>(1, cells_v_)});
+  // Runs of whole cell rows, cut where the row of cells changes: no cell is in two runs.
+  // Unsorted indices take one run.
+  if (!std::is_sorted(indices.begin(), indices.end())) threads = 1;
+  run_start_[0] = 0;
+  for (std::size_t t = 1; t < threads; ++t) {
+    const auto cell_row = static_cast<pcl::index_t>(t * cells_v_ / threads);
+    const auto first =
+        static_cast<pcl::index_t>(cell_row * kCell * static_cast<pcl::index_t>(width));
+    run_start_[t] = static_cast<std::size_t>(
+        std::lower_bound(indices.begin(), indices.end(), first) - indices.begin());
+  }
+  run_start_[threads] = indices.size();
+  team_.run(threads, [&](std::size_t t) {
+    std::size_t boxes = 0, spheres = 0;
+    for (std::size_t k = run_start_[t]; k < run_start_[t + 1]; ++k) {
+      const pcl::index_t i = indices[k];
+      const Eigen::Vector3f p = cloud[i].getVector3fMap();
+      if (!p.allFinite()) {
+        write(k, i, surface_detail::noNormal(), 0U);
         continue;
       }
+      const std::size_t cell =
+          (static_cast<std::size_t>(i) / width / kCell) * cells_u_ + (i % width) / kCell;
+      // A point within the gate takes its box among the gated points when it lies on the
+      // surface that box found (within half the gate along its ray). Off it (the foot of a
+      // wall, a rail a few centimetres high), and beyond the gate (the lower part of an
+      // object, which the base band takes in), no box stands for its sphere: a box over all
+      // points is a strip of ground with a slice of the object, whose fit is a gentle ramp
+      // where the sphere sees the object's face. Those points take Eq. 10's sphere itself,
+      // sampled.
+      if (valid_[i] == 3) {
+        Answer& gated = answers_[cell];
+        if (!(done_[cell] & 1U)) {
+          done_[cell] |= 1U;
+          estimateBox(i, gated);
+          ++boxes;
+        }
+        if (std::isfinite(gated.normal.normal_x) &&
+            offAlongRay(p, gated.normal.getNormalVector3fMap(), gated.mean) <=
+                kOnSurface * gate_used_) {
+          write(k, i, gated.normal, gated.count);
+          continue;
+        }
+      }
+      // Each its own: a sphere shared by a cell joins a flat top to the floor through the
+      // cells on its rim, which take the answer of a pixel on the top.
+      Answer sphere;
+      estimateSphere(i, sphere);
+      ++spheres;
+      write(k, i, sphere.normal, sphere.count);
     }
-    // Each its own: a sphere shared by a cell joins a flat top to the floor through the
-    // cells on its rim, which take the answer of a pixel on the top.
-    Answer sphere;
-    estimateSphere(i, sphere);
-    ++sphere_count_;
-    write(k, i, sphere.normal, sphere.count);
+    run_boxes_[t] = boxes;
+    run_spheres_[t] = spheres;
+  });
+  box_count_ = sphere_count_ = 0;
+  for (std::size_t t = 0; t < threads; ++t) {
+    box_count_ += run_boxes_[t];
+    sphere_count_ += run_spheres_[t];
   }
 }
 
