@@ -14,4 +14,4 @@ cmake --build "$build" -j "$(nproc)" --target test_thread_team test_organized_pa
   test_real_data test_batch_resume tool_pcl_greenseg
 cd "$build"
 ctest --output-on-failure -j "$(nproc)" \
-  -R '^(RunThreads\.|ThreadTeam\.|OrganizedLocalSurfaceEstimation\.ThreadsGive|RealData\.FrameThreads|BatchResume\.Threads)'
+  -R '^(RunThreads\.|ThreadTeam\.|OrganizedLocalSurfaceEstimation\.ThreadsGive|BoxLocalSurfaceEstimation\.TheSameOutputOnAny|RealData\.FrameThreads|BatchResume\.Threads)'
