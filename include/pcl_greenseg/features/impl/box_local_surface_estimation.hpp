@@ -218,13 +218,14 @@ void BoxLocalSurfaceEstimation<PointT>::estimateAll(Write write) {
   // Runs of whole cell rows, cut where the row of cells changes: no cell is in two runs.
   // Unsorted indices take one run.
   if (!std::is_sorted(indices.begin(), indices.end())) threads = 1;
+  // Equal shares of the points, each cut back to the start of its cell row.
   run_start_[0] = 0;
+  const std::size_t row_pixels = width * kCell;
   for (std::size_t t = 1; t < threads; ++t) {
-    const auto cell_row = static_cast<pcl::index_t>(t * cells_v_ / threads);
-    const auto first =
-        static_cast<pcl::index_t>(cell_row * kCell * static_cast<pcl::index_t>(width));
-    run_start_[t] = static_cast<std::size_t>(
-        std::lower_bound(indices.begin(), indices.end(), first) - indices.begin());
+    const auto share = static_cast<std::size_t>(indices[t * indices.size() / threads]);
+    const auto first = static_cast<pcl::index_t>(share / row_pixels * row_pixels);
+    const auto cut = std::lower_bound(indices.begin(), indices.end(), first) - indices.begin();
+    run_start_[t] = std::max(run_start_[t - 1], static_cast<std::size_t>(cut));
   }
   run_start_[threads] = indices.size();
   team_.run(threads, [&](std::size_t t) {
