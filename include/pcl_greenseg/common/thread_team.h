@@ -1,5 +1,6 @@
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <condition_variable>
 #include <cstddef>
@@ -23,6 +24,14 @@ constexpr std::size_t kMaxThreadTeam = 256;
 /// exception a share throws (bad_alloc) is rethrown once every share has finished, the
 /// lowest failing share's. One caller at a time. A copy starts with no workers of its own
 /// (an object that owns a team stays copyable, and its copies never share threads).
+/// The threads for `units` pieces of work when `requested` are asked for (0 = one per
+/// hardware thread): at least one, at most one per piece and kMaxThreadTeam.
+inline std::size_t teamSize(std::size_t requested, std::size_t units) {
+  const std::size_t hardware = std::max(1U, std::thread::hardware_concurrency());
+  return std::max<std::size_t>(
+      1, std::min({requested == 0 ? hardware : requested, units, kMaxThreadTeam}));
+}
+
 class ThreadTeam {
  public:
   ThreadTeam() = default;

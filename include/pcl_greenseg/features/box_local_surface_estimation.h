@@ -37,9 +37,9 @@ namespace pcl_greenseg {
 ///   an object, which the base band takes in), or off the surface its box found (the foot
 ///   of a wall, a rail a few centimetres high), takes Eq. 10's sphere itself, from every
 ///   setSphereStep-th pixel (2) of its conservative window, coarser where the window is
-///   wide (setSphereSamples), the count scaled by the step's square. A box over all points would be
-///   a strip of ground with a slice of the object, whose fit is a gentle ramp where the sphere sees
-///   the object's face.
+///   wide (setSphereSamples), the count scaled by the step's square. A box over all points
+///   would be a strip of ground with a slice of the object, whose fit is a gentle ramp where
+///   the sphere sees the object's face.
 /// - **One box per cell.** The pixels of a 2 x 2 cell share the box of the first of them in
 ///   index order that needs it: boxes are 7-30 pixels wide at Table 2's r, so a pixel's
 ///   shift changes them by a few per cent. Spheres are not shared (a cell on a flat top's

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <thread>
 
 #include "pcl_greenseg/features/box_local_surface_estimation.h"
 #include "pcl_greenseg/features/impl/surface_from_moments.hpp"
@@ -212,13 +211,11 @@ void BoxLocalSurfaceEstimation<PointT>::estimateAll(Write write) {
   const auto& cloud = *this->input_;
   const std::size_t width = cloud.width;
   const auto& indices = *this->indices_;
-  const std::size_t hardware = std::max(1U, std::thread::hardware_concurrency());
-  std::size_t threads = std::min<std::size_t>(
-      {threads_ == 0 ? hardware : threads_, kMaxThreadTeam, std::max<std::size_t>(1, cells_v_)});
-  // Runs of whole cell rows, cut where the row of cells changes: no cell is in two runs.
-  // Unsorted indices take one run.
-  if (!std::is_sorted(indices.begin(), indices.end())) threads = 1;
-  // Equal shares of the points, each cut back to the start of its cell row.
+  // Runs of whole cell rows, so that no cell is in two runs: equal shares of the points,
+  // each cut back to the start of its cell row. Unsorted indices take one run.
+  const std::size_t threads = std::is_sorted(indices.begin(), indices.end())
+                                  ? teamSize(threads_, static_cast<std::size_t>(cells_v_))
+                                  : 1;
   run_start_[0] = 0;
   const std::size_t row_pixels = width * kCell;
   for (std::size_t t = 1; t < threads; ++t) {

@@ -105,10 +105,8 @@ bool OrganizedLocalSurfaceEstimation<PointT>::initCompute() {
 
 template <typename PointT>
 std::size_t OrganizedLocalSurfaceEstimation<PointT>::threadCount() const {
-  const std::size_t hardware = std::max(1U, std::thread::hardware_concurrency());
   const std::size_t runs = (this->indices_->size() + kPointsPerRun - 1) / kPointsPerRun;
-  return std::max<std::size_t>(
-      1, std::min({std::size_t{threads_ == 0 ? hardware : threads_}, runs, kMaxThreadTeam}));
+  return teamSize(threads_, runs);
 }
 
 template <typename PointT>
