@@ -37,6 +37,9 @@ halo_clearance: 0.01                # [m] ... unless another surface lies this c
 component_band: 0.0                 # [m] accept every Eq. 18 component whose mean delta is this close to the lowest large one's; 0 = the seed's only
 component_depth: 0.0                # [m] ... and every one whose mean delta lies up to this far below it; 0 = the band on both sides
 gap_height: 0.0                     # [m] organized: no Eq. 18 link across a gap that holds a point this far above both ends; 0 = off
+raised_rho_min: 0.0                 # a point more than raised_height above the plane, kappa above raised_kappa, needs rho >= this (Eq. 14); 0 = off
+raised_height: 0.01                 # [m] ... where raised_rho_min starts to hold
+raised_kappa: 0.03                  # ... for points whose kappa exceeds this
 min_component_points: 100           # smallest component accepted under component_band
 min_component_area: 0.0             # [m^2] organized: size components by the floor they cover, not their points; 0 = points
 density_fill: 0.0                   # organized: |N_i| needs min(n_neighbors, this share of the samples a sphere of r holds at p_i's depth and angle); 0 = n_neighbors everywhere

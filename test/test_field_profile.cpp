@@ -2,6 +2,7 @@
 // built scene right where the paper's reading does not, and its paper value turns it off.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -316,6 +317,114 @@ TEST(FieldProfile, ComponentsAreSizedByTheirAreaWhenMinComponentAreaIsSet) {
   EXPECT_EQ(floorIn(segment(kWallAndLowBox, by_area), 1.6F, 2.3F, -0.5F, 0.5F).ground, 0U);
 }
 
+// A hose 2.5 cm thick lying across the view 1.5 m ahead, sunk 5 mm into the floor (its round
+// section in 1 mm slabs), in a noisy depth image: the floor in front hides the hose's far
+// side, so the sphere of a point on its top holds the hose and the floor before it, and its
+// normal tilts by 14-25 degrees while its kappa stays near kappa_max.
+constexpr float kHoseX = 1.5F, kHoseRadius = 0.0125F, kHoseVisible = 0.02F;
+const std::vector<Box> kHose = [] {
+  constexpr float kSlab = 0.001F;
+  std::vector<Box> slabs;
+  for (float z = 0.0F; z < kHoseVisible; z += kSlab) {
+    const float above_axis = z + 0.5F * kSlab - (kHoseVisible - kHoseRadius);
+    const float half =
+        std::sqrt(std::max(0.0F, kHoseRadius * kHoseRadius - above_axis * above_axis));
+    slabs.push_back({{kHoseX - half, -0.4F, z}, {kHoseX + half, 0.4F, z + kSlab}});
+  }
+  return slabs;
+}();
+constexpr float kHoseNoise = 0.003F;
+
+GreenSegResult segmentHose(GreenSegParameters p, SearchMethod search,
+                           const std::vector<Box>& boxes = kHose) {
+  p.search = search;
+  GreenSegPipeline pipeline(p);
+  pipeline.setExtrinsics(kMount);
+  GreenSegResult result;
+  pipeline.compute(renderDepth(kImage, kMount, boxes, {}, kHoseNoise), result);
+  return result;
+}
+
+/// Points of the hose more than raised_height (1 cm) above the floor, and how many are ground.
+Share raisedHose(const GreenSegResult& result) {
+  Share share;
+  for (const auto& p : *result.cloud) {
+    if (!std::isfinite(p.z) || p.z < 0.011F || std::abs(p.x - kHoseX) > kHoseRadius) continue;
+    ++share.points;
+    if (labelFromValue(p.label) == Label::kGround) ++share.ground;
+  }
+  return share;
+}
+
+TEST(FieldProfile, AHoseOnTheFloorIsNotGroundWithTheRaisedRule) {
+  const GreenSegParameters field = profileParameters(Profile::kField);
+  GreenSegParameters without = field;
+  without.raised_rho_min = 0.0;  // the paper's value
+  const GreenSegResult with_rule = segmentHose(field, SearchMethod::kOrganized);
+  const GreenSegResult without_rule = segmentHose(without, SearchMethod::kOrganized);
+  const Share a = raisedHose(with_rule), b = raisedHose(without_rule);
+  ASSERT_GT(a.points, 200U);
+  EXPECT_GT(b.ground_share(), 0.4);   // the halo's rescues and the flank that passes rho_min
+  EXPECT_LT(a.ground_share(), 0.15);  // measured 28 of 263, 145 without the rule
+  // The floor on both sides, up to the hose's foot, stays ground.
+  for (const GreenSegResult* r : {&with_rule, &without_rule}) {
+    EXPECT_GE(floorIn(*r, 1.0F, kHoseX - 0.02F, -0.3F, 0.3F).ground_share(), 0.99);
+    EXPECT_GE(floorIn(*r, kHoseX + 0.05F, 2.5F, -0.3F, 0.3F).ground_share(), 0.99);
+  }
+}
+
+// A ramp rising 20 degrees (rho 0.94, under raised_rho_min) from the floor to 4 cm, 1.2 m
+// ahead, in 1 mm steps finer than a pixel there: flat, as a floor the sensor bends near the
+// image's corners is, so the raised rule leaves it alone.
+const std::vector<Box> kRamp = [] {
+  constexpr float kStep = 0.001F, kSlope = 0.364F;  // tan 20 degrees
+  std::vector<Box> steps;
+  for (float z = 0.0F; z < 0.04F; z += kStep)
+    steps.push_back({{1.2F + z / kSlope, -0.4F, z}, {1.5F, 0.4F, z + kStep}});
+  return steps;
+}();
+
+TEST(FieldProfile, AFlatRampAboveThePlaneStaysGroundWithTheRaisedRule) {
+  const GreenSegParameters field = profileParameters(Profile::kField);
+  GreenSegParameters any_kappa = field;
+  any_kappa.raised_kappa = 0.0;  // every raised point with rho < raised_rho_min rejected
+  const auto rampGround = [](const GreenSegParameters& p) {
+    const GreenSegResult result = segmentHose(p, SearchMethod::kOrganized, kRamp);
+    Share share;
+    for (const auto& pt : *result.cloud) {
+      if (!std::isfinite(pt.z) || pt.z < 0.012F || pt.z > 0.035F || std::abs(pt.y) > 0.3F) continue;
+      ++share.points;
+      if (labelFromValue(pt.label) == Label::kGround) ++share.ground;
+    }
+    return share;
+  };
+  const Share kept = rampGround(field), lost = rampGround(any_kappa);
+  ASSERT_GT(kept.points, 300U);
+  EXPECT_GE(kept.ground_share(), 0.98);  // measured 1074 of 1074
+  EXPECT_LT(lost.ground_share(), 0.1);   // 5: the rule without its kappa would take the ramp
+}
+
+TEST(FieldProfile, TheRaisedRuleKeepsTheOrganizedPathExact) {
+  // Table 2 and the raised rule alone, so that the kd-tree reference has the same stages.
+  GreenSegParameters raised;
+  raised.raised_rho_min = profileParameters(Profile::kField).raised_rho_min;
+  for (const auto* scene : {&kHose, &kRamp}) {
+    const GreenSegResult reference = segmentHose(raised, SearchMethod::kKdTree, *scene);
+    const GreenSegResult organized = segmentHose(raised, SearchMethod::kOrganized, *scene);
+    ASSERT_EQ(organized.search, "organized") << organized.search_note;
+    ASSERT_EQ(organized.cloud->size(), reference.cloud->size());
+    std::size_t differ = 0;
+    for (std::size_t i = 0; i < reference.cloud->size(); ++i)
+      differ += (*reference.cloud)[i].label != (*organized.cloud)[i].label ? 1 : 0;
+    EXPECT_EQ(differ, 0U);
+    EXPECT_GT(organized.exact_points, 0U);
+  }
+  // The rule decides some of these labels: without it the hose keeps more ground.
+  const GreenSegResult paper = segmentHose(GreenSegParameters(), SearchMethod::kKdTree);
+  const GreenSegResult rule = segmentHose(raised, SearchMethod::kKdTree);
+  EXPECT_GT(raisedHose(paper).ground, raisedHose(rule).ground);
+}
+
 TEST(FieldProfile, SameLabelsOnEveryRun) {
   const GreenSegParameters field = profileParameters(Profile::kField);
   const GreenSegResult a = segment(kTallBox, field), b = segment(kTallBox, field);
@@ -332,6 +441,7 @@ TEST(Profiles, PaperIsTable2AndFieldTurnsOnItsAdditions) {
   EXPECT_DOUBLE_EQ(field.max_step, 0.02);
   EXPECT_DOUBLE_EQ(field.halo_tolerance, 0.01);
   EXPECT_DOUBLE_EQ(field.component_band, 0.02);
+  EXPECT_DOUBLE_EQ(field.raised_rho_min, 0.97);
   EXPECT_EQ(validate(field), "");
   // Only the additions differ from Table 2.
   GreenSegParameters back = field;
@@ -344,6 +454,7 @@ TEST(Profiles, PaperIsTable2AndFieldTurnsOnItsAdditions) {
   back.min_component_area = 0.0;
   back.density_fill = 0.0;
   back.component_depth = 0.0;
+  back.raised_rho_min = 0.0;
   EXPECT_EQ(toYaml(back), toYaml(GreenSegParameters()));
   Profile parsed = Profile::kPaper;
   EXPECT_TRUE(fromString("field", parsed));
@@ -371,6 +482,15 @@ TEST(Profiles, NegativeAdditionsAreRejected) {
   p = GreenSegParameters();
   p.component_depth = -0.01;
   EXPECT_NE(validate(p).find("component_depth"), std::string::npos);
+  p = GreenSegParameters();
+  p.raised_rho_min = 1.5;
+  EXPECT_NE(validate(p).find("raised_rho_min"), std::string::npos);
+  p = GreenSegParameters();
+  p.raised_height = -0.01;
+  EXPECT_NE(validate(p).find("raised_height"), std::string::npos);
+  p = GreenSegParameters();
+  p.raised_kappa = std::nan("");
+  EXPECT_NE(validate(p).find("raised_kappa"), std::string::npos);
 }
 
 }  // namespace

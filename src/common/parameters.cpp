@@ -60,6 +60,12 @@ std::string validate(const GreenSegParameters& p) {
     return describe("halo_clearance", p.halo_clearance, ">= 0");
   if (!(std::isfinite(p.component_band) && p.component_band >= 0.0))
     return describe("component_band", p.component_band, ">= 0 (0 = the seed's component only)");
+  if (!(std::isfinite(p.raised_rho_min) && p.raised_rho_min >= 0.0 && p.raised_rho_min <= 1.0))
+    return describe("raised_rho_min", p.raised_rho_min, "in [0, 1] (0 = off)");
+  if (!(std::isfinite(p.raised_height) && p.raised_height >= 0.0))
+    return describe("raised_height", p.raised_height, ">= 0");
+  if (!(std::isfinite(p.raised_kappa) && p.raised_kappa >= 0.0))
+    return describe("raised_kappa", p.raised_kappa, ">= 0");
   if (!(std::isfinite(p.component_depth) && p.component_depth >= 0.0))
     return describe("component_depth", p.component_depth, ">= 0 (0 = the band on both sides)");
   if (!(std::isfinite(p.gap_height) && p.gap_height >= 0.0))
@@ -97,6 +103,9 @@ GreenSegParameters profileParameters(Profile profile) {
     // The 2000 points above, seen at 1.5 m, cover about 0.04 m^2; by area the same patch
     // counts as much at 3 m, where it holds a tenth of the points.
     p.min_component_area = 0.04;
+    // A hose 2.5 cm thick on the floor at 1.2-2 m keeps rho 0.90-0.97 and kappa 0.03-0.05,
+    // just under kappa_max; the floor beside it rho 0.98-1.0 (the simulated greenhouse, turn).
+    p.raised_rho_min = 0.97;
   }
   return p;
 }

@@ -29,11 +29,9 @@ Eigen::Matrix3d scatter(const NeighbourhoodBracket::Moments& s, Eigen::Vector3d&
 
 }  // namespace
 
-NeighbourhoodBracket::Verdict NeighbourhoodBracket::decide(const Moments& inner,
-                                                           const Moments& outer,
-                                                           const Eigen::Vector3d& n,
-                                                           pcl::Normal& out, int& count,
-                                                           int needed_low, int needed_high) const {
+NeighbourhoodBracket::Verdict NeighbourhoodBracket::decide(
+    const Moments& inner, const Moments& outer, const Eigen::Vector3d& n, pcl::Normal& out,
+    int& count, int needed_low, int needed_high, const RaisedRule* raised) const {
   constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
   const Thresholds& t = thresholds_;
   const double n_low = std::max(3, needed_low > 0 ? needed_low : t.n_neighbors);
@@ -69,6 +67,12 @@ NeighbourhoodBracket::Verdict NeighbourhoodBracket::decide(const Moments& inner,
   const double up = 1.0 + kSlack, down = 1.0 - kSlack;
   Verdict verdict = Verdict::kUncertain;
   if (rho_lower >= t.rho_min * up && kappa_upper <= t.kappa_max * down) {
+    if (raised) {  // rejected when kappa > raised->kappa and rho < raised->rho_min
+      const double kappa_r = raised->kappa, rho_r = raised->rho_min;
+      const bool may_reject = kappa_upper > kappa_r * down && rho_lower < rho_r * up;
+      const bool may_pass = kappa_lower <= kappa_r * up || rho_upper >= rho_r * down;
+      if (may_reject && may_pass) return Verdict::kUncertain;
+    }
     verdict = Verdict::kCandidate;
   } else if (rho_upper < t.rho_min * down || kappa_lower > t.kappa_max * up) {
     if (kappa_lower > t.kappa_noise * up)

@@ -147,6 +147,11 @@ const Field kFields[] = {
     {"gap_height", &P::gap_height,
      "[m] organized: no Eq. 18 link across a gap that holds a point this far above both ends; 0 = "
      "off"},
+    {"raised_rho_min", &P::raised_rho_min,
+     "a point more than raised_height above the plane, kappa above raised_kappa, needs rho >= "
+     "this (Eq. 14); 0 = off"},
+    {"raised_height", &P::raised_height, "[m] ... where raised_rho_min starts to hold"},
+    {"raised_kappa", &P::raised_kappa, "... for points whose kappa exceeds this"},
     {"min_component_points", &P::min_component_points,
      "smallest component accepted under component_band"},
     {"min_component_area", &P::min_component_area,

@@ -418,6 +418,7 @@ void GreenSegPipeline::verify(GreenSegResult& result, bool organized) const {
     auto& surface = ws.organized_surface;
     auto decisions = decisionsOf<OrganizedLocalSurfaceEstimation<Point>::Decisions>(p);
     decisions.density_fill = static_cast<float>(p.density_fill);  // exact per point
+    decisions.raised = RaisedRule::of(p);
     surface.setDecisions(decisions);
     surface.setNumberOfThreads(static_cast<unsigned int>(p.frame_threads));
     surface.setProjection(ws.projection);
@@ -490,11 +491,15 @@ void GreenSegPipeline::findHalo(GreenSegResult& result, bool organized) const {
   // The base ground that Eq. 14 or 16 rejects with a normal of its own (enough neighbours).
   const auto sparse =
       static_cast<std::uint32_t>(organized ? fewestNeededNeighbours(p) : p.n_neighbors);
+  const RaisedRule raised = RaisedRule::of(p);
   ws.halo_points->clear();
   for (const auto i : *ws.base_ground) {
     const float kappa = (*result.normals)[i].curvature;
     if (!std::isfinite(kappa) || result.neighbours[i] < sparse) continue;
-    if (!(result.rho[i] >= p.rho_min) || !(kappa <= p.kappa_max)) ws.halo_points->push_back(i);
+    const float delta = result.plane.signedDistance((*result.cloud)[i].getVector3fMap());
+    if (!(result.rho[i] >= p.rho_min) || !(kappa <= p.kappa_max) ||
+        !raised.passes(result.rho[i], delta, kappa))
+      ws.halo_points->push_back(i);
   }
   ws.halo.setParameters(p);
   ws.halo.setInputCloud(result.cloud);
@@ -513,6 +518,7 @@ void GreenSegPipeline::filterCandidates(GreenSegResult& result) const {
   ws.rho_filter.setInputNormals(result.normals);
   ws.rho_filter.setGroundPlane(result.plane);
   ws.rho_filter.setRhoMin(static_cast<float>(p.rho_min));
+  ws.rho_filter.setRaisedRule(RaisedRule::of(p));
   ws.rho_filter.filter(*ws.rho_candidates);
   result.rho_candidates = ws.rho_candidates->size();
 

@@ -114,6 +114,13 @@ struct GreenSegParameters {
   /// refused when the pixels between hold a point more than gap_height above both ends: the
   /// floor of a bowl is within r_g of the table outside, across its wall.
   double gap_height = 0.0;
+  /// 0 = the paper: rho_i >= rho_min everywhere (Eq. 14). > 0: a point more than
+  /// raised_height above the plane with kappa_i > raised_kappa needs rho_i >= raised_rho_min
+  /// (RaisedRule). On the floor the normal tilts with the noise, or with the sensor's
+  /// distortion where the floor stays flat; on a hose lying on it, with its curved shape.
+  double raised_rho_min = 0.0;
+  double raised_height = 0.01;  ///< [m] where raised_rho_min starts to hold
+  double raised_kappa = 0.03;   ///< ... for points curved more than this
   SearchMethod search = SearchMethod::kAuto;
   /// Threads for the organized neighbourhood work of one frame (0 = one per hardware
   /// thread). The labels do not depend on it.

@@ -11,6 +11,7 @@
 
 #include "pcl_greenseg/common/parameters.h"
 #include "pcl_greenseg/features/organized_projection.h"
+#include "pcl_greenseg/filters/raised_rule.h"
 #include "pcl_greenseg/segmentation/ground_plane.h"
 
 namespace pcl_greenseg {
@@ -45,7 +46,7 @@ template <typename PointT>
 class HaloSurfaceRefinement : public pcl::PCLBase<PointT> {
  public:
   /// Takes halo_tolerance, halo_clearance, r_neighbors, n_neighbors, rho_min, kappa_max,
-  /// r_growing and max_step.
+  /// r_growing, max_step and the raised rule.
   void setParameters(const GreenSegParameters& parameters);
   void setGroundPlane(const GroundPlane& plane) { plane_ = plane; }
   /// The image grid's projection for the window search; nullptr for the kd-tree.
@@ -74,6 +75,7 @@ class HaloSurfaceRefinement : public pcl::PCLBase<PointT> {
 
   float tolerance_ = 0.0F, clearance_ = 0.01F, r_ = 0.05F, rho_min_ = 0.9F, kappa_max_ = 0.05F;
   float r_g_ = 0.05F, max_step_ = 0.0F;
+  RaisedRule raised_;  ///< Eq. 14's addition for what lies on the floor
   int n_min_ = 30;
   GroundPlane plane_;
   const OrganizedProjection* projection_ = nullptr;

@@ -3,6 +3,8 @@
 #include <pcl/point_types.h>
 #include <Eigen/Core>
 
+#include "pcl_greenseg/filters/raised_rule.h"
+
 namespace pcl_greenseg {
 
 /// The label decision of the verification stage for one point (|N_i| >= n_neighbors,
@@ -44,8 +46,11 @@ class NeighbourhoodBracket {
   /// NaN normal and the size of outer for too few neighbours).
   /// `needed_low`, `needed_high`: the fewest and the most neighbours the points behind the
   /// bracket need (they differ under density_fill); 0 = thresholds.n_neighbors.
+  /// `raised`: the raised rule some of those points are filtered by too (null = none): a
+  /// candidate it may both pass and reject within the bounds is kUncertain.
   Verdict decide(const Moments& inner, const Moments& outer, const Eigen::Vector3d& n,
-                 pcl::Normal& out, int& count, int needed_low = 0, int needed_high = 0) const;
+                 pcl::Normal& out, int& count, int needed_low = 0, int needed_high = 0,
+                 const RaisedRule* raised = nullptr) const;
 
   /// Relative slack on every threshold: the exact path rounds in float.
   static constexpr double kSlack = 1e-4;

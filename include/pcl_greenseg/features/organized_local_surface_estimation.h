@@ -11,6 +11,7 @@
 #include "pcl_greenseg/features/neighbourhood_bracket.h"
 #include "pcl_greenseg/features/organized_projection.h"
 #include "pcl_greenseg/features/sphere_tile_grid.h"
+#include "pcl_greenseg/filters/raised_rule.h"
 #include "pcl_greenseg/segmentation/ground_plane.h"
 
 namespace pcl_greenseg {
@@ -62,6 +63,8 @@ class OrganizedLocalSurfaceEstimation : public pcl::Feature<PointT, pcl::Normal>
     float kappa_noise = 0.25F;
     /// GreenSegParameters::density_fill: n_neighbors follows the sample density (0 = off).
     float density_fill = 0.0F;
+    /// Eq. 14's addition for what lies on the floor: its thresholds are decisions too.
+    RaisedRule raised;
   };
 
   /// Margins around the thresholds inside which the exact pass decides.
@@ -136,6 +139,10 @@ class OrganizedLocalSurfaceEstimation : public pcl::Feature<PointT, pcl::Normal>
     return neededNeighbours(
         decisions_.n_neighbors, decisions_.density_fill,
         projection_.expectedNeighbours(p, plane_.normal, static_cast<float>(this->search_radius_)));
+  }
+  /// Whether the raised rule's thresholds decide point p too.
+  bool raisedAt(const Eigen::Vector3f& p) const {
+    return decisions_.raised.raised(plane_.signedDistance(p));
   }
   /// Every index: the box estimate, else its sphere in its image tile's group — settled by
   /// the group's, its quarter's or the point's tile bracket when that proves the label,

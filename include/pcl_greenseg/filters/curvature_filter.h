@@ -21,7 +21,9 @@ class CurvatureFilter : public NormalPredicateFilter<PointT> {
   float getKappaMax() const { return kappa_max_; }
 
  protected:
-  bool passes(const pcl::Normal& m) const override { return m.curvature <= kappa_max_; }
+  bool passes(const PointT&, const pcl::Normal& m) const override {
+    return m.curvature <= kappa_max_;
+  }
 
  private:
   float kappa_max_ = 0.05F;

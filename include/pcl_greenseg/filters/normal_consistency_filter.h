@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 
 #include "pcl_greenseg/filters/normal_predicate_filter.h"
+#include "pcl_greenseg/filters/raised_rule.h"
 #include "pcl_greenseg/segmentation/ground_plane.h"
 
 namespace pcl_greenseg {
@@ -14,7 +15,8 @@ inline float normalConsistency(const pcl::Normal& m, const Eigen::Vector3f& n) {
   return std::abs(m.normal_x * n.x() + m.normal_y * n.y() + m.normal_z * n.z());
 }
 
-/// Eq. 14: keeps the indexed points with rho_i >= rho_min.
+/// Eq. 14: keeps the indexed points with rho_i >= rho_min (and, with setRaisedRule, those
+/// the RaisedRule lets pass).
 template <typename PointT>
 class NormalConsistencyFilter : public NormalPredicateFilter<PointT> {
  public:
@@ -27,18 +29,30 @@ class NormalConsistencyFilter : public NormalPredicateFilter<PointT> {
   }
 
   /// n-hat of the fitted plane (normalised here).
-  void setPlaneNormal(const Eigen::Vector3f& n) { n_ = n.normalized(); }
-  void setGroundPlane(const GroundPlane& plane) { setPlaneNormal(plane.normal); }
-  const Eigen::Vector3f& getPlaneNormal() const { return n_; }
+  void setPlaneNormal(const Eigen::Vector3f& n) { plane_.normal = n.normalized(); }
+  /// The plane: its normal for rho, its offset for the raised rule's delta.
+  void setGroundPlane(const GroundPlane& plane) {
+    plane_ = plane;
+    setPlaneNormal(plane.normal);
+  }
+  const Eigen::Vector3f& getPlaneNormal() const { return plane_.normal; }
   void setRhoMin(float rho_min) { rho_min_ = rho_min; }
   float getRhoMin() const { return rho_min_; }
+  /// RaisedRule().rho_min = 0: off (the paper).
+  void setRaisedRule(const RaisedRule& rule) { raised_ = rule; }
 
  protected:
-  bool passes(const pcl::Normal& m) const override { return normalConsistency(m, n_) >= rho_min_; }
+  bool passes(const PointT& point, const pcl::Normal& m) const override {
+    const float rho = normalConsistency(m, plane_.normal);
+    if (!(rho >= rho_min_)) return false;
+    return !raised_.on() ||
+           raised_.passes(rho, plane_.signedDistance(point.getVector3fMap()), m.curvature);
+  }
 
  private:
-  Eigen::Vector3f n_ = Eigen::Vector3f::UnitZ();
+  GroundPlane plane_;
   float rho_min_ = 0.9F;
+  RaisedRule raised_;
 };
 
 }  // namespace pcl_greenseg

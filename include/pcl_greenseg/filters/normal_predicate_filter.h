@@ -23,7 +23,7 @@ class NormalPredicateFilter : public pcl::FilterIndices<PointT> {
 
  protected:
   /// The test of one point; only called for finite normals.
-  virtual bool passes(const pcl::Normal& normal) const = 0;
+  virtual bool passes(const PointT& point, const pcl::Normal& normal) const = 0;
 
   void applyFilter(pcl::Indices& indices) override;
 

@@ -19,6 +19,7 @@ void HaloSurfaceRefinement<PointT>::setParameters(const GreenSegParameters& para
   kappa_max_ = static_cast<float>(parameters.kappa_max);
   r_g_ = static_cast<float>(parameters.r_growing);
   max_step_ = static_cast<float>(parameters.max_step);
+  raised_ = RaisedRule::of(parameters);
 }
 
 template <typename PointT>
@@ -115,7 +116,9 @@ void HaloSurfaceRefinement<PointT>::compute(pcl::Indices& rescued) {
     if (!g.clear || g.moments[0] * g.weight < n_min_) continue;
     pcl::Normal own;
     if (!surface_detail::surfaceOfMoments(g.moments, own)) continue;
-    if (normalConsistency(own, plane_.normal) >= rho_min_ && own.curvature <= kappa_max_)
+    const float rho = normalConsistency(own, plane_.normal);
+    const float delta = plane_.signedDistance((*input_)[i].getVector3fMap());
+    if (rho >= rho_min_ && own.curvature <= kappa_max_ && raised_.passes(rho, delta, own.curvature))
       rescued.push_back(i);
   }
   this->deinitCompute();

@@ -347,6 +347,10 @@ bool OrganizedLocalSurfaceEstimation<PointT>::estimateBox(pcl::index_t i, pcl::N
   if (candidate) {
     if (rho < decisions_.rho_min + margins_.rho || kappa > decisions_.kappa_max * (1.0F - dk))
       return false;
+    const RaisedRule& raised = decisions_.raised;  // clear of its thresholds by the same margins
+    if (raisedAt(p) && (std::abs(rho - raised.rho_min) < margins_.rho ||
+                        std::abs(kappa - raised.kappa) < dk * raised.kappa))
+      return false;
     // What the box may have missed: the sphere lies inside the conservative window, so its
     // energy off the box plane, sum (m^T (q - c))^2, is at most the window's. That bounds
     // the sphere's lambda_min, hence kappa: another surface anywhere within r shows here.
@@ -569,6 +573,10 @@ bool OrganizedLocalSurfaceEstimation<PointT>::settleFromBracket(
   pcl::Normal out;
   int count = 0;
   int needed_low = decisions_.n_neighbors, needed_high = decisions_.n_neighbors;
+  bool raised = false;  // some point of the group is filtered by the raised rule too
+  if (decisions_.raised.on())
+    for (std::size_t g = begin; g < end && !raised; ++g)
+      raised = raisedAt((*this->input_)[grouped_[g].first].getVector3fMap());
   if (decisions_.density_fill > 0.0F) {
     needed_low = std::numeric_limits<int>::max(), needed_high = 0;
     for (std::size_t g = begin; g < end; ++g) {
@@ -577,7 +585,8 @@ bool OrganizedLocalSurfaceEstimation<PointT>::settleFromBracket(
     }
   }
   if (bracket_.decide(inner, outer, plane_.normal.template cast<double>(), out, count, needed_low,
-                      needed_high) == NeighbourhoodBracket::Verdict::kUncertain)
+                      needed_high, raised ? &decisions_.raised : nullptr) ==
+      NeighbourhoodBracket::Verdict::kUncertain)
     return false;
   for (std::size_t g = begin; g < end; ++g)
     write(grouped_[g].second, grouped_[g].first, out, count);
@@ -599,7 +608,8 @@ void OrganizedLocalSurfaceEstimation<PointT>::estimatePoint(
   grid_.pointBracket(scratch, p, r2, sums, outer);
   const int needed = neededAt(p);
   if (exact_only_ || bracket_.decide(sums, outer, plane_.normal.template cast<double>(), out, count,
-                                     needed, needed) == NeighbourhoodBracket::Verdict::kUncertain) {
+                                     needed, needed, raisedAt(p) ? &decisions_.raised : nullptr) ==
+                         NeighbourhoodBracket::Verdict::kUncertain) {
     // Eq. 10: the kd-tree's sphere, exactly: the straddling quads point by point.
     grid_.addStraddlingPoints(scratch, p, r2, sums);
     exactSurface(sums, out, count, needed);
