@@ -107,6 +107,9 @@ class OrganizedSeededRegionGrowing : public pcl::PCLBase<PointT> {
   std::vector<pcl::index_t> row_start_;  ///< where each row's run starts in border_columns_
   std::vector<pcl::index_t> run_root_;   ///< per border entry: its grid component's root
   std::vector<pcl::index_t> run_end_;    ///< per border entry: end of its same-root run
+  /// Per pixel (u, v): the first border entry of row v at column u or after it (the row's
+  /// end when none): a window's first entry in one lookup instead of a binary search.
+  std::vector<pcl::index_t> next_border_;
 };
 
 }  // namespace pcl_greenseg

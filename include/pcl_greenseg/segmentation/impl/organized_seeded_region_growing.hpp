@@ -135,6 +135,15 @@ void OrganizedSeededRegionGrowing<PointT>::linkAcrossGaps() {
     row_start_[v + 1] = static_cast<pcl::index_t>(border_columns_.size());
   }
   border_count_ = border_columns_.size();
+  next_border_.resize(static_cast<std::size_t>(width) * height);
+  for (int v = 0; v < height; ++v) {
+    pcl::index_t k = row_start_[v + 1];
+    pcl::index_t* next = next_border_.data() + static_cast<std::size_t>(v) * width;
+    for (int u = width - 1; u >= 0; --u) {
+      if (k > row_start_[v] && border_columns_[k - 1] == u) --k;
+      next[u] = k;
+    }
+  }
   // Runs of consecutive border entries of a row that share a grid component: a run whose
   // component is already i's cannot join anything, so it is skipped whole (noisy ground is
   // nearly all border, and nearly all of it one component).
@@ -159,10 +168,10 @@ void OrganizedSeededRegionGrowing<PointT>::linkAcrossGaps() {
     // Each pair once, from its first pixel in raster order: the windows are conservative, so
     // j within r_g of p_i lies in i's window and i in j's.
     for (int y = v; y <= v1; ++y) {
-      const auto begin = border_columns_.begin();
       const pcl::index_t last = row_start_[y + 1];
-      auto k = static_cast<pcl::index_t>(
-          std::lower_bound(begin + row_start_[y], begin + last, y == v ? u + 1 : u0) - begin);
+      const int from = y == v ? u + 1 : u0;
+      pcl::index_t k =
+          from < width ? next_border_[static_cast<std::size_t>(y) * width + from] : last;
       while (k < last && border_columns_[k] <= u1) {
         if (find(run_root_[k]) == root_i) {
           k = run_end_[k];
