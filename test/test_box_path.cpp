@@ -33,7 +33,7 @@ struct Estimate {
 
 /// The box estimator alone on the base_link cloud of `camera`, the plane z = 0.
 Estimate estimate(const Cloud& camera, int sphere_step = 2, int sphere_samples = 12,
-                  unsigned int threads = 1) {
+                  unsigned int threads = 1, float raised_height = 0.0F, float gate = 0.0F) {
   Estimate e;
   pcl::transformPointCloud(camera, *e.cloud, kMount);
   for (std::size_t i = 0; i < e.cloud->size(); ++i)
@@ -50,6 +50,8 @@ Estimate estimate(const Cloud& camera, int sphere_step = 2, int sphere_samples =
   box.setSphereStep(sphere_step);
   box.setSphereSamples(sphere_samples);
   box.setNumberOfThreads(threads);
+  box.setRaisedHeight(raised_height);
+  box.setDepthGate(gate);
   box.computeAligned(e.normals, &e.counts);
   return e;
 }
@@ -185,6 +187,39 @@ TEST(BoxLocalSurfaceEstimation, APointBeyondTheGateTakesItsSphere) {
     ++samples;
   }
   EXPECT_GT(samples, 20);
+}
+
+TEST(BoxLocalSurfaceEstimation, APointAboveTheRaisedHeightTakesItsOwnSphere) {
+  // With setRaisedHeight(1 cm), the points more than 1 cm up get what a gate so tight that
+  // every point takes its sphere gives them; the others, in 2 x 2 cells without such a
+  // point (whose box stays centred where it was), what they got without it.
+  const Cloud camera = renderBoxes(0.002F);
+  const Estimate plain = estimate(camera), raised = estimate(camera, 2, 12, 1, 0.01F);
+  const Estimate spheres = estimate(camera, 2, 12, 1, 0.0F, 1e-6F);
+  const auto isRaised = [&](std::size_t i) {
+    return std::isfinite((*plain.cloud)[i].z) && (*plain.cloud)[i].z > 0.01F;
+  };
+  const auto cellHasRaised = [&](std::size_t i) {
+    const auto width = static_cast<std::size_t>(kWidth), height = static_cast<std::size_t>(kHeight);
+    const std::size_t u = i % width / 2 * 2, v = i / width / 2 * 2;
+    for (std::size_t dv = 0; dv < 2; ++dv)
+      for (std::size_t du = 0; du < 2; ++du)
+        if (u + du < width && v + dv < height && isRaised((v + dv) * width + u + du)) return true;
+    return false;
+  };
+  std::size_t above = 0, changed = 0;
+  for (const auto i : *plain.valid) {
+    const bool is_raised = isRaised(i);
+    if (!is_raised && cellHasRaised(i)) continue;
+    const Estimate& expected = is_raised ? spheres : plain;
+    ASSERT_EQ(raised.counts[i], expected.counts[i]) << "pixel " << i;
+    ASSERT_EQ(std::memcmp(&raised.normals[i], &expected.normals[i], sizeof(pcl::Normal)), 0)
+        << "pixel " << i;
+    above += is_raised ? 1 : 0;
+    changed += raised.counts[i] != plain.counts[i] ? 1 : 0;
+  }
+  EXPECT_GT(above, 1000U);
+  EXPECT_GT(changed, 100U);  // the box tops took their cells' boxes without it
 }
 
 TEST(BoxPipeline, AgreesWithTheExactOrganizedPath) {

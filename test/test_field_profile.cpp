@@ -366,6 +366,9 @@ TEST(FieldProfile, AHoseOnTheFloorIsNotGroundWithTheRaisedRule) {
   ASSERT_GT(a.points, 200U);
   EXPECT_GT(b.ground_share(), 0.4);   // the halo's rescues and the flank that passes rho_min
   EXPECT_LT(a.ground_share(), 0.15);  // measured 28 of 263, 145 without the rule
+  // The box path: a box smooths the hose into the floor's plane, so its raised points take
+  // their own spheres under the rule (measured 122 of 263 ground; 261 when they took boxes).
+  EXPECT_LT(raisedHose(segmentHose(field, SearchMethod::kBox)).ground_share(), 0.6);
   // The floor on both sides, up to the hose's foot, stays ground.
   for (const GreenSegResult* r : {&with_rule, &without_rule}) {
     EXPECT_GE(floorIn(*r, 1.0F, kHoseX - 0.02F, -0.3F, 0.3F).ground_share(), 0.99);

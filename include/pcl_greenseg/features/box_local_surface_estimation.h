@@ -74,6 +74,10 @@ class BoxLocalSurfaceEstimation : public pcl::Feature<PointT, pcl::Normal> {
   /// (default 12: 25 x 25 a sphere; 0 = every sphere_step-th pixel whatever the window). On
   /// a 640x480 mOSD frame the 7k spheres' windows are 60-80 pixels wide at step 2.
   void setSphereSamples(int per_half) { sphere_samples_ = std::max(0, per_half); }
+  /// Points more than this above the plane take their own sphere, not their cell's box (0 =
+  /// off, the default): a box on the floor smooths a hose lying on it into the floor's
+  /// plane, where the raised rule (RaisedRule) needs the hose's own tilted normal.
+  void setRaisedHeight(float height) { raised_height_ = height; }
   /// Threads for one call (0 = one per hardware thread; default 1). The input is cut into
   /// runs of whole cell rows, so every cell's box is still that of its first pixel in index
   /// order: the output is the same bit for bit whatever the number.
@@ -132,6 +136,7 @@ class BoxLocalSurfaceEstimation : public pcl::Feature<PointT, pcl::Normal> {
   pcl::IndicesConstPtr surface_indices_;
   OrganizedProjection projection_;
   GroundPlane plane_;
+  float raised_height_ = 0.0F;
   std::size_t box_count_ = 0, sphere_count_ = 0;
   unsigned int threads_ = 1;
   ThreadTeam team_;                                          ///< kept for the next frame

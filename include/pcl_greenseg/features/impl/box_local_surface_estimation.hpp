@@ -243,7 +243,7 @@ void BoxLocalSurfaceEstimation<PointT>::estimateAll(Write write) {
       // points is a strip of ground with a slice of the object, whose fit is a gentle ramp
       // where the sphere sees the object's face. Those points take Eq. 10's sphere itself,
       // sampled.
-      if (valid_[i] == 3) {
+      if (valid_[i] == 3 && !(raised_height_ > 0.0F && plane_.signedDistance(p) > raised_height_)) {
         Answer& gated = answers_[cell];
         if (!(done_[cell] & 1U)) {
           done_[cell] |= 1U;
