@@ -121,7 +121,7 @@ namespace {
 const OptionSpec kProfileOption{
     "-profile", "paper|field",
     "start from a parameter set: paper (Table 2, Eqs. 17-21) or field (max_step, halo, "
-    "components); -config and the flags below go on top",
+    "components, density, raised rule: docs/profiles.md); -config and the flags below go on top",
     "paper"};
 
 }  // namespace
