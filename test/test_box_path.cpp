@@ -213,8 +213,10 @@ TEST(BoxLocalSurfaceEstimation, APointAboveTheRaisedHeightTakesItsOwnSphere) {
     if (!is_raised && cellHasRaised(i)) continue;
     const Estimate& expected = is_raised ? spheres : plain;
     ASSERT_EQ(raised.counts[i], expected.counts[i]) << "pixel " << i;
-    ASSERT_EQ(std::memcmp(&raised.normals[i], &expected.normals[i], sizeof(pcl::Normal)), 0)
-        << "pixel " << i;
+    // Bit for bit (NaN included), the normal and kappa only: pcl::Normal's padding is not set.
+    const pcl::Normal &a = raised.normals[i], &b = expected.normals[i];
+    ASSERT_EQ(std::memcmp(a.normal, b.normal, 3 * sizeof(float)), 0) << "pixel " << i;
+    ASSERT_EQ(std::memcmp(&a.curvature, &b.curvature, sizeof(float)), 0) << "pixel " << i;
     above += is_raised ? 1 : 0;
     changed += raised.counts[i] != plain.counts[i] ? 1 : 0;
   }
