@@ -14,6 +14,7 @@
 #include "pcl_greenseg/io/parameters_io.h"
 #include "pcl_greenseg/segmentation/greenseg_pipeline.h"
 #include "ray_cast_scene.h"
+#include "two_box_scene.h"
 
 namespace pcl_greenseg::test {
 namespace {
@@ -24,13 +25,13 @@ const PinholeImage kImage{320, 240, 280.0F, 159.5F, 119.5F};
 const Eigen::Isometry3f kMount = fromXyzRpy(0.0, 0.0, 1.0, 0.0, 45.0, 0.0).cast<float>();
 
 GreenSegResult segment(const std::vector<Box>& boxes, const GreenSegParameters& parameters,
-                       SearchMethod search = SearchMethod::kOrganized) {
+                       SearchMethod search = SearchMethod::kOrganized, float noise_m = 0.0F) {
   GreenSegParameters p = parameters;
   p.search = search;
   GreenSegPipeline pipeline(p);
   pipeline.setExtrinsics(kMount);
   GreenSegResult result;
-  pipeline.compute(renderDepth(kImage, kMount, boxes), result);
+  pipeline.compute(renderDepth(kImage, kMount, boxes, {}, noise_m), result);
   return result;
 }
 
@@ -39,24 +40,28 @@ struct Share {
   double ground_share() const { return points ? double(ground) / double(points) : 0.0; }
 };
 
-/// Floor points (z ~ 0) in the box [x0, x1] x [y0, y1], and how many are ground.
-Share floorIn(const GreenSegResult& result, float x0, float x1, float y0, float y1) {
+/// The finite points `where` selects, and how many of them are ground.
+template <typename Where>
+Share groundAmong(const GreenSegResult& result, Where where) {
   Share share;
   for (const auto& p : *result.cloud) {
-    if (!std::isfinite(p.z) || std::abs(p.z) > 0.002F) continue;
-    if (p.x < x0 || p.x > x1 || p.y < y0 || p.y > y1) continue;
+    if (!std::isfinite(p.z) || !where(p)) continue;
     ++share.points;
     if (labelFromValue(p.label) == Label::kGround) ++share.ground;
   }
   return share;
 }
 
+/// Floor points (z ~ 0) in the box [x0, x1] x [y0, y1], and how many are ground.
+Share floorIn(const GreenSegResult& result, float x0, float x1, float y0, float y1) {
+  return groundAmong(result, [&](const pcl::PointXYZL& p) {
+    return std::abs(p.z) <= 0.002F && p.x >= x0 && p.x <= x1 && p.y >= y0 && p.y <= y1;
+  });
+}
+
 /// Points higher than 1 cm (walls and tops of the boxes) that are ground.
 std::size_t raisedGround(const GreenSegResult& result) {
-  std::size_t count = 0;
-  for (const auto& p : *result.cloud)
-    if (std::isfinite(p.z) && p.z > 0.01F && labelFromValue(p.label) == Label::kGround) ++count;
-  return count;
+  return groundAmong(result, [](const pcl::PointXYZL& p) { return p.z > 0.01F; }).ground;
 }
 
 // A tall box whose front wall faces the camera: the floor 1.5-3.5 cm in front of it has the
@@ -180,14 +185,10 @@ const std::vector<Box> kOpenBox = {{{1.0F, -0.1F, 0.0F}, {1.005F, 0.1F, 0.035F}}
 
 TEST(FieldProfile, TheFloorOfAnOpenBoxIsNotJoinedAcrossItsWall) {
   const auto insideGround = [](const GreenSegResult& result) {
-    Share share;
-    for (const auto& p : *result.cloud) {
-      if (!std::isfinite(p.z) || std::abs(p.z - 0.01F) > 0.002F) continue;
-      if (p.x < 1.01F || p.x > 1.19F || std::abs(p.y) > 0.09F) continue;
-      ++share.points;
-      share.ground += labelFromValue(p.label) == Label::kGround;
-    }
-    return share;
+    return groundAmong(result, [](const pcl::PointXYZL& p) {
+      return std::abs(p.z - 0.01F) <= 0.002F && p.x >= 1.01F && p.x <= 1.19F &&
+             std::abs(p.y) <= 0.09F;
+    });
   };
   GreenSegParameters no_gap = profileParameters(Profile::kField);
   no_gap.gap_height = 0.0;  // the paper's value
@@ -335,25 +336,16 @@ const std::vector<Box> kHose = [] {
 }();
 constexpr float kHoseNoise = 0.003F;
 
-GreenSegResult segmentHose(GreenSegParameters p, SearchMethod search,
+GreenSegResult segmentHose(const GreenSegParameters& p, SearchMethod search,
                            const std::vector<Box>& boxes = kHose) {
-  p.search = search;
-  GreenSegPipeline pipeline(p);
-  pipeline.setExtrinsics(kMount);
-  GreenSegResult result;
-  pipeline.compute(renderDepth(kImage, kMount, boxes, {}, kHoseNoise), result);
-  return result;
+  return segment(boxes, p, search, kHoseNoise);
 }
 
 /// Points of the hose more than raised_height (1 cm) above the floor, and how many are ground.
 Share raisedHose(const GreenSegResult& result) {
-  Share share;
-  for (const auto& p : *result.cloud) {
-    if (!std::isfinite(p.z) || p.z < 0.011F || std::abs(p.x - kHoseX) > kHoseRadius) continue;
-    ++share.points;
-    if (labelFromValue(p.label) == Label::kGround) ++share.ground;
-  }
-  return share;
+  return groundAmong(result, [](const pcl::PointXYZL& p) {
+    return p.z >= 0.011F && std::abs(p.x - kHoseX) <= kHoseRadius;
+  });
 }
 
 TEST(FieldProfile, AHoseOnTheFloorIsNotGroundWithTheRaisedRule) {
@@ -392,14 +384,10 @@ TEST(FieldProfile, AFlatRampAboveThePlaneStaysGroundWithTheRaisedRule) {
   GreenSegParameters any_kappa = field;
   any_kappa.raised_kappa = 0.0;  // every raised point with rho < raised_rho_min rejected
   const auto rampGround = [](const GreenSegParameters& p) {
-    const GreenSegResult result = segmentHose(p, SearchMethod::kOrganized, kRamp);
-    Share share;
-    for (const auto& pt : *result.cloud) {
-      if (!std::isfinite(pt.z) || pt.z < 0.012F || pt.z > 0.035F || std::abs(pt.y) > 0.3F) continue;
-      ++share.points;
-      if (labelFromValue(pt.label) == Label::kGround) ++share.ground;
-    }
-    return share;
+    return groundAmong(segmentHose(p, SearchMethod::kOrganized, kRamp),
+                       [](const pcl::PointXYZL& q) {
+                         return q.z >= 0.012F && q.z <= 0.035F && std::abs(q.y) <= 0.3F;
+                       });
   };
   const Share kept = rampGround(field), lost = rampGround(any_kappa);
   ASSERT_GT(kept.points, 300U);
@@ -416,10 +404,7 @@ TEST(FieldProfile, TheRaisedRuleKeepsTheOrganizedPathExact) {
     const GreenSegResult organized = segmentHose(raised, SearchMethod::kOrganized, *scene);
     ASSERT_EQ(organized.search, "organized") << organized.search_note;
     ASSERT_EQ(organized.cloud->size(), reference.cloud->size());
-    std::size_t differ = 0;
-    for (std::size_t i = 0; i < reference.cloud->size(); ++i)
-      differ += (*reference.cloud)[i].label != (*organized.cloud)[i].label ? 1 : 0;
-    EXPECT_EQ(differ, 0U);
+    EXPECT_EQ(two_box::agreementOf(organized, reference).same, 1.0);
     EXPECT_GT(organized.exact_points, 0U);
   }
   // The rule decides some of these labels: without it the hose keeps more ground.

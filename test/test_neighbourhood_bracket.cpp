@@ -136,12 +136,46 @@ TEST(NeighbourhoodBracket, AnInnerSetBelowTheNeighbourCountLeavesItOpen) {
             Verdict::kUncertain);
 }
 
+/// A seeded patch like the image's: 900 points of a plane tilted by `tilt` (radians, about
+/// y) with depth noise sigma, and an object's side face beyond x = wall_at; its sphere N of
+/// r = 5 cm and a bracket of N as image tiles give one: within a band of random half width
+/// about the sphere's surface a point may be left out of inner, or taken into outer although
+/// it lies beyond r.
+struct RandomBracket {
+  Points sphere;
+  NeighbourhoodBracket::Moments inner, outer;
+};
+RandomBracket randomBracket(std::mt19937& random, double tilt, double sigma, double wall_at) {
+  constexpr double r = 0.05;
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  Points all;
+  for (int k = 0; k < 900; ++k) {
+    const double x = (2.0 * unit(random) - 1.0) * 1.3 * r, y = (2.0 * unit(random) - 1.0) * 1.3 * r;
+    Eigen::Vector3d q(x, y, std::tan(tilt) * x + sigma * noise(random));
+    if (x > wall_at) q = Eigen::Vector3d(wall_at, y, (x - wall_at) * 1.5);  // the side face
+    all.push_back(q);
+  }
+  const double w = 0.2 * r * unit(random);
+  RandomBracket b;
+  Points inner, outer;
+  for (const auto& q : all) {
+    const double d = q.norm();
+    const bool in = d < r, band = std::abs(d - r) < w;
+    if (in) b.sphere.push_back(q);
+    if (in && !(band && unit(random) < 0.5)) inner.push_back(q);
+    if (in || (band && unit(random) < 0.5)) outer.push_back(q);
+  }
+  momentsAbout(inner, Eigen::Vector3d::Zero(), b.inner);
+  momentsAbout(outer, Eigen::Vector3d::Zero(), b.outer);
+  return b;
+}
+
 // Seeded random brackets around floor patches with an object edge, a step or a slope:
 // whatever the bracket proves is N's label, and its output filters to that label.
 TEST(NeighbourhoodBracket, EveryVerdictIsTheLabelOfTheNeighbourhoodItBrackets) {
   std::mt19937 random(20261217);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
-  std::normal_distribution<double> noise(0.0, 1.0);
   const NeighbourhoodBracket::Thresholds t;
   const NeighbourhoodBracket bracket(t);
   int decided = 0, trials = 0;
@@ -151,28 +185,9 @@ TEST(NeighbourhoodBracket, EveryVerdictIsTheLabelOfTheNeighbourhoodItBrackets) {
     const double tilt = 1.2 * unit(random);  // radians: up to 69 degrees of slope
     const double sigma = 0.004 * unit(random);
     const double wall_at = 2.0 * r * unit(random) - 0.5 * r;  // an object side, maybe none
-    Points all;
-    for (int k = 0; k < 900; ++k) {
-      const double x = (2.0 * unit(random) - 1.0) * 1.3 * r,
-                   y = (2.0 * unit(random) - 1.0) * 1.3 * r;
-      Eigen::Vector3d q(x, y, std::tan(tilt) * x + sigma * noise(random));
-      if (x > wall_at) q = Eigen::Vector3d(wall_at, y, (x - wall_at) * 1.5);  // the side face
-      all.push_back(q);
-    }
-    // Like image tiles: within a band of half width w about the sphere's surface a point
-    // may be left out of inner, or taken into outer although it is beyond r.
-    const double w = 0.2 * r * unit(random);
-    Points sphere, inner, outer;
-    for (const auto& q : all) {
-      const double d = q.norm();
-      const bool in = d < r, band = std::abs(d - r) < w;
-      if (in) sphere.push_back(q);
-      if (in && !(band && unit(random) < 0.5)) inner.push_back(q);
-      if (in || (band && unit(random) < 0.5)) outer.push_back(q);
-    }
-    NeighbourhoodBracket::Moments si, so;
-    momentsAbout(inner, Eigen::Vector3d::Zero(), si);
-    momentsAbout(outer, Eigen::Vector3d::Zero(), so);
+    const RandomBracket b = randomBracket(random, tilt, sigma, wall_at);
+    const Points& sphere = b.sphere;
+    const NeighbourhoodBracket::Moments &si = b.inner, &so = b.outer;
     pcl::Normal out;
     int count = 0;
     const Verdict verdict = bracket.decide(si, so, kUp, out, count);
@@ -189,6 +204,56 @@ TEST(NeighbourhoodBracket, EveryVerdictIsTheLabelOfTheNeighbourhoodItBrackets) {
   EXPECT_GT(decided, trials / 4);
   EXPECT_GT(per_verdict[static_cast<int>(Verdict::kCandidate)], 0);
   EXPECT_GT(per_verdict[static_cast<int>(Verdict::kObstacle)], 0);
+}
+
+TEST(NeighbourhoodBracket, ACandidateIsOnlyDecidedWhenTheRaisedRuleCannotTurnIt) {
+  // Points the raised rule filters too: a candidate of rho_min and kappa_max whose bounds
+  // straddle the rule's rho_min (0.97, 14 degrees) and kappa (0.03) is left to the exact
+  // sphere, so that the rule, applied to the bracket's output, says what it says of N.
+  std::mt19937 random(20261223);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const NeighbourhoodBracket::Thresholds t;
+  const NeighbourhoodBracket bracket(t);
+  const RaisedRule rule{0.01F, 0.97F, 0.03F};
+  const auto ruled = [&](Verdict verdict, double rho, double kappa) {
+    const bool rejected = kappa > rule.kappa && rho < rule.rho_min;
+    return verdict == Verdict::kCandidate && rejected ? Verdict::kObstacle : verdict;
+  };
+  int candidates = 0, held_back = 0, wrong_without = 0;
+  for (int trial = 0; trial < 6000; ++trial) {
+    const double tilt = 0.45 * unit(random);    // around the rule's 14 degrees
+    const double sigma = 0.009 * unit(random);  // kappa up to kappa_max, around the rule's 0.03
+    const RandomBracket b = randomBracket(random, tilt, sigma, 1.0);  // no side face
+    const Points& sphere = b.sphere;
+    const NeighbourhoodBracket::Moments &si = b.inner, &so = b.outer;
+    const Exact exact = exactLabel(sphere, kUp, t);
+    const Verdict truth = ruled(exact.verdict, exact.rho, exact.kappa);
+    // The verdict the filters and the rule give a decided bracket's output.
+    const auto outcome = [&](const RaisedRule* with, Verdict& verdict) {
+      pcl::Normal out;
+      int count = 0;
+      verdict = bracket.decide(si, so, kUp, out, count, 0, 0, with);
+      const double rho =
+          std::abs(out.normal_x * kUp.x() + out.normal_y * kUp.y() + out.normal_z * kUp.z());
+      return ruled(filtered(out, count, kUp, t), rho, out.curvature);
+    };
+    Verdict plain = Verdict::kUncertain, guarded = Verdict::kUncertain;
+    const Verdict unguarded_outcome = outcome(nullptr, plain);
+    const Verdict guarded_outcome = outcome(&rule, guarded);
+    if (plain != Verdict::kUncertain && unguarded_outcome != truth) ++wrong_without;
+    if (guarded == Verdict::kUncertain) {
+      held_back += plain == Verdict::kCandidate ? 1 : 0;
+      continue;
+    }
+    ASSERT_EQ(guarded_outcome, truth)
+        << "trial " << trial << ": rho " << exact.rho << ", kappa " << exact.kappa;
+    candidates += guarded == Verdict::kCandidate ? 1 : 0;
+  }
+  // Candidates are decided, some wait for the exact sphere, and without the rule's bounds
+  // some decided labels would be wrong (measured: 2791, 680 and 8 of 6000).
+  EXPECT_GT(candidates, 100);
+  EXPECT_GT(held_back, 20);
+  EXPECT_GT(wrong_without, 0);
 }
 
 }  // namespace

@@ -409,7 +409,8 @@ void GreenSegPipeline::verify(GreenSegResult& result, bool organized) const {
   } else if (organized && p.search == SearchMethod::kBox) {
     auto& surface = ws.box_surface;
     surface.setMinNeighbours(fewestNeededNeighbours(p));
-    surface.setRaisedHeight(p.raised_rho_min > 0.0 ? static_cast<float>(p.raised_height) : 0.0F);
+    const RaisedRule raised = RaisedRule::of(p);  // its raised points take their own spheres
+    surface.setRaisedHeight(raised.on() ? raised.height : 0.0F);
     surface.setNumberOfThreads(static_cast<unsigned int>(p.frame_threads));
     surface.setProjection(ws.projection);
     surface.setGroundPlane(result.plane);
