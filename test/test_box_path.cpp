@@ -31,22 +31,27 @@ struct Estimate {
   pcl::PointCloud<pcl::PointXYZL>::Ptr cloud = pcl::make_shared<Cloud>();
 };
 
-/// The box estimator alone on the base_link cloud of `camera`, the plane z = 0.
-Estimate estimate(const Cloud& camera, int sphere_step = 2, int sphere_samples = 12,
-                  unsigned int threads = 1, float raised_height = 0.0F, float gate = 0.0F) {
-  Estimate e;
+/// The box estimator on the base_link cloud of `camera` (into e), the plane z = 0, not run.
+void prepare(const Cloud& camera, Estimate& e, BoxLocalSurfaceEstimation<pcl::PointXYZL>& box) {
   pcl::transformPointCloud(camera, *e.cloud, kMount);
   for (std::size_t i = 0; i < e.cloud->size(); ++i)
     if (std::isfinite((*e.cloud)[i].z)) e.valid->push_back(static_cast<pcl::index_t>(i));
   OrganizedProjection projection;
   EXPECT_TRUE(projection.fit(*e.cloud, *e.valid, kMount));
-  BoxLocalSurfaceEstimation<pcl::PointXYZL> box;
   box.setInputCloud(e.cloud);
   box.setIndices(e.valid);
   box.setSurfaceIndices(e.valid);
   box.setRadiusSearch(0.05);
   box.setProjection(projection);
   box.setGroundPlane(GroundPlane());
+}
+
+/// The box estimator alone on the base_link cloud of `camera`, the plane z = 0.
+Estimate estimate(const Cloud& camera, int sphere_step = 2, int sphere_samples = 12,
+                  unsigned int threads = 1, float raised_height = 0.0F, float gate = 0.0F) {
+  Estimate e;
+  BoxLocalSurfaceEstimation<pcl::PointXYZL> box;
+  prepare(camera, e, box);
   box.setSphereStep(sphere_step);
   box.setSphereSamples(sphere_samples);
   box.setNumberOfThreads(threads);
@@ -224,6 +229,39 @@ TEST(BoxLocalSurfaceEstimation, APointAboveTheRaisedHeightTakesItsOwnSphere) {
   EXPECT_GT(changed, 100U);  // the box tops took their cells' boxes without it
 }
 
+TEST(BoxLocalSurfaceEstimation, RefinedPointsTakeTheirOwnSpheres) {
+  // refineWithSpheres gives each point that took its cell's box what a gate so tight that
+  // every point takes its sphere gives it, bit for bit, and leaves every other point alone.
+  const Cloud camera = renderBoxes(0.002F);
+  const Estimate spheres = estimate(camera, 2, 12, 1, 0.0F, 1e-6F);
+  Estimate e;
+  BoxLocalSurfaceEstimation<pcl::PointXYZL> box;
+  prepare(camera, e, box);
+  box.computeAligned(e.normals, &e.counts);
+  const pcl::PointCloud<pcl::Normal> before = e.normals;
+  const std::vector<std::uint32_t> counts_before = e.counts;
+  pcl::Indices every_second, refined, again;
+  for (std::size_t k = 0; k < e.valid->size(); k += 2) every_second.push_back((*e.valid)[k]);
+  box.refineWithSpheres(every_second, e.normals, e.counts, refined);
+  ASSERT_GT(refined.size(), every_second.size() / 2);  // most took boxes
+  ASSERT_LT(refined.size(), every_second.size());      // the walls had their spheres
+  std::vector<std::uint8_t> is_refined(e.cloud->size(), 0);
+  for (const auto i : refined) is_refined[i] = 1;
+  for (const auto i : *e.valid) {
+    if (is_refined[i]) {
+      ASSERT_EQ(e.counts[i], spheres.counts[i]) << "pixel " << i;
+      const pcl::Normal &a = e.normals[i], &b = spheres.normals[i];
+      ASSERT_EQ(std::memcmp(a.normal, b.normal, 3 * sizeof(float)), 0) << "pixel " << i;
+      ASSERT_EQ(std::memcmp(&a.curvature, &b.curvature, sizeof(float)), 0) << "pixel " << i;
+    } else {
+      ASSERT_EQ(e.counts[i], counts_before[i]) << "pixel " << i;
+      ASSERT_EQ(std::memcmp(e.normals[i].normal, before[i].normal, 4 * sizeof(float)), 0);
+    }
+  }
+  box.refineWithSpheres(every_second, e.normals, e.counts, again);
+  EXPECT_TRUE(again.empty());  // a point takes its sphere once
+}
+
 TEST(BoxPipeline, AgreesWithTheExactOrganizedPath) {
   expectAgreementWithExact(SearchMethod::kBox, 0.98);
 }
@@ -356,6 +394,44 @@ TEST(BoxPipeline, ALowRailIsObstacleAsOnTheExactPath) {
   EXPECT_GT(rail_same * 5, rail * 4) << rail_same << " of " << rail;
   // Most of the rest: floor beside the rails, which the gated boxes keep (a narrower halo).
   EXPECT_GE(agreementOf(box, exact).same, 0.95);
+}
+
+TEST(BoxPipeline, TheBoundaryGivesTheObstaclesFeetBack) {
+  // box_boundary: the candidates next to an obstacle take their own spheres, on until no
+  // sphere turns another. On this scene the points the exact path rejects and the box path
+  // calls ground go from 576 to 251, the agreement with it from 99.12 to 99.53 % (the
+  // reverse, ground that only the box path rejects: 98 and 109).
+  const Cloud camera = renderBoxes(0.002F);
+  const GreenSegResult exact = runPipeline(camera, SearchMethod::kOrganized);
+  GreenSegParameters parameters;
+  parameters.search = SearchMethod::kBox;
+  const auto run = [&](int boundary) {
+    parameters.box_boundary = boundary;
+    GreenSegPipeline pipeline(parameters);
+    pipeline.setExtrinsics(kMount);
+    GreenSegResult result;
+    pipeline.compute(camera, result);
+    return result;
+  };
+  const GreenSegResult boxes = run(0), boundary = run(1);
+  // Points called ground here and not by the exact path (or, with `ground` false, the reverse).
+  const auto differing = [&](const GreenSegResult& r, bool ground) {
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < r.cloud->size(); ++i) {
+      const Label here = labelFromValue((*r.cloud)[i].label);
+      const Label there = labelFromValue((*exact.cloud)[i].label);
+      n += here != Label::kUnknown && (here == Label::kGround) == ground &&
+                   (there == Label::kGround) != ground
+               ? 1
+               : 0;
+    }
+    return n;
+  };
+  const std::size_t before = differing(boxes, true), after = differing(boundary, true);
+  EXPECT_GT(before, 400U);
+  EXPECT_LT(after * 2, before) << after << " vs " << before;
+  EXPECT_GT(agreementOf(boundary, exact).same, agreementOf(boxes, exact).same + 0.003);
+  EXPECT_LT(differing(boundary, false), differing(boxes, false) + 20);
 }
 
 TEST(BoxPipeline, NeedsAPixelGrid) {

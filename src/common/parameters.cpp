@@ -76,6 +76,8 @@ std::string validate(const GreenSegParameters& p) {
     return describe("density_fill", p.density_fill, "in [0, 1] (0 = n_neighbors everywhere)");
   if (p.min_component_points < 1)
     return describe("min_component_points", p.min_component_points, ">= 1");
+  if (p.box_boundary < 0 || p.box_boundary > 8)
+    return describe("box_boundary", p.box_boundary, "in [0, 8] pixels (0 = off)");
   if (p.frame_threads < 0 || p.frame_threads > 256)
     return describe("frame_threads", p.frame_threads, "in [0, 256] (0 = one per hardware thread)");
   return {};

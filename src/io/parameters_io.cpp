@@ -165,6 +165,8 @@ const Field kFields[] = {
      "time), kd-tree "
      "(the reference) or 1 cm voxels (fast, any cloud)",
      "auto | organized | kdtree | lattice | box | voxel"},
+    {"box_boundary", &P::box_boundary,
+     "[pixels] search = box: candidates this near an obstacle take their own sphere; 0 = off"},
     {"frame_threads", &P::frame_threads,
      "threads for the organized neighbourhoods of one frame (0 = all; same labels)"},
 };

@@ -130,6 +130,11 @@ struct GreenSegPipeline::Workspace {
   pcl::IndicesPtr rho_candidates = pcl::make_shared<pcl::Indices>();
   pcl::IndicesPtr kappa_candidates = pcl::make_shared<pcl::Indices>();
   pcl::IndicesPtr halo_points = pcl::make_shared<pcl::Indices>();
+  std::vector<std::uint8_t> boundary_state;  ///< per pixel: the box path's boundary pass
+  pcl::Indices boundary;
+  pcl::IndicesPtr refined = pcl::make_shared<pcl::Indices>();
+  pcl::IndicesPtr refined_rho = pcl::make_shared<pcl::Indices>();
+  pcl::IndicesPtr refined_kept = pcl::make_shared<pcl::Indices>();
   pcl::Indices halo_rescued;
   pcl::PointIndices inliers;
   pcl::PointIndices region;
@@ -438,9 +443,10 @@ void GreenSegPipeline::verify(GreenSegResult& result, bool organized) const {
   }
   if (organized && (p.search == SearchMethod::kLattice || p.search == SearchMethod::kBox) &&
       p.density_fill > 0.0)
-    applyDensityThreshold(result);
+    applyDensityThreshold(result, *ws.base_ground);
   for (const auto i : *ws.base_ground)
     result.rho[i] = normalConsistency((*result.normals)[i], result.plane.normal);  // Eq. 13
+  if (organized && p.search == SearchMethod::kBox) refineBoxBoundary(result);
   clock.lap("local_surface");
   if (p.halo_tolerance > 0.0) {
     findHalo(result, organized);
@@ -468,14 +474,15 @@ void GreenSegPipeline::verify(GreenSegResult& result, bool organized) const {
   clock.lap("region_growing");
 }
 
-void GreenSegPipeline::applyDensityThreshold(GreenSegResult& result) const {
+void GreenSegPipeline::applyDensityThreshold(GreenSegResult& result,
+                                             const pcl::Indices& points) const {
   auto& ws = *workspace_;
   const auto& p = parameters_;
   constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
   // The lattice path estimated normals down to the fewest neighbours any point may need;
   // each point's own need follows from the samples its sphere can hold (neededNeighbours).
   const auto r = static_cast<float>(p.r_neighbors);
-  for (const auto i : *ws.base_ground) {
+  for (const auto i : points) {
     auto& m = (*result.normals)[i];
     if (!std::isfinite(m.normal_x)) continue;
     const float expected = ws.projection.expectedNeighbours((*result.cloud)[i].getVector3fMap(),
@@ -484,6 +491,77 @@ void GreenSegPipeline::applyDensityThreshold(GreenSegResult& result) const {
         neededNeighbours(p.n_neighbors, static_cast<float>(p.density_fill), expected);
     if (result.neighbours[i] < static_cast<std::uint32_t>(needed))
       m.normal_x = m.normal_y = m.normal_z = m.curvature = kNaN;
+  }
+}
+
+void GreenSegPipeline::refineBoxBoundary(GreenSegResult& result) const {
+  auto& ws = *workspace_;
+  const auto& p = parameters_;
+  const int reach = p.box_boundary;
+  if (reach <= 0) return;
+  filterCandidates(result);  // the labels the boxes give
+  const auto& cloud = *result.cloud;
+  const auto width = static_cast<int>(cloud.width), height = static_cast<int>(cloud.height);
+  // What stands beside a candidate: an obstacle of the base stage, or base ground that a
+  // normal of its own rejects (not the points without one: sparse, no surface to stand for).
+  constexpr std::uint8_t kNone = 0, kCandidate = 1, kBlocker = 2;
+  ws.boundary_state.assign(cloud.size(), kNone);
+  for (const auto i : *ws.valid) {
+    const auto label = cloud[i].label;
+    const bool stands =
+        label == toValue(Label::kObstacle) || label == toValue(Label::kAbove) ||
+        (label == toValue(Label::kGround) && std::isfinite((*result.normals)[i].normal_x));
+    ws.boundary_state[i] = stands ? kBlocker : kNone;
+  }
+  for (const auto i : *ws.kappa_candidates) ws.boundary_state[i] = kCandidate;
+  // Calls `visit` with each pixel of the square of side 2 reach + 1 around i.
+  const auto forSquare = [&](pcl::index_t i, auto visit) {
+    const int u = static_cast<int>(i % width), v = static_cast<int>(i / width);
+    for (int y = std::max(0, v - reach); y <= std::min(height - 1, v + reach); ++y)
+      for (int x = std::max(0, u - reach); x <= std::min(width - 1, u + reach); ++x)
+        if (visit(static_cast<pcl::index_t>(y * width + x))) return;
+  };
+  // Both sides of every label change: a candidate beside a blocker, a blocker beside a
+  // candidate. Only the points that took a box are refined (the others have their spheres).
+  const auto opposite = [](std::uint8_t state) {
+    return state == kCandidate ? kBlocker : state == kBlocker ? kCandidate : kNone;
+  };
+  const auto pushIfOpposite = [&](pcl::index_t i, std::uint8_t state) {
+    const std::uint8_t other = opposite(state);
+    if (other == kNone) return;
+    forSquare(i, [&](pcl::index_t j) {
+      if (ws.boundary_state[j] != other) return false;
+      ws.boundary.push_back(i);
+      return true;
+    });
+  };
+  ws.boundary.clear();
+  for (const auto i : *ws.base_ground) pushIfOpposite(i, ws.boundary_state[i]);
+  // A point whose sphere turns it puts its neighbours on the other side in question in
+  // turn: on until no sphere turns one (or kMaxBoundaryPasses).
+  for (int pass = 0; pass < kMaxBoundaryPasses && !ws.boundary.empty(); ++pass) {
+    ws.refined->clear();
+    ws.box_surface.refineWithSpheres(ws.boundary, *result.normals, result.neighbours, *ws.refined);
+    if (p.density_fill > 0.0) applyDensityThreshold(result, *ws.refined);
+    for (const auto i : *ws.refined)
+      result.rho[i] = normalConsistency((*result.normals)[i], result.plane.normal);  // Eq. 13
+    ws.rho_filter.setIndices(ws.refined);  // Eqs. 14, 16 on the refined points alone
+    ws.rho_filter.filter(*ws.refined_rho);
+    ws.kappa_filter.setIndices(ws.refined_rho);
+    ws.kappa_filter.filter(*ws.refined_kept);
+    for (const auto i : *ws.refined)
+      ws.boundary_state[i] = std::isfinite((*result.normals)[i].normal_x) ? kBlocker : kNone;
+    for (const auto i : *ws.refined_kept) ws.boundary_state[i] = kCandidate;
+    // The neighbours on the other side of each refined point's new state.
+    ws.boundary.clear();
+    for (const auto i : *ws.refined) {
+      const std::uint8_t other = opposite(ws.boundary_state[i]);
+      if (other == kNone) continue;
+      forSquare(i, [&](pcl::index_t j) {
+        if (ws.boundary_state[j] == other) ws.boundary.push_back(j);
+        return false;
+      });
+    }
   }
 }
 

@@ -89,6 +89,12 @@ class BoxLocalSurfaceEstimation : public pcl::Feature<PointT, pcl::Normal> {
   /// As LocalSurfaceEstimation::computeAligned: one normal (and count) per input point.
   void computeAligned(pcl::PointCloud<pcl::Normal>& normals,
                       std::vector<std::uint32_t>* counts = nullptr);
+  /// After computeAligned on the same input: each of `points` that took its cell's box gets
+  /// its own sampled sphere instead, written into the aligned outputs (the others have theirs
+  /// already), and is appended to `refined`. For the points where a label may change: a box
+  /// smooths the foot of an obstacle into the floor beside it.
+  void refineWithSpheres(const pcl::Indices& points, pcl::PointCloud<pcl::Normal>& normals,
+                         std::vector<std::uint32_t>& counts, pcl::Indices& refined);
 
  protected:
   bool initCompute() override;
@@ -149,6 +155,7 @@ class BoxLocalSurfaceEstimation : public pcl::Feature<PointT, pcl::Normal> {
   std::vector<double> row_;          ///< one row of cells' sums while building
   std::vector<Answer> answers_;      ///< per cell: its box
   std::vector<std::uint8_t> done_;   ///< per cell: its box answered
+  std::vector<std::uint8_t> boxed_;  ///< per point: answered by its cell's box
   int cells_u_ = 0, cells_v_ = 0;
   float gate_used_ = 0.0F;
   Eigen::Vector3d origin_ = Eigen::Vector3d::Zero();

@@ -85,7 +85,11 @@ class GreenSegPipeline {
   void findHalo(GreenSegResult& result, bool organized) const;
   /// density_fill > 0 on the lattice path: the Sec. 3.2.1 sparse test at each point's own
   /// threshold (the organized estimator applies it itself, exactly).
-  void applyDensityThreshold(GreenSegResult& result) const;
+  void applyDensityThreshold(GreenSegResult& result, const pcl::Indices& points) const;
+  /// The box path (box_boundary > 0): the candidates beside an obstacle or a rejected point
+  /// take their own spheres, where a box would smooth an obstacle's foot into the floor.
+  void refineBoxBoundary(GreenSegResult& result) const;
+  static constexpr int kMaxBoundaryPasses = 8;
   /// Eqs. 10-19 on the organized path or the kd-tree reference.
   void verify(GreenSegResult& result, bool organized) const;
   void fuse(GreenSegResult& result) const;

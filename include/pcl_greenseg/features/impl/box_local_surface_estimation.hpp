@@ -40,6 +40,7 @@ bool BoxLocalSurfaceEstimation<PointT>::initCompute() {
   const std::size_t cells = static_cast<std::size_t>(cells_u_) * cells_v_;
   answers_.resize(cells);
   done_.assign(cells, 0);
+  boxed_.assign(cloud.size(), 0);
   return true;
 }
 
@@ -187,13 +188,18 @@ void BoxLocalSurfaceEstimation<PointT>::estimateSphere(pcl::index_t i, Answer& a
   const int u_end = std::min(width - 1, column + half_u);
   const int v_end = std::min(height - 1, row + half_v);
   double sums[kChannels] = {};  // about p: the moments of a 5 cm sphere need no origin shift
+  const float px = p.x(), py = p.y(), pz = p.z();
+  const int u_first = first(column, half_u);
   for (int v = first(row, half_v); v <= v_end; v += step) {
     const std::size_t start = static_cast<std::size_t>(v) * width;
-    for (int u = first(column, half_u); u <= u_end; u += step) {
-      if (!valid_[start + u]) continue;
-      const Eigen::Vector3f d = cloud[start + u].getVector3fMap() - p;
-      if (!(d.squaredNorm() < r2)) continue;  // Eq. 10
-      const double x = d.x(), y = d.y(), z = d.z();
+    const std::uint8_t* valid = valid_.data() + start;
+    const PointT* points = cloud.points.data() + start;
+    for (int u = u_first; u <= u_end; u += step) {
+      if (!valid[u]) continue;
+      // Scalar, not Eigen's Vector3f: the shuffles of its squaredNorm were half the loop.
+      const float dx = points[u].x - px, dy = points[u].y - py, dz = points[u].z - pz;
+      if (!(dx * dx + dy * dy + dz * dz < r2)) continue;  // Eq. 10
+      const double x = dx, y = dy, z = dz;
       sums[0] += 1.0, sums[1] += x, sums[2] += y, sums[3] += z;
       sums[4] += x * x, sums[5] += x * y, sums[6] += x * z;
       sums[7] += y * y, sums[8] += y * z, sums[9] += z * z;
@@ -253,6 +259,7 @@ void BoxLocalSurfaceEstimation<PointT>::estimateAll(Write write) {
         if (std::isfinite(gated.normal.normal_x) &&
             offAlongRay(p, gated.normal.getNormalVector3fMap(), gated.mean) <=
                 kOnSurface * gate_used_) {
+          boxed_[i] = 1;
           write(k, i, gated.normal, gated.count);
           continue;
         }
@@ -292,6 +299,26 @@ void BoxLocalSurfaceEstimation<PointT>::computeAligned(pcl::PointCloud<pcl::Norm
     if (counts) (*counts)[i] = count;
   });
   this->deinitCompute();
+}
+
+template <typename PointT>
+void BoxLocalSurfaceEstimation<PointT>::refineWithSpheres(const pcl::Indices& points,
+                                                          pcl::PointCloud<pcl::Normal>& normals,
+                                                          std::vector<std::uint32_t>& counts,
+                                                          pcl::Indices& refined) {
+  if (!this->input_ || boxed_.size() != this->input_->size() || normals.size() != boxed_.size() ||
+      counts.size() != boxed_.size())
+    return;
+  for (const auto i : points) {
+    if (i < 0 || static_cast<std::size_t>(i) >= boxed_.size() || !boxed_[i]) continue;
+    Answer sphere;
+    estimateSphere(i, sphere);
+    boxed_[i] = 0;
+    normals[i] = sphere.normal;
+    counts[i] = sphere.count;
+    refined.push_back(i);
+    ++sphere_count_;
+  }
 }
 
 }  // namespace pcl_greenseg
