@@ -194,6 +194,20 @@ TEST(ParametersIo, FrameThreadsAreZeroToTwoHundredFiftySix) {
   }
 }
 
+TEST(ParametersIo, TheBoxBoundaryIsZeroToEightPixels) {
+  GreenSegParameters p;
+  EXPECT_EQ(p.box_boundary, 1);
+  for (const int good : {0, 1, 8}) {
+    p.box_boundary = good;
+    EXPECT_EQ(pcl_greenseg::validate(p), "") << good;
+  }
+  for (const int bad : {-1, 9}) {
+    p.box_boundary = bad;
+    EXPECT_NE(pcl_greenseg::validate(p).find("parameter box_boundary = "), std::string::npos)
+        << bad;
+  }
+}
+
 TEST(ParametersIo, RejectsSyntaxErrorsAndNonMappings) {
   expectParseError("rho_min: [0.5\nkappa_max: 0.1\n", "line 2: end of sequence flow not found");
   expectParseError("- rho_min\n- 0.5\n",
