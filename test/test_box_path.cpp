@@ -407,11 +407,7 @@ TEST(BoxPipeline, TheBoundaryGivesTheObstaclesFeetBack) {
   parameters.search = SearchMethod::kBox;
   const auto run = [&](int boundary) {
     parameters.box_boundary = boundary;
-    GreenSegPipeline pipeline(parameters);
-    pipeline.setExtrinsics(kMount);
-    GreenSegResult result;
-    pipeline.compute(camera, result);
-    return result;
+    return runPipeline(camera, parameters);
   };
   const GreenSegResult boxes = run(0), boundary = run(1);
   // Points called ground here and not by the exact path (or, with `ground` false, the reverse).

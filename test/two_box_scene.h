@@ -37,15 +37,20 @@ inline Cloud renderFloor() {
   return renderDepth(PinholeImage{kWidth, kHeight, kF, kCx, kCy}, kMount, {});
 }
 
-/// Table 2 with `search`, the scene's mount.
-inline GreenSegResult runPipeline(const Cloud& camera, SearchMethod search) {
-  GreenSegParameters parameters;
-  parameters.search = search;
+/// `parameters` with the scene's mount.
+inline GreenSegResult runPipeline(const Cloud& camera, const GreenSegParameters& parameters) {
   GreenSegPipeline pipeline(parameters);
   pipeline.setExtrinsics(kMount);
   GreenSegResult result;
   pipeline.compute(camera, result);
   return result;
+}
+
+/// Table 2 with `search`, the scene's mount.
+inline GreenSegResult runPipeline(const Cloud& camera, SearchMethod search) {
+  GreenSegParameters parameters;
+  parameters.search = search;
+  return runPipeline(camera, parameters);
 }
 
 /// Label agreement of a candidate with a reference over the valid points, and their
