@@ -89,6 +89,7 @@ greenseg_add_test(test_organized_path test_organized_path.cpp)
 greenseg_add_test(test_lattice_path test_lattice_path.cpp)
 # The box path (-search box): depth-gated box sums against the exact organized path.
 greenseg_add_test(test_box_path test_box_path.cpp)
+greenseg_add_test(test_sphere_row_moments test_sphere_row_moments.cpp)
 # The voxel path (-search voxel) against the kd-tree reference (issue 18).
 greenseg_add_test(test_voxel_path test_voxel_path.cpp)
 # The field profile's additions (halo, plane components) on built scenes (issue 19).

@@ -152,7 +152,8 @@ TEST(BoxLocalSurfaceEstimation, APointBeyondTheGateTakesItsSphere) {
   // looks 45 degrees down). With a sphere step of 1 its |N_i|, normal and kappa are those of
   // Eq. 10's sphere computed directly; with the default step of 2, |N_i| within 15 %. With
   // at most 2 samples from the centre to the window's edge (half widths of 5-6 pixels
-  // here: step 3), the count is a multiple of the step's square and still within 35 %.
+  // here: rows at step 3, columns at 2), the count is a multiple of twice the step and still
+  // within 35 %.
   const Cloud camera = renderBoxes(0.0F);
   const Estimate every = estimate(camera, 1, 0), sampled = estimate(camera, 2);
   const Estimate coarse = estimate(camera, 2, 2);
@@ -186,7 +187,7 @@ TEST(BoxLocalSurfaceEstimation, APointBeyondTheGateTakesItsSphere) {
     projection.window(p, 0.05F, half_u, half_v);
     const auto step = static_cast<std::uint32_t>(std::max(2, (std::max(half_u, half_v) + 1) / 2));
     EXPECT_GT(step, 2U);
-    EXPECT_EQ(coarse.counts[i] % (step * step), 0U) << coarse.counts[i] << " at step " << step;
+    EXPECT_EQ(coarse.counts[i] % (2 * step), 0U) << coarse.counts[i] << " at step " << step;
     EXPECT_NEAR(static_cast<double>(coarse.counts[i]), n, 0.35 * n);  // of some 36 samples
     EXPECT_GT(std::abs(normal.dot(coarse.normals[i].getNormalVector3fMap().cast<double>())), 0.99);
     ++samples;

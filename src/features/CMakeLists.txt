@@ -9,6 +9,7 @@ target_sources(pcl_greenseg PRIVATE
   neighbourhood_bracket.cpp
   organized_local_surface_estimation.cpp
   organized_projection.cpp
+  sphere_row_moments.cpp
   sphere_tile_grid.cpp
   voxel_local_surface_estimation.cpp
 )

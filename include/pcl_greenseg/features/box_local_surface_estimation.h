@@ -11,6 +11,7 @@
 
 #include "pcl_greenseg/common/thread_team.h"
 #include "pcl_greenseg/features/organized_projection.h"
+#include "pcl_greenseg/features/sphere_row_moments.h"
 #include "pcl_greenseg/segmentation/ground_plane.h"
 
 namespace pcl_greenseg {
@@ -35,10 +36,12 @@ namespace pcl_greenseg {
 ///   table over the cells gives each box in O(1).
 /// - **The sphere where no box stands for it.** A point beyond the gate (the lower part of
 ///   an object, which the base band takes in), or off the surface its box found (the foot
-///   of a wall, a rail a few centimetres high), takes Eq. 10's sphere itself, from every
-///   setSphereStep-th pixel (2) of its conservative window, coarser where the window is
-///   wide (setSphereSamples), the count scaled by the step's square. A box over all points
-///   would be a strip of ground with a slice of the object, whose fit is a gentle ramp where
+///   of a wall, a rail a few centimetres high), takes Eq. 10's sphere itself, sampled: the
+///   rows of its conservative window every setSphereStep-th (2), coarser where the window
+///   is wide (setSphereSamples), and in each row every second pixel (of the centre's
+///   parity), the count scaled by the samples' spacing. The rows' samples are contiguous in
+///   structure-of-arrays copies of the cloud, eight at a time (SphereRowMoments). A box over all
+///   points would be a strip of ground with a slice of the object, whose fit is a gentle ramp where
 ///   the sphere sees the object's face.
 /// - **One box per cell.** The pixels of a 2 x 2 cell share the box of the first of them in
 ///   index order that needs it: boxes are 7-30 pixels wide at Table 2's r, so a pixel's
@@ -68,11 +71,11 @@ class BoxLocalSurfaceEstimation : public pcl::Feature<PointT, pcl::Normal> {
   void setProjection(const OrganizedProjection& projection) { projection_ = projection; }
   /// The global ground plane: the surface the box is shaped on and the gate measured from.
   void setGroundPlane(const GroundPlane& plane) { plane_ = plane; }
-  /// Every step-th pixel of a sphere's window, in both directions (1: every pixel).
+  /// Every step-th row of a sphere's window, every second pixel of a row (1: every pixel).
   void setSphereStep(int step) { sphere_step_ = std::max(1, step); }
-  /// A sphere takes at most about this many samples from its centre to its window's edge
-  /// (default 12: 25 x 25 a sphere; 0 = every sphere_step-th pixel whatever the window). On
-  /// a 640x480 mOSD frame the 7k spheres' windows are 60-80 pixels wide at step 2.
+  /// A sphere takes at most about this many rows from its centre to its window's edge
+  /// (default 12: 25 rows a sphere; 0 = every sphere_step-th row whatever the window). On
+  /// a 640x480 mOSD frame the 7k spheres' windows are 60-80 pixels wide.
   void setSphereSamples(int per_half) { sphere_samples_ = std::max(0, per_half); }
   /// Points more than this above the plane take their own sphere, not their cell's box (0 =
   /// off, the default): a box on the floor smooths a hose lying on it into the floor's
@@ -113,6 +116,8 @@ class BoxLocalSurfaceEstimation : public pcl::Feature<PointT, pcl::Normal> {
   static constexpr float kOnSurface = 0.5F;  ///< share of the gate: on the box's surface
 
   void buildTables();
+  /// soa_x_, soa_y_, soa_z_ from the valid points.
+  void buildSphereCopies();
   /// How far p lies off the plane (normal m through `on`) along p's ray: |m . (p - on)| /
   /// |m . ray| (grazing views count as 0.05), the depth error that would put it there.
   float offAlongRay(const Eigen::Vector3f& p, const Eigen::Vector3f& m,
@@ -151,6 +156,8 @@ class BoxLocalSurfaceEstimation : public pcl::Feature<PointT, pcl::Normal> {
 
   // Per-frame state, reused across frames.
   std::vector<std::uint8_t> valid_;  ///< per pixel: 0 none, 1 valid, 3 valid and near the plane
+  /// Per row, the x (y, z) of its even columns, then of its odd ones; kFar where not valid.
+  std::vector<float> soa_x_, soa_y_, soa_z_;
   std::vector<double> table_;        ///< (cells_u + 1) x (cells_v + 1) x kEntry
   std::vector<double> row_;          ///< one row of cells' sums while building
   std::vector<Answer> answers_;      ///< per cell: its box

@@ -31,6 +31,7 @@ bool BoxLocalSurfaceEstimation<PointT>::initCompute() {
     const Eigen::Vector3f p = cloud[i].getVector3fMap();
     if (p.allFinite()) valid_[i] = rayDistance(p) <= gate_used_ ? 3 : 1;
   });
+  buildSphereCopies();
   // Any orthonormal basis of the plane: the box's half widths are the norms of the
   // projection's Jacobian rows on the plane, which do not depend on the basis.
   const Eigen::Vector3f n = projection_.cloudToCamera().linear() * plane_.normal;
@@ -42,6 +43,26 @@ bool BoxLocalSurfaceEstimation<PointT>::initCompute() {
   done_.assign(cells, 0);
   boxed_.assign(cloud.size(), 0);
   return true;
+}
+
+template <typename PointT>
+void BoxLocalSurfaceEstimation<PointT>::buildSphereCopies() {
+  const auto& cloud = *this->input_;
+  const std::size_t width = cloud.width, half_width = (width + 1) / 2;
+  const std::size_t size = 2 * half_width * cloud.height + SphereRowMoments::kLanes;  // padded
+  soa_x_.assign(size, SphereRowMoments::kFar);
+  soa_y_.assign(size, SphereRowMoments::kFar);
+  soa_z_.assign(size, SphereRowMoments::kFar);
+  for (std::size_t v = 0; v < cloud.height; ++v) {
+    for (std::size_t u = 0; u < width; ++u) {
+      const std::size_t i = v * width + u;
+      if (!valid_[i]) continue;
+      const std::size_t at = v * 2 * half_width + (u & 1) * half_width + (u >> 1);
+      soa_x_[at] = cloud[i].x;
+      soa_y_[at] = cloud[i].y;
+      soa_z_[at] = cloud[i].z;
+    }
+  }
 }
 
 template <typename PointT>
@@ -180,32 +201,34 @@ void BoxLocalSurfaceEstimation<PointT>::estimateSphere(pcl::index_t i, Answer& a
                        ? std::max(sphere_step_, (wide + sphere_samples_ - 1) / sphere_samples_)
                        : sphere_step_;
   const int column = static_cast<int>(i % width), row = static_cast<int>(i / width);
-  // The pixels of the point's own lattice of the step: the sample does not depend on
-  // where the window starts, and the point is one of them.
-  const auto first = [step](int centre, int half) {
-    return centre - std::min(half, centre) / step * step;
+  // The pixels of the point's own lattice: the sample does not depend on where the window
+  // starts, and the point is one of them. Rows every step-th, columns every second (every
+  // one at step 1), contiguous in the row's copy of the centre's column parity.
+  const auto first = [](int centre, int half, int stride) {
+    return centre - std::min(half, centre) / stride * stride;
   };
+  const int column_step = std::min(step, 2);
   const int u_end = std::min(width - 1, column + half_u);
   const int v_end = std::min(height - 1, row + half_v);
-  double sums[kChannels] = {};  // about p: the moments of a 5 cm sphere need no origin shift
-  const float px = p.x(), py = p.y(), pz = p.z();
-  const int u_first = first(column, half_u);
-  for (int v = first(row, half_v); v <= v_end; v += step) {
-    const std::size_t start = static_cast<std::size_t>(v) * width;
-    const std::uint8_t* valid = valid_.data() + start;
-    const PointT* points = cloud.points.data() + start;
-    for (int u = u_first; u <= u_end; u += step) {
-      if (!valid[u]) continue;
-      // Scalar, not Eigen's Vector3f: the shuffles of its squaredNorm were half the loop.
-      const float dx = points[u].x - px, dy = points[u].y - py, dz = points[u].z - pz;
-      if (!(dx * dx + dy * dy + dz * dz < r2)) continue;  // Eq. 10
-      const double x = dx, y = dy, z = dz;
-      sums[0] += 1.0, sums[1] += x, sums[2] += y, sums[3] += z;
-      sums[4] += x * x, sums[5] += x * y, sums[6] += x * z;
-      sums[7] += y * y, sums[8] += y * z, sums[9] += z * z;
-    }
+  const int u_first = first(column, half_u, column_step);
+  const std::size_t half_width = (static_cast<std::size_t>(width) + 1) / 2;
+  SphereRowMoments moments;  // about p: the moments of a 5 cm sphere need no origin shift
+  const auto addRun = [&](std::size_t row_start, int u0, int u1) {  // u0, u1 of one parity
+    if (u1 < u0) return;
+    const std::size_t at = row_start + (u0 & 1) * half_width + static_cast<std::size_t>(u0 >> 1);
+    moments.add(soa_x_.data() + at, soa_y_.data() + at, soa_z_.data() + at, (u1 - u0) / 2 + 1,
+                p.x(), p.y(), p.z(), r2);
+  };
+  for (int v = first(row, half_v, step); v <= v_end; v += step) {
+    const std::size_t row_start = static_cast<std::size_t>(v) * 2 * half_width;
+    const int last = u_end - ((u_end - u_first) & 1);  // of u_first's parity
+    addRun(row_start, u_first, last);
+    if (column_step == 1) addRun(row_start, u_first + 1, u_end - ((u_end - u_first - 1) & 1));
   }
-  answer.count = static_cast<std::uint32_t>(sums[0]) * static_cast<std::uint32_t>(step * step);
+  double sums[kChannels];
+  moments.total(sums);
+  answer.count =
+      static_cast<std::uint32_t>(sums[0]) * static_cast<std::uint32_t>(step * column_step);
   if (answer.count < static_cast<std::uint32_t>(std::max(min_neighbours_, 0))) return;
   if (!surface_detail::surfaceOfMoments(sums, answer.normal)) return;  // Eqs. 11, 12, 15
   answer.mean = p + (Eigen::Vector3d(sums[1], sums[2], sums[3]) / sums[0]).cast<float>();

@@ -1,0 +1,81 @@
+// SphereRowMoments: the box path's sampled sphere, eight lanes at a time, against the
+// moments summed one point at a time in double.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include "pcl_greenseg/features/sphere_row_moments.h"
+
+namespace {
+
+using pcl_greenseg::SphereRowMoments;
+
+struct SampleRow {
+  std::vector<float> x, y, z;
+};
+
+/// n points scattered over a 12 cm cube around the centre, some not valid (kFar or NaN),
+/// padded by the kLanes - 1 floats the sums may read past the run, with values that
+/// would count if they were read as points.
+SampleRow scatter(int n, unsigned seed) {
+  std::mt19937 random(seed);
+  std::uniform_real_distribution<float> offset(-0.06F, 0.06F);
+  SampleRow run;
+  for (int k = 0; k < n + SphereRowMoments::kLanes - 1; ++k) {
+    float px = 1.0F + offset(random), py = -0.5F + offset(random), pz = 0.2F + offset(random);
+    if (k < n && k % 11 == 3) px = SphereRowMoments::kFar;
+    if (k < n && k % 13 == 5) py = std::numeric_limits<float>::quiet_NaN();
+    if (k >= n) px = 1.0F, py = -0.5F, pz = 0.2F;  // the centre itself: must not count
+    run.x.push_back(px);
+    run.y.push_back(py);
+    run.z.push_back(pz);
+  }
+  return run;
+}
+
+TEST(SphereRowMoments, TheLanesSumWhatAPointByPointLoopSums) {
+  const float cx = 1.0F, cy = -0.5F, cz = 0.2F, r2 = 0.05F * 0.05F;
+  for (const int n : {0, 1, 7, 8, 9, 16, 37, 250}) {
+    const SampleRow run = scatter(n, 17U + static_cast<unsigned>(n));
+    SphereRowMoments moments;
+    // Two runs into the same lanes, as a sphere adds its rows.
+    const int half = n / 2;
+    moments.add(run.x.data(), run.y.data(), run.z.data(), half, cx, cy, cz, r2);
+    moments.add(run.x.data() + half, run.y.data() + half, run.z.data() + half, n - half, cx, cy, cz,
+                r2);
+    double sums[SphereRowMoments::kChannels];
+    moments.total(sums);
+    double expected[SphereRowMoments::kChannels] = {};
+    for (int k = 0; k < n; ++k) {
+      const float dx = run.x[k] - cx, dy = run.y[k] - cy, dz = run.z[k] - cz;
+      if (!(dx * dx + dy * dy + dz * dz < r2)) continue;  // Eq. 10, NaN never inside
+      const double d[3] = {dx, dy, dz};
+      expected[0] += 1.0;
+      for (int a = 0; a < 3; ++a) expected[1 + a] += d[a];
+      expected[4] += d[0] * d[0], expected[5] += d[0] * d[1], expected[6] += d[0] * d[2];
+      expected[7] += d[1] * d[1], expected[8] += d[1] * d[2], expected[9] += d[2] * d[2];
+    }
+    EXPECT_EQ(sums[0], expected[0]) << n;
+    if (n >= 37) {
+      EXPECT_GT(expected[0], 2.0) << n;  // the scatter puts points inside
+    }
+    for (int c = 1; c < SphereRowMoments::kChannels; ++c)
+      EXPECT_NEAR(sums[c], expected[c], 1e-6 * (1.0 + std::abs(expected[c]))) << n << ' ' << c;
+  }
+}
+
+TEST(SphereRowMoments, NothingCountsWithoutPoints) {
+  const std::vector<float> far(SphereRowMoments::kLanes * 3, SphereRowMoments::kFar);
+  SphereRowMoments moments;
+  moments.add(far.data(), far.data(), far.data(), 2 * SphereRowMoments::kLanes, 0.0F, 0.0F, 0.0F,
+              1.0F);
+  double sums[SphereRowMoments::kChannels];
+  moments.total(sums);
+  for (const double sum : sums) EXPECT_EQ(sum, 0.0);
+}
+
+}  // namespace
