@@ -44,5 +44,5 @@ min_component_points: 100           # smallest component accepted under componen
 min_component_area: 0.0             # [m^2] organized: size components by the floor they cover, not their points; 0 = points
 density_fill: 0.0                   # organized: |N_i| needs min(n_neighbors, this share of the samples a sphere of r holds at p_i's depth and angle); 0 = n_neighbors everywhere
 search: auto                        # auto | organized | kdtree | lattice | box | voxel: neighbours for Eqs. 10-19: image grid (organized, exact), its lattice or depth-gated boxes (real time), kd-tree (the reference) or 1 cm voxels (fast, any cloud)
-box_boundary: 1                     # [pixels] search = box: boxed points this near a label change take their own sphere; 0 = off
+box_boundary: 1                     # [pixels] search = box: points this near a label change take a finer sphere (boxed: sampled, sampled: exact); 0 = off
 frame_threads: 1                    # threads for the organized neighbourhoods of one frame (0 = all; same labels)

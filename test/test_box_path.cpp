@@ -230,37 +230,49 @@ TEST(BoxLocalSurfaceEstimation, APointAboveTheRaisedHeightTakesItsOwnSphere) {
   EXPECT_GT(changed, 100U);  // the box tops took their cells' boxes without it
 }
 
-TEST(BoxLocalSurfaceEstimation, RefinedPointsTakeTheirOwnSpheres) {
+TEST(BoxLocalSurfaceEstimation, RefinedPointsTakeFinerSpheres) {
   // refineWithSpheres gives each point that took its cell's box what a gate so tight that
-  // every point takes its sphere gives it, bit for bit, and leaves every other point alone.
+  // every point takes its sampled sphere gives it, each point that took a sampled sphere the
+  // exact sphere (step 1, every pixel), bit for bit, and leaves every other point alone.
   const Cloud camera = renderBoxes(0.002F);
-  const Estimate spheres = estimate(camera, 2, 12, 1, 0.0F, 1e-6F);
+  const Estimate sampled = estimate(camera, 2, 12, 1, 0.0F, 1e-6F);
+  const Estimate exact = estimate(camera, 1, 0, 1, 0.0F, 1e-6F);
   Estimate e;
   BoxLocalSurfaceEstimation<pcl::PointXYZL> box;
   prepare(camera, e, box);
   box.computeAligned(e.normals, &e.counts);
   const pcl::PointCloud<pcl::Normal> before = e.normals;
   const std::vector<std::uint32_t> counts_before = e.counts;
+  const auto same = [](const pcl::Normal& a, const pcl::Normal& b) {
+    return std::memcmp(a.normal, b.normal, 3 * sizeof(float)) == 0 &&
+           std::memcmp(&a.curvature, &b.curvature, sizeof(float)) == 0;
+  };
   pcl::Indices every_second, refined, again;
   for (std::size_t k = 0; k < e.valid->size(); k += 2) every_second.push_back((*e.valid)[k]);
   box.refineWithSpheres(every_second, e.normals, e.counts, refined);
-  ASSERT_GT(refined.size(), every_second.size() / 2);  // most took boxes
-  ASSERT_LT(refined.size(), every_second.size());      // the walls had their spheres
   std::vector<std::uint8_t> is_refined(e.cloud->size(), 0);
   for (const auto i : refined) is_refined[i] = 1;
+  std::size_t from_boxes = 0, from_spheres = 0;
   for (const auto i : *e.valid) {
     if (is_refined[i]) {
-      ASSERT_EQ(e.counts[i], spheres.counts[i]) << "pixel " << i;
-      const pcl::Normal &a = e.normals[i], &b = spheres.normals[i];
-      ASSERT_EQ(std::memcmp(a.normal, b.normal, 3 * sizeof(float)), 0) << "pixel " << i;
-      ASSERT_EQ(std::memcmp(&a.curvature, &b.curvature, sizeof(float)), 0) << "pixel " << i;
+      // A point that took a sampled sphere has that sphere's answer bit for bit.
+      const bool took_sphere =
+          same(before[i], sampled.normals[i]) && counts_before[i] == sampled.counts[i];
+      const Estimate& finer = took_sphere ? exact : sampled;
+      (took_sphere ? from_spheres : from_boxes) += 1;
+      ASSERT_EQ(e.counts[i], finer.counts[i]) << "pixel " << i;
+      ASSERT_TRUE(same(e.normals[i], finer.normals[i]) ||
+                  (std::isnan(e.normals[i].normal_x) && std::isnan(finer.normals[i].normal_x)))
+          << "pixel " << i;
     } else {
       ASSERT_EQ(e.counts[i], counts_before[i]) << "pixel " << i;
       ASSERT_EQ(std::memcmp(e.normals[i].normal, before[i].normal, 4 * sizeof(float)), 0);
     }
   }
+  EXPECT_GT(from_boxes, every_second.size() / 2);  // most took boxes
+  EXPECT_GT(from_spheres, 100U);                   // the walls had sampled spheres
   box.refineWithSpheres(every_second, e.normals, e.counts, again);
-  EXPECT_TRUE(again.empty());  // a point takes its sphere once
+  EXPECT_TRUE(again.empty());  // a point is refined once
 }
 
 TEST(BoxPipeline, AgreesWithTheExactOrganizedPath) {

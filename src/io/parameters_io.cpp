@@ -166,7 +166,8 @@ const Field kFields[] = {
      "(the reference) or 1 cm voxels (fast, any cloud)",
      "auto | organized | kdtree | lattice | box | voxel"},
     {"box_boundary", &P::box_boundary,
-     "[pixels] search = box: boxed points this near a label change take their own sphere; 0 = off"},
+     "[pixels] search = box: points this near a label change take a finer sphere (boxed: sampled, "
+     "sampled: exact); 0 = off"},
     {"frame_threads", &P::frame_threads,
      "threads for the organized neighbourhoods of one frame (0 = all; same labels)"},
 };

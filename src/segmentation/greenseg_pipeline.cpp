@@ -522,7 +522,8 @@ void GreenSegPipeline::refineBoxBoundary(GreenSegResult& result) const {
         if (visit(static_cast<pcl::index_t>(y * width + x))) return;
   };
   // Both sides of every label change: a candidate beside a blocker, a blocker beside a
-  // candidate. Only the points that took a box are refined (the others have their spheres).
+  // candidate. A point that took a box takes a sampled sphere, one that took a sampled
+  // sphere the exact one; each once (BoxLocalSurfaceEstimation::refineWithSpheres).
   const auto opposite = [](std::uint8_t state) {
     return state == kCandidate ? kBlocker : state == kBlocker ? kCandidate : kNone;
   };

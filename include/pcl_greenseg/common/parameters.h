@@ -122,10 +122,11 @@ struct GreenSegParameters {
   double raised_height = 0.01;  ///< [m] where raised_rho_min starts to hold
   double raised_kappa = 0.03;   ///< ... for points curved more than this
   SearchMethod search = SearchMethod::kAuto;
-  /// [pixels] search = box: base ground that took its cell's box and has, within this many
-  /// pixels (a square), a point on the other side of Eqs. 14 / 16 (a candidate beside an
-  /// obstacle or a rejected point, or the reverse) takes its own sphere, and so on from every
-  /// point whose label a sphere turns (GreenSegPipeline). 0 = off.
+  /// [pixels] search = box: base ground that has, within this many pixels (a square), a
+  /// point on the other side of Eqs. 14 / 16 (a candidate beside an obstacle or a rejected
+  /// point, or the reverse) takes a finer sphere — its own sampled one if it took its cell's
+  /// box, the exact one if it took a sampled sphere — and so on from every point whose
+  /// label a sphere turns (GreenSegPipeline). 0 = off.
   int box_boundary = 1;
   /// Threads for the organized neighbourhood work of one frame (0 = one per hardware
   /// thread). The labels do not depend on it.

@@ -93,9 +93,11 @@ class BoxLocalSurfaceEstimation : public pcl::Feature<PointT, pcl::Normal> {
   void computeAligned(pcl::PointCloud<pcl::Normal>& normals,
                       std::vector<std::uint32_t>* counts = nullptr);
   /// After computeAligned on the same input: each of `points` that took its cell's box gets
-  /// its own sampled sphere instead, written into the aligned outputs (the others have theirs
-  /// already), and is appended to `refined`. For the points where a label may change: a box
-  /// smooths the foot of an obstacle into the floor beside it.
+  /// its own sampled sphere instead, and each that took a sampled sphere gets Eq. 10's sphere
+  /// exactly (every pixel of its window), written into the aligned outputs and appended to
+  /// `refined`; a point is refined once. For the points where a label may change: a box
+  /// smooths the foot of an obstacle into the floor beside it, and a sampled sphere near the
+  /// camera (every third or fourth row) misjudges a narrow face.
   void refineWithSpheres(const pcl::Indices& points, pcl::PointCloud<pcl::Normal>& normals,
                          std::vector<std::uint32_t>& counts, pcl::Indices& refined);
 
@@ -133,9 +135,13 @@ class BoxLocalSurfaceEstimation : public pcl::Feature<PointT, pcl::Normal> {
   }
   /// The box of point i among the gated points.
   void estimateBox(pcl::index_t i, Answer& answer) const;
-  /// Eq. 10's sphere of point i over every step-th pixel of its window (sphere_step_,
-  /// sphere_samples_).
-  void estimateSphere(pcl::index_t i, Answer& answer) const;
+  /// Eq. 10's sphere of point i over every step-th row of its window (at least min_step,
+  /// coarser beyond samples_per_half rows from the centre; 0 = never) and every second
+  /// pixel of a row (every one at step 1).
+  void estimateSphere(pcl::index_t i, Answer& answer, int min_step, int samples_per_half) const;
+  void estimateSampledSphere(pcl::index_t i, Answer& answer) const {
+    estimateSphere(i, answer, sphere_step_, sphere_samples_);
+  }
   template <typename Write>
   void estimateAll(Write write);
 
@@ -158,11 +164,14 @@ class BoxLocalSurfaceEstimation : public pcl::Feature<PointT, pcl::Normal> {
   std::vector<std::uint8_t> valid_;  ///< per pixel: 0 none, 1 valid, 3 valid and near the plane
   /// Per row, the x (y, z) of its even columns, then of its odd ones; kFar where not valid.
   std::vector<float> soa_x_, soa_y_, soa_z_;
-  std::vector<double> table_;        ///< (cells_u + 1) x (cells_v + 1) x kEntry
-  std::vector<double> row_;          ///< one row of cells' sums while building
-  std::vector<Answer> answers_;      ///< per cell: its box
-  std::vector<std::uint8_t> done_;   ///< per cell: its box answered
-  std::vector<std::uint8_t> boxed_;  ///< per point: answered by its cell's box
+  std::vector<double> table_;       ///< (cells_u + 1) x (cells_v + 1) x kEntry
+  std::vector<double> row_;         ///< one row of cells' sums while building
+  std::vector<Answer> answers_;     ///< per cell: its box
+  std::vector<std::uint8_t> done_;  ///< per cell: its box answered
+  /// Per point, what refineWithSpheres would do: nothing (kFinal: no answer, or refined
+  /// already), take a sampled sphere (kBoxed), or the exact one (kSampled).
+  enum Refinement : std::uint8_t { kFinal = 0, kBoxed = 1, kSampled = 2 };
+  std::vector<std::uint8_t> refinement_;
   int cells_u_ = 0, cells_v_ = 0;
   float gate_used_ = 0.0F;
   Eigen::Vector3d origin_ = Eigen::Vector3d::Zero();

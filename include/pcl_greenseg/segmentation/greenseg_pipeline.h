@@ -86,8 +86,9 @@ class GreenSegPipeline {
   /// density_fill > 0 on the lattice path: the Sec. 3.2.1 sparse test at each point's own
   /// threshold (the organized estimator applies it itself, exactly).
   void applyDensityThreshold(GreenSegResult& result, const pcl::Indices& points) const;
-  /// The box path (box_boundary > 0): the points on both sides of a label change take their
-  /// own spheres, where a box would smooth an obstacle's foot into the floor.
+  /// The box path (box_boundary > 0): the points on both sides of a label change take finer
+  /// spheres, where a box would smooth an obstacle's foot into the floor and a sampled
+  /// sphere misjudge a narrow face.
   void refineBoxBoundary(GreenSegResult& result) const;
   static constexpr int kMaxBoundaryPasses = 8;
   /// Eqs. 10-19 on the organized path or the kd-tree reference.

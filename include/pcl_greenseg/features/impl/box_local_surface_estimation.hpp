@@ -41,7 +41,7 @@ bool BoxLocalSurfaceEstimation<PointT>::initCompute() {
   const std::size_t cells = static_cast<std::size_t>(cells_u_) * cells_v_;
   answers_.resize(cells);
   done_.assign(cells, 0);
-  boxed_.assign(cloud.size(), 0);
+  refinement_.assign(cloud.size(), kFinal);
   return true;
 }
 
@@ -185,7 +185,8 @@ void BoxLocalSurfaceEstimation<PointT>::estimateBox(pcl::index_t i, Answer& answ
 }
 
 template <typename PointT>
-void BoxLocalSurfaceEstimation<PointT>::estimateSphere(pcl::index_t i, Answer& answer) const {
+void BoxLocalSurfaceEstimation<PointT>::estimateSphere(pcl::index_t i, Answer& answer, int min_step,
+                                                       int samples_per_half) const {
   answer.normal = surface_detail::noNormal();
   answer.count = 0;
   const auto& cloud = *this->input_;
@@ -194,12 +195,12 @@ void BoxLocalSurfaceEstimation<PointT>::estimateSphere(pcl::index_t i, Answer& a
   const float r = static_cast<float>(this->search_radius_), r2 = r * r;
   int half_u = 0, half_v = 0;
   projection_.window(p, r, half_u, half_v);  // holds every point within r
-  // At least sphere_step_, and coarser where the window is wide (a point near the camera):
-  // about 2 sphere_samples_ + 1 samples across, which a 5 cm patch's moments do not miss.
+  // At least min_step, and coarser where the window is wide (a point near the camera):
+  // about 2 samples_per_half + 1 rows across, which a 5 cm patch's moments do not miss.
   const int wide = std::max(half_u, half_v);
-  const int step = sphere_samples_ > 0
-                       ? std::max(sphere_step_, (wide + sphere_samples_ - 1) / sphere_samples_)
-                       : sphere_step_;
+  const int step = samples_per_half > 0
+                       ? std::max(min_step, (wide + samples_per_half - 1) / samples_per_half)
+                       : min_step;
   const int column = static_cast<int>(i % width), row = static_cast<int>(i / width);
   // The pixels of the point's own lattice: the sample does not depend on where the window
   // starts, and the point is one of them. Rows every step-th, columns every second (every
@@ -282,7 +283,7 @@ void BoxLocalSurfaceEstimation<PointT>::estimateAll(Write write) {
         if (std::isfinite(gated.normal.normal_x) &&
             offAlongRay(p, gated.normal.getNormalVector3fMap(), gated.mean) <=
                 kOnSurface * gate_used_) {
-          boxed_[i] = 1;
+          refinement_[i] = kBoxed;
           write(k, i, gated.normal, gated.count);
           continue;
         }
@@ -290,7 +291,8 @@ void BoxLocalSurfaceEstimation<PointT>::estimateAll(Write write) {
       // Each its own: a sphere shared by a cell joins a flat top to the floor through the
       // cells on its rim, which take the answer of a pixel on the top.
       Answer sphere;
-      estimateSphere(i, sphere);
+      estimateSampledSphere(i, sphere);
+      refinement_[i] = sphere_step_ == 1 && sphere_samples_ == 0 ? kFinal : kSampled;
       ++spheres;
       write(k, i, sphere.normal, sphere.count);
     }
@@ -329,14 +331,18 @@ void BoxLocalSurfaceEstimation<PointT>::refineWithSpheres(const pcl::Indices& po
                                                           pcl::PointCloud<pcl::Normal>& normals,
                                                           std::vector<std::uint32_t>& counts,
                                                           pcl::Indices& refined) {
-  if (!this->input_ || boxed_.size() != this->input_->size() || normals.size() != boxed_.size() ||
-      counts.size() != boxed_.size())
+  const std::size_t size = refinement_.size();
+  if (!this->input_ || size != this->input_->size() || normals.size() != size ||
+      counts.size() != size)
     return;
   for (const auto i : points) {
-    if (i < 0 || static_cast<std::size_t>(i) >= boxed_.size() || !boxed_[i]) continue;
+    if (i < 0 || static_cast<std::size_t>(i) >= size || refinement_[i] == kFinal) continue;
     Answer sphere;
-    estimateSphere(i, sphere);
-    boxed_[i] = 0;
+    if (refinement_[i] == kBoxed)
+      estimateSampledSphere(i, sphere);
+    else
+      estimateSphere(i, sphere, 1, 0);  // every pixel: Eq. 10 exactly
+    refinement_[i] = kFinal;
     normals[i] = sphere.normal;
     counts[i] = sphere.count;
     refined.push_back(i);
