@@ -6,6 +6,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <initializer_list>
 #include <limits>
 #include <random>
 #include <string>
@@ -180,32 +181,31 @@ TEST(ParametersIo, ValidateRejectsNegativeAndNonFiniteMaxStep) {
   }
 }
 
-TEST(ParametersIo, FrameThreadsAreZeroToTwoHundredFiftySix) {
+/// validate() accepts each of `good` in the integer field and names the field for each of
+/// `bad`; the field's default is `by_default`.
+void expectIntegerRange(int GreenSegParameters::*field, const std::string& name, int by_default,
+                        std::initializer_list<int> good, std::initializer_list<int> bad) {
   GreenSegParameters p;
-  EXPECT_EQ(p.frame_threads, 1);  // single-threaded unless asked
-  for (const int good : {0, 1, 2, 256}) {
-    p.frame_threads = good;
-    EXPECT_EQ(pcl_greenseg::validate(p), "") << good;
+  EXPECT_EQ(p.*field, by_default) << name;
+  for (const int value : good) {
+    p.*field = value;
+    EXPECT_EQ(pcl_greenseg::validate(p), "") << name << ' ' << value;
   }
-  for (const int bad : {-1, 257}) {
-    p.frame_threads = bad;
-    EXPECT_NE(pcl_greenseg::validate(p).find("parameter frame_threads = "), std::string::npos)
-        << bad;
+  for (const int value : bad) {
+    p.*field = value;
+    EXPECT_NE(pcl_greenseg::validate(p).find("parameter " + name + " = "), std::string::npos)
+        << name << ' ' << value;
   }
 }
 
+TEST(ParametersIo, FrameThreadsAreZeroToTwoHundredFiftySix) {
+  // Single-threaded unless asked.
+  expectIntegerRange(&GreenSegParameters::frame_threads, "frame_threads", 1, {0, 1, 2, 256},
+                     {-1, 257});
+}
+
 TEST(ParametersIo, TheBoxBoundaryIsZeroToEightPixels) {
-  GreenSegParameters p;
-  EXPECT_EQ(p.box_boundary, 1);
-  for (const int good : {0, 1, 8}) {
-    p.box_boundary = good;
-    EXPECT_EQ(pcl_greenseg::validate(p), "") << good;
-  }
-  for (const int bad : {-1, 9}) {
-    p.box_boundary = bad;
-    EXPECT_NE(pcl_greenseg::validate(p).find("parameter box_boundary = "), std::string::npos)
-        << bad;
-  }
+  expectIntegerRange(&GreenSegParameters::box_boundary, "box_boundary", 1, {0, 1, 8}, {-1, 9});
 }
 
 TEST(ParametersIo, RejectsSyntaxErrorsAndNonMappings) {

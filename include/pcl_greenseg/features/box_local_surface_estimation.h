@@ -40,9 +40,9 @@ namespace pcl_greenseg {
 ///   rows of its conservative window every setSphereStep-th (2), coarser where the window
 ///   is wide (setSphereSamples), and in each row every second pixel (of the centre's
 ///   parity), the count scaled by the samples' spacing. The rows' samples are contiguous in
-///   structure-of-arrays copies of the cloud, eight at a time (SphereRowMoments). A box over all
-///   points would be a strip of ground with a slice of the object, whose fit is a gentle ramp where
-///   the sphere sees the object's face.
+///   structure-of-arrays copies of the cloud, eight at a time (SphereRowMoments). A box
+///   over all points would be a strip of ground with a slice of the object, whose fit is a
+///   gentle ramp where the sphere sees the object's face.
 /// - **One box per cell.** The pixels of a 2 x 2 cell share the box of the first of them in
 ///   index order that needs it: boxes are 7-30 pixels wide at Table 2's r, so a pixel's
 ///   shift changes them by a few per cent. Spheres are not shared (a cell on a flat top's
