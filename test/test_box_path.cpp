@@ -46,12 +46,19 @@ void prepare(const Cloud& camera, Estimate& e, BoxLocalSurfaceEstimation<pcl::Po
   box.setGroundPlane(GroundPlane());
 }
 
-/// The box estimator alone on the base_link cloud of `camera`, the plane z = 0.
+/// The box estimator alone on the base_link cloud of `camera`, the plane z = 0 (or z =
+/// plane_z). A gate so tight that every point lies beyond it and no boxes below the plane:
+/// every point takes its sphere.
 Estimate estimate(const Cloud& camera, int sphere_step = 2, int sphere_samples = 12,
-                  unsigned int threads = 1, float raised_height = 0.0F, float gate = 0.0F) {
+                  unsigned int threads = 1, float raised_height = 0.0F, float gate = 0.0F,
+                  bool below_boxes = true, float plane_z = 0.0F) {
   Estimate e;
   BoxLocalSurfaceEstimation<pcl::PointXYZL> box;
   prepare(camera, e, box);
+  GroundPlane plane;
+  plane.d = -plane_z;
+  box.setGroundPlane(plane);
+  box.setBelowPlaneBoxes(below_boxes);
   box.setSphereStep(sphere_step);
   box.setSphereSamples(sphere_samples);
   box.setNumberOfThreads(threads);
@@ -201,7 +208,7 @@ TEST(BoxLocalSurfaceEstimation, APointAboveTheRaisedHeightTakesItsOwnSphere) {
   // point (whose box stays centred where it was), what they got without it.
   const Cloud camera = renderBoxes(0.002F);
   const Estimate plain = estimate(camera), raised = estimate(camera, 2, 12, 1, 0.01F);
-  const Estimate spheres = estimate(camera, 2, 12, 1, 0.0F, 1e-6F);
+  const Estimate spheres = estimate(camera, 2, 12, 1, 0.0F, 1e-6F, false);
   const auto isRaised = [&](std::size_t i) {
     return std::isfinite((*plain.cloud)[i].z) && (*plain.cloud)[i].z > 0.01F;
   };
@@ -230,13 +237,132 @@ TEST(BoxLocalSurfaceEstimation, APointAboveTheRaisedHeightTakesItsOwnSphere) {
   EXPECT_GT(changed, 100U);  // the box tops took their cells' boxes without it
 }
 
+/// Normal and kappa bit for bit (NaN included); pcl::Normal's padding is not set.
+bool sameNormal(const pcl::Normal& a, const pcl::Normal& b) {
+  return std::memcmp(a.normal, b.normal, 3 * sizeof(float)) == 0 &&
+         std::memcmp(&a.curvature, &b.curvature, sizeof(float)) == 0;
+}
+
+TEST(BoxLocalSurfaceEstimation, AFloorBelowThePlaneTakesBoxesAmongItsLike) {
+  // The estimator given the plane z = 0.1: the floor lies 10 cm below it, beyond the gate
+  // along every ray. With boxes below the plane its points get, bit for bit, what they get
+  // when the plane is the floor's own (the same points in the same boxes); without, every
+  // point its sampled sphere, as when the floor lies 10 cm above the plane.
+  const Cloud camera = renderFloor();
+  const Estimate on = estimate(camera), below = estimate(camera, 2, 12, 1, 0.0F, 0.0F, true, 0.1F);
+  const Estimate no_boxes = estimate(camera, 2, 12, 1, 0.0F, 0.0F, false, 0.1F);
+  const Estimate spheres = estimate(camera, 2, 12, 1, 0.0F, 0.0F, true, -0.1F);
+  std::size_t boxes_differ = 0;
+  for (const auto i : *on.valid) {
+    ASSERT_EQ(below.counts[i], on.counts[i]) << "pixel " << i;
+    ASSERT_TRUE(sameNormal(below.normals[i], on.normals[i])) << "pixel " << i;
+    ASSERT_EQ(no_boxes.counts[i], spheres.counts[i]) << "pixel " << i;
+    ASSERT_TRUE(sameNormal(no_boxes.normals[i], spheres.normals[i])) << "pixel " << i;
+    boxes_differ += on.counts[i] != spheres.counts[i] ? 1 : 0;
+  }
+  EXPECT_GT(on.valid->size(), 20000U);
+  EXPECT_GT(boxes_differ, on.valid->size() / 2);  // boxes and spheres count differently
+}
+
+TEST(BoxLocalSurfaceEstimation, ABoxBelowThePlaneCountsEveryPointOfTheBox) {
+  // Every odd row of the floor pushed 1 cm back along its rays: beyond a 5 mm gate, below
+  // the plane. Those points take boxes among their like, and their |N_i| counts every
+  // point of the box (the even rows within the gate too): the bare floor's within 10 %,
+  // not half of it. Their normal is the floor's.
+  Cloud camera = renderFloor();
+  for (std::size_t v = 1; v < camera.height; v += 2) {
+    for (std::size_t u = 0; u < camera.width; ++u) {
+      auto& p = camera[v * camera.width + u];
+      if (std::isfinite(p.z)) p.getVector3fMap() *= 1.0F + 0.01F / p.getVector3fMap().norm();
+    }
+  }
+  const Estimate bare = estimate(renderFloor()), split = estimate(camera, 2, 12, 1, 0.0F, 0.005F);
+  std::size_t checked = 0;
+  for (const auto i : *split.valid) {
+    const int u = static_cast<int>(i) % kWidth, v = static_cast<int>(i) / kWidth;
+    const float ground_range = std::hypot((*bare.cloud)[i].x, (*bare.cloud)[i].y);
+    if (v % 2 == 0 || ground_range < 0.6F || ground_range > 2.5F || u < 30 || u >= kWidth - 30 ||
+        v < 20 || v >= kHeight - 20)
+      continue;
+    ASSERT_LT((*split.cloud)[i].z, -0.003F) << "pixel " << i;  // below, beyond the gate
+    const auto expected = static_cast<float>(bare.counts[i]);
+    EXPECT_NEAR(static_cast<float>(split.counts[i]), expected, 0.1F * expected) << "pixel " << i;
+    EXPECT_GT(split.normals[i].normal_z, 0.999F) << "pixel " << i;
+    ++checked;
+  }
+  EXPECT_GT(checked, 5000U);
+}
+
+TEST(BoxLocalSurfaceEstimation, ReusedOutputsHoldNothingOfTheLastFrame) {
+  // The pipeline reuses its normals frame after frame: a second compute over every third
+  // point leaves the other points with no normal and count 0, and gives the third points
+  // what a compute over them into fresh outputs gives.
+  Estimate e;
+  BoxLocalSurfaceEstimation<pcl::PointXYZL> box;
+  prepare(renderBoxes(0.002F), e, box);
+  box.computeAligned(e.normals, &e.counts);
+  auto thirds = pcl::make_shared<pcl::Indices>();
+  for (std::size_t k = 0; k < e.valid->size(); k += 3) thirds->push_back((*e.valid)[k]);
+  box.setIndices(thirds);
+  box.computeAligned(e.normals, &e.counts);
+  pcl::PointCloud<pcl::Normal> fresh;
+  std::vector<std::uint32_t> fresh_counts;
+  box.computeAligned(fresh, &fresh_counts);
+  std::vector<std::uint8_t> is_third(e.cloud->size(), 0);
+  for (const auto i : *thirds) is_third[i] = 1;
+  std::size_t answered = 0;
+  for (std::size_t i = 0; i < e.cloud->size(); ++i) {
+    if (is_third[i]) {
+      ASSERT_EQ(e.counts[i], fresh_counts[i]) << "pixel " << i;
+      ASSERT_TRUE(sameNormal(e.normals[i], fresh[i])) << "pixel " << i;
+      answered += std::isfinite(e.normals[i].normal_x) ? 1 : 0;
+    } else {
+      ASSERT_EQ(e.counts[i], 0U) << "pixel " << i;
+      ASSERT_TRUE(std::isnan(e.normals[i].normal_x) && std::isnan(e.normals[i].curvature))
+          << "pixel " << i;
+    }
+  }
+  EXPECT_GT(answered, thirds->size() / 2);
+}
+
+TEST(BoxLocalSurfaceEstimation, AFaceACoarseSphereRejectsKeepsThatAnswer) {
+  // With setDecisiveRejection(0.7, 0.08), a point beyond the gate above the plane (the tall
+  // box's face) whose coarse sphere (rows to 2 from the centre: what setSphereSamples(2)
+  // gives) has |m . n| < 0.7 or kappa > 0.08 keeps that sphere's answer bit for bit; every
+  // other point gets what it gets without.
+  const Cloud camera = renderBoxes(0.0F);
+  const Estimate plain = estimate(camera), coarse = estimate(camera, 2, 2);
+  Estimate e;
+  BoxLocalSurfaceEstimation<pcl::PointXYZL> box;
+  prepare(camera, e, box);
+  box.setDecisiveRejection(0.7F, 0.08F);
+  box.computeAligned(e.normals, &e.counts);
+  const Eigen::Vector3f camera_centre = kMount.translation();
+  std::size_t kept = 0;
+  for (const auto i : *e.valid) {
+    if (e.counts[i] == plain.counts[i] && sameNormal(e.normals[i], plain.normals[i])) continue;
+    ASSERT_EQ(e.counts[i], coarse.counts[i]) << "pixel " << i;
+    ASSERT_TRUE(sameNormal(e.normals[i], coarse.normals[i])) << "pixel " << i;
+    const pcl::Normal& m = e.normals[i];
+    EXPECT_TRUE(std::abs(m.normal_z) < 0.7F || m.curvature > 0.08F) << "pixel " << i;
+    // Beyond the gate (5 cm along the ray from z = 0), above the plane.
+    const Eigen::Vector3f p = (*e.cloud)[i].getVector3fMap(), ray = p - camera_centre;
+    const float along = std::max(0.05F * ray.norm(), std::abs(ray.z()));
+    EXPECT_GT(p.z() * ray.norm() / along, 0.05F) << "pixel " << i;
+    ++kept;
+  }
+  EXPECT_GT(kept, 100U);
+  EXPECT_GE(box.getDecisiveCount(), kept);
+  EXPECT_LT(box.getDecisiveCount(), box.getSphereCount());
+}
+
 TEST(BoxLocalSurfaceEstimation, RefinedPointsTakeFinerSpheres) {
   // refineWithSpheres gives each point that took its cell's box what a gate so tight that
   // every point takes its sampled sphere gives it, each point that took a sampled sphere the
   // exact sphere (step 1, every pixel), bit for bit, and leaves every other point alone.
   const Cloud camera = renderBoxes(0.002F);
-  const Estimate sampled = estimate(camera, 2, 12, 1, 0.0F, 1e-6F);
-  const Estimate exact = estimate(camera, 1, 0, 1, 0.0F, 1e-6F);
+  const Estimate sampled = estimate(camera, 2, 12, 1, 0.0F, 1e-6F, false);
+  const Estimate exact = estimate(camera, 1, 0, 1, 0.0F, 1e-6F, false);
   Estimate e;
   BoxLocalSurfaceEstimation<pcl::PointXYZL> box;
   prepare(camera, e, box);

@@ -416,6 +416,10 @@ void GreenSegPipeline::verify(GreenSegResult& result, bool organized) const {
     surface.setMinNeighbours(fewestNeededNeighbours(p));
     const RaisedRule raised = RaisedRule::of(p);  // its raised points take their own spheres
     surface.setRaisedHeight(raised.on() ? raised.height : 0.0F);
+    // Beyond doubt: 20 degrees of tilt past Eq. 14's bound (45.6 degrees at Table 2's
+    // rho_min), or kappa 0.03 past Eq. 16's; the point is refined exactly at a label change.
+    surface.setDecisiveRejection(static_cast<float>(p.rho_min - kDecisiveRhoMargin),
+                                 static_cast<float>(p.kappa_max + kDecisiveKappaMargin));
     surface.setNumberOfThreads(static_cast<unsigned int>(p.frame_threads));
     surface.setProjection(ws.projection);
     surface.setGroundPlane(result.plane);

@@ -43,6 +43,13 @@ namespace pcl_greenseg {
 ///   structure-of-arrays copies of the cloud, eight at a time (SphereRowMoments). A box
 ///   over all points would be a strip of ground with a slice of the object, whose fit is a
 ///   gentle ramp where the sphere sees the object's face.
+/// - **What lies beyond the gate, by side.** Below the plane nothing stands on the ground:
+///   a point there beyond the gate is the floor seen through depth noise at a grazing
+///   angle, or a dip, so it takes a box among the points beyond the gate below the plane
+///   (a second layer of the table; setBelowPlaneBoxes). Above it stand the objects: a point
+///   there first takes a coarse sphere (about 5 rows), and where that rejects it beyond
+///   doubt (an object's face: setDecisiveRejection) that is its answer; else the sampled
+///   sphere decides. Both are refined like the others where a label changes.
 /// - **One box per cell.** The pixels of a 2 x 2 cell share the box of the first of them in
 ///   index order that needs it: boxes are 7-30 pixels wide at Table 2's r, so a pixel's
 ///   shift changes them by a few per cent. Spheres are not shared (a cell on a flat top's
@@ -85,9 +92,21 @@ class BoxLocalSurfaceEstimation : public pcl::Feature<PointT, pcl::Normal> {
   /// runs of whole cell rows, so every cell's box is still that of its first pixel in index
   /// order: the output is the same bit for bit whatever the number.
   void setNumberOfThreads(unsigned int threads) { threads_ = threads; }
+  /// Points beyond the gate below the plane take a box among their like (default true);
+  /// false: their sampled spheres, as above the plane.
+  void setBelowPlaneBoxes(bool below_boxes) { below_boxes_ = below_boxes; }
+  /// A point beyond the gate above the plane whose coarse sphere gives |m . n| < rho or
+  /// kappa > kappa keeps that answer instead of taking the sampled sphere; the pipeline
+  /// sets values well inside Eqs. 14 and 16's rejections (rho < 0 = off, the default).
+  void setDecisiveRejection(float rho, float kappa) {
+    decisive_rho_ = rho;
+    decisive_kappa_ = kappa;
+  }
   /// Boxes (at most one per 2 x 2 cell) and spheres computed in the last compute.
   std::size_t getBoxCount() const { return box_count_; }
   std::size_t getSphereCount() const { return sphere_count_; }
+  /// Of those, the coarse spheres that rejected their point beyond doubt.
+  std::size_t getDecisiveCount() const { return decisive_count_; }
 
   /// As LocalSurfaceEstimation::computeAligned: one normal (and count) per input point.
   void computeAligned(pcl::PointCloud<pcl::Normal>& normals,
@@ -106,9 +125,20 @@ class BoxLocalSurfaceEstimation : public pcl::Feature<PointT, pcl::Normal> {
   void computeFeature(PointCloudOut& output) override;
 
  private:
-  static constexpr int kCell = 2;           ///< pixels per cell side
-  static constexpr int kChannels = 10;      ///< n, x, y, z, xx, xy, xz, yy, yz, zz
-  static constexpr int kEntry = kChannels;  ///< the gated points' moments
+  static constexpr int kCell = 2;       ///< pixels per cell side
+  static constexpr int kChannels = 10;  ///< n, x, y, z, xx, xy, xz, yy, yz, zz
+  /// The table's layers: the points within the gate, those beyond it below the plane.
+  static constexpr int kMaxLayers = 2;
+  /// With two layers, an entry's last value: the count of the points beyond the gate above
+  /// the plane (for the count of a box below it).
+  static constexpr std::size_t kAboveCount = kMaxLayers * kChannels;
+  std::size_t entrySize() const {
+    return static_cast<std::size_t>(layers_) * kChannels + (layers_ > 1 ? 1 : 0);
+  }
+  /// Rows from a coarse sphere's centre to its window's edge (setDecisiveRejection).
+  static constexpr int kDecisiveSamples = 2;
+  /// valid_ per pixel.
+  enum State : std::uint8_t { kNone = 0, kAboveGate = 1, kBelowGate = 2, kWithinGate = 3 };
 
   struct Answer {
     pcl::Normal normal;
@@ -133,8 +163,13 @@ class BoxLocalSurfaceEstimation : public pcl::Feature<PointT, pcl::Normal> {
   float rayDistance(const Eigen::Vector3f& p) const {
     return offAlongRay(p, plane_.normal, -plane_.d * plane_.normal);
   }
-  /// The box of point i among the gated points.
-  void estimateBox(pcl::index_t i, Answer& answer) const;
+  /// The box of point i among the points of a layer (0 within the gate, 1 below it).
+  void estimateBox(pcl::index_t i, Answer& answer, int layer) const;
+  bool rejectsBeyondDoubt(const Answer& answer) const {
+    return std::isfinite(answer.normal.normal_x) &&
+           (std::abs(answer.normal.getNormalVector3fMap().dot(plane_.normal)) < decisive_rho_ ||
+            answer.normal.curvature > decisive_kappa_);
+  }
   /// Eq. 10's sphere of point i over every step-th row of its window (at least min_step,
   /// coarser beyond samples_per_half rows from the centre; 0 = never) and every second
   /// pixel of a row (every one at step 1).
@@ -154,20 +189,23 @@ class BoxLocalSurfaceEstimation : public pcl::Feature<PointT, pcl::Normal> {
   OrganizedProjection projection_;
   GroundPlane plane_;
   float raised_height_ = 0.0F;
-  std::size_t box_count_ = 0, sphere_count_ = 0;
+  bool below_boxes_ = true;
+  float decisive_rho_ = -1.0F, decisive_kappa_ = 0.0F;
+  std::size_t box_count_ = 0, sphere_count_ = 0, decisive_count_ = 0;
   unsigned int threads_ = 1;
   ThreadTeam team_;                                          ///< kept for the next frame
   std::array<std::size_t, kMaxThreadTeam + 1> run_start_{};  ///< k where each thread's run starts
-  std::array<std::size_t, kMaxThreadTeam> run_boxes_{}, run_spheres_{};
+  std::array<std::size_t, kMaxThreadTeam> run_boxes_{}, run_spheres_{}, run_decisive_{};
 
   // Per-frame state, reused across frames.
-  std::vector<std::uint8_t> valid_;  ///< per pixel: 0 none, 1 valid, 3 valid and near the plane
+  std::vector<std::uint8_t> valid_;  ///< per pixel, a State
   /// Per row, the x (y, z) of its even columns, then of its odd ones; kFar where not valid.
   std::vector<float> soa_x_, soa_y_, soa_z_;
-  std::vector<double> table_;       ///< (cells_u + 1) x (cells_v + 1) x kEntry
+  std::vector<double> table_;       ///< (cells_u + 1) x (cells_v + 1) x entrySize()
   std::vector<double> row_;         ///< one row of cells' sums while building
-  std::vector<Answer> answers_;     ///< per cell: its box
-  std::vector<std::uint8_t> done_;  ///< per cell: its box answered
+  std::vector<Answer> answers_;     ///< per cell and layer: its box
+  std::vector<std::uint8_t> done_;  ///< per cell: bit l, its box of layer l answered
+  int layers_ = 1;                  ///< in this frame's table: 2 when points lie below
   /// Per point, what refineWithSpheres would do: nothing (kFinal: no answer, or refined
   /// already), take a sampled sphere (kBoxed), or the exact one (kSampled).
   enum Refinement : std::uint8_t { kFinal = 0, kBoxed = 1, kSampled = 2 };

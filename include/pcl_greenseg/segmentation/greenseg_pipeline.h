@@ -91,6 +91,9 @@ class GreenSegPipeline {
   /// sphere misjudge a narrow face.
   void refineBoxBoundary(GreenSegResult& result) const;
   static constexpr int kMaxBoundaryPasses = 8;
+  /// search = box: how far inside Eqs. 14 and 16's rejections a coarse sphere must lie to
+  /// answer a point beyond the gate (BoxLocalSurfaceEstimation::setDecisiveRejection).
+  static constexpr double kDecisiveRhoMargin = 0.2, kDecisiveKappaMargin = 0.03;
   /// Eqs. 10-19 on the organized path or the kd-tree reference.
   void verify(GreenSegResult& result, bool organized) const;
   void fuse(GreenSegResult& result) const;

@@ -25,12 +25,24 @@ bool BoxLocalSurfaceEstimation<PointT>::initCompute() {
   }
   const auto& cloud = *this->input_;
   gate_used_ = gate_ > 0.0F ? gate_ : static_cast<float>(this->search_radius_);
-  valid_.assign(cloud.size(), 0);
+  valid_.assign(cloud.size(), kNone);
   camera_centre_ = projection_.cloudToCamera().inverse().translation();
+  std::size_t below = 0;
   surface_detail::forEachSurfacePoint(cloud, surface_indices_, [&](std::size_t i) {
     const Eigen::Vector3f p = cloud[i].getVector3fMap();
-    if (p.allFinite()) valid_[i] = rayDistance(p) <= gate_used_ ? 3 : 1;
+    if (!p.allFinite()) return;
+    if (rayDistance(p) <= gate_used_) {
+      valid_[i] = kWithinGate;
+    } else if (plane_.signedDistance(p) < 0.0F) {
+      valid_[i] = kBelowGate;
+      ++below;
+    } else {
+      valid_[i] = kAboveGate;
+    }
   });
+  // The second layer only where it can answer a box: on a table scene almost nothing lies
+  // beyond the gate below the plane, and the layer would double the table's work.
+  layers_ = below_boxes_ && below >= static_cast<std::size_t>(std::max(min_neighbours_, 1)) ? 2 : 1;
   buildSphereCopies();
   // Any orthonormal basis of the plane: the box's half widths are the norms of the
   // projection's Jacobian rows on the plane, which do not depend on the basis.
@@ -39,7 +51,7 @@ bool BoxLocalSurfaceEstimation<PointT>::initCompute() {
   tangent_v_ = n.cross(tangent_u_).normalized();
   buildTables();
   const std::size_t cells = static_cast<std::size_t>(cells_u_) * cells_v_;
-  answers_.resize(cells);
+  answers_.resize(cells * kMaxLayers);
   done_.assign(cells, 0);
   refinement_.assign(cloud.size(), kFinal);
   return true;
@@ -71,10 +83,11 @@ void BoxLocalSurfaceEstimation<PointT>::buildTables() {
   const int width = static_cast<int>(cloud.width), height = static_cast<int>(cloud.height);
   cells_u_ = (width + kCell - 1) / kCell;
   cells_v_ = (height + kCell - 1) / kCell;
-  const std::size_t stride = static_cast<std::size_t>(cells_u_ + 1) * kEntry;
+  const std::size_t entry = entrySize();
+  const std::size_t stride = static_cast<std::size_t>(cells_u_ + 1) * entry;
   table_.resize(stride * (cells_v_ + 1));
   std::fill_n(table_.begin(), stride, 0.0);
-  row_.resize(static_cast<std::size_t>(cells_u_) * kEntry);
+  row_.resize(static_cast<std::size_t>(cells_u_) * entry);
   // Moments about a point of the frame: double keeps the box covariances' cancellation
   // (|p| ~ metres, spreads ~ millimetres) far below the noise.
   origin_.setZero();
@@ -90,25 +103,31 @@ void BoxLocalSurfaceEstimation<PointT>::buildTables() {
     for (int v = cv * kCell; v < v_end; ++v) {
       const std::size_t row_start = static_cast<std::size_t>(v) * width;
       for (int u = 0; u < width; ++u) {
-        if (valid_[row_start + u] != 3) continue;  // the gated points only
+        const std::uint8_t state = valid_[row_start + u];
+        const int layer = state == kWithinGate ? 0 : state == kBelowGate && layers_ > 1 ? 1 : -1;
+        if (layer < 0) {
+          if (state == kAboveGate && layers_ > 1)
+            row_[static_cast<std::size_t>(u / kCell) * entry + kAboveCount] += 1.0;
+          continue;
+        }
         const Eigen::Vector3d q =
             cloud[row_start + u].getVector3fMap().template cast<double>() - origin_;
         const double m[kChannels] = {1.0,           q.x(),         q.y(),         q.z(),
                                      q.x() * q.x(), q.x() * q.y(), q.x() * q.z(), q.y() * q.y(),
                                      q.y() * q.z(), q.z() * q.z()};
-        double* s = &row_[static_cast<std::size_t>(u / kCell) * kEntry];
+        double* s = &row_[static_cast<std::size_t>(u / kCell) * entry + layer * kChannels];
         for (int c = 0; c < kChannels; ++c) s[c] += m[c];
       }
     }
     const double* above = &table_[static_cast<std::size_t>(cv) * stride];
     double* here = &table_[static_cast<std::size_t>(cv + 1) * stride];
-    std::fill_n(here, kEntry, 0.0);
-    double running[kEntry] = {};
+    std::fill_n(here, entry, 0.0);
+    double running[kMaxLayers * kChannels + 1] = {};
     for (int cu = 0; cu < cells_u_; ++cu) {
-      const double* s = &row_[static_cast<std::size_t>(cu) * kEntry];
-      double* out = here + static_cast<std::size_t>(cu + 1) * kEntry;
-      const double* up = above + static_cast<std::size_t>(cu + 1) * kEntry;
-      for (int c = 0; c < kEntry; ++c) {
+      const double* s = &row_[static_cast<std::size_t>(cu) * entry];
+      double* out = here + static_cast<std::size_t>(cu + 1) * entry;
+      const double* up = above + static_cast<std::size_t>(cu + 1) * entry;
+      for (std::size_t c = 0; c < entry; ++c) {
         running[c] += s[c];
         out[c] = up[c] + running[c];
       }
@@ -117,7 +136,8 @@ void BoxLocalSurfaceEstimation<PointT>::buildTables() {
 }
 
 template <typename PointT>
-void BoxLocalSurfaceEstimation<PointT>::estimateBox(pcl::index_t i, Answer& answer) const {
+void BoxLocalSurfaceEstimation<PointT>::estimateBox(pcl::index_t i, Answer& answer,
+                                                    int layer) const {
   answer.normal = surface_detail::noNormal();
   answer.count = 0;
   const auto& cloud = *this->input_;
@@ -167,15 +187,22 @@ void BoxLocalSurfaceEstimation<PointT>::estimateBox(pcl::index_t i, Answer& answ
   cv0 = std::max(cv0, 0);
   cu1 = std::min(cu1, cells_u_ - 1);
   cv1 = std::min(cv1, cells_v_ - 1);
-  const std::size_t stride = static_cast<std::size_t>(cells_u_ + 1) * kEntry;
-  const double* a = &table_[static_cast<std::size_t>(cv0) * stride + std::size_t(cu0) * kEntry];
-  const double* b = &table_[static_cast<std::size_t>(cv0) * stride + std::size_t(cu1 + 1) * kEntry];
-  const double* e = &table_[static_cast<std::size_t>(cv1 + 1) * stride + std::size_t(cu0) * kEntry];
+  const std::size_t entry = entrySize();
+  const std::size_t stride = static_cast<std::size_t>(cells_u_ + 1) * entry;
+  const double* a = &table_[static_cast<std::size_t>(cv0) * stride + std::size_t(cu0) * entry];
+  const double* b = &table_[static_cast<std::size_t>(cv0) * stride + std::size_t(cu1 + 1) * entry];
+  const double* e = &table_[static_cast<std::size_t>(cv1 + 1) * stride + std::size_t(cu0) * entry];
   const double* d =
-      &table_[static_cast<std::size_t>(cv1 + 1) * stride + std::size_t(cu1 + 1) * kEntry];
+      &table_[static_cast<std::size_t>(cv1 + 1) * stride + std::size_t(cu1 + 1) * entry];
+  const auto box = [&](std::size_t k) { return d[k] - b[k] - e[k] + a[k]; };
+  const std::size_t at = static_cast<std::size_t>(layer) * kChannels;
   double sums[kChannels];
-  for (int k = 0; k < kChannels; ++k) sums[k] = d[k] - b[k] - e[k] + a[k];
-  answer.count = static_cast<std::uint32_t>(std::lround(std::max(0.0, sums[0] * count_scale)));
+  for (int k = 0; k < kChannels; ++k) sums[k] = box(at + k);
+  // |N_i| of a point below the gate counts every valid point of the box: the noise that
+  // spread the floor over the gate's three sides does not thin it (the density rule of
+  // -profile field would call it noise).
+  const double all = layer == 0 ? sums[0] : sums[0] + box(0) + box(kAboveCount);
+  answer.count = static_cast<std::uint32_t>(std::lround(std::max(0.0, all * count_scale)));
   if (answer.count < static_cast<std::uint32_t>(std::max(min_neighbours_, 0))) return;
   if (!surface_detail::surfaceOfMoments(sums, answer.normal)) return;  // Eqs. 11, 12
   answer.mean = (origin_ + Eigen::Vector3d(sums[1], sums[2], sums[3]) / sums[0]).cast<float>();
@@ -256,7 +283,7 @@ void BoxLocalSurfaceEstimation<PointT>::estimateAll(Write write) {
   }
   run_start_[threads] = indices.size();
   team_.run(threads, [&](std::size_t t) {
-    std::size_t boxes = 0, spheres = 0;
+    std::size_t boxes = 0, spheres = 0, decisive = 0;
     for (std::size_t k = run_start_[t]; k < run_start_[t + 1]; ++k) {
       const pcl::index_t i = indices[k];
       const Eigen::Vector3f p = cloud[i].getVector3fMap();
@@ -268,41 +295,59 @@ void BoxLocalSurfaceEstimation<PointT>::estimateAll(Write write) {
           (static_cast<std::size_t>(i) / width / kCell) * cells_u_ + (i % width) / kCell;
       // A point within the gate takes its box among the gated points when it lies on the
       // surface that box found (within half the gate along its ray). Off it (the foot of a
-      // wall, a rail a few centimetres high), and beyond the gate (the lower part of an
-      // object, which the base band takes in), no box stands for its sphere: a box over all
-      // points is a strip of ground with a slice of the object, whose fit is a gentle ramp
-      // where the sphere sees the object's face. Those points take Eq. 10's sphere itself,
-      // sampled.
-      if (valid_[i] == 3 && !(raised_height_ > 0.0F && plane_.signedDistance(p) > raised_height_)) {
-        Answer& gated = answers_[cell];
-        if (!(done_[cell] & 1U)) {
-          done_[cell] |= 1U;
-          estimateBox(i, gated);
+      // wall, a rail a few centimetres high), and beyond the gate above the plane (the lower
+      // part of an object, which the base band takes in), no box stands for its sphere: a
+      // box over all points is a strip of ground with a slice of the object, whose fit is a
+      // gentle ramp where the sphere sees the object's face. Those points take Eq. 10's
+      // sphere itself, sampled. Below the plane nothing stands: a point beyond the gate
+      // there takes a box among its like, on the same terms.
+      const std::uint8_t state = valid_[i];
+      const bool raised = raised_height_ > 0.0F && plane_.signedDistance(p) > raised_height_;
+      const int layer = state == kWithinGate ? 0 : state == kBelowGate && layers_ > 1 ? 1 : -1;
+      if (layer >= 0 && !raised) {
+        Answer& box = answers_[cell * kMaxLayers + static_cast<std::size_t>(layer)];
+        const auto bit = static_cast<std::uint8_t>(1U << layer);
+        if (!(done_[cell] & bit)) {
+          done_[cell] |= bit;
+          estimateBox(i, box, layer);
           ++boxes;
         }
-        if (std::isfinite(gated.normal.normal_x) &&
-            offAlongRay(p, gated.normal.getNormalVector3fMap(), gated.mean) <=
+        if (std::isfinite(box.normal.normal_x) &&
+            offAlongRay(p, box.normal.getNormalVector3fMap(), box.mean) <=
                 kOnSurface * gate_used_) {
           refinement_[i] = kBoxed;
-          write(k, i, gated.normal, gated.count);
+          write(k, i, box.normal, box.count);
           continue;
         }
       }
       // Each its own: a sphere shared by a cell joins a flat top to the floor through the
       // cells on its rim, which take the answer of a pixel on the top.
       Answer sphere;
+      ++spheres;
+      if (state == kAboveGate && decisive_rho_ >= 0.0F) {
+        // Most of these are an object's face, which five rows of the sphere already reject
+        // beyond doubt; the rest take the sampled sphere. Refined exactly either way.
+        estimateSphere(i, sphere, sphere_step_, kDecisiveSamples);
+        if (rejectsBeyondDoubt(sphere)) {
+          refinement_[i] = kSampled;
+          ++decisive;
+          write(k, i, sphere.normal, sphere.count);
+          continue;
+        }
+      }
       estimateSampledSphere(i, sphere);
       refinement_[i] = sphere_step_ == 1 && sphere_samples_ == 0 ? kFinal : kSampled;
-      ++spheres;
       write(k, i, sphere.normal, sphere.count);
     }
     run_boxes_[t] = boxes;
     run_spheres_[t] = spheres;
+    run_decisive_[t] = decisive;
   });
-  box_count_ = sphere_count_ = 0;
+  box_count_ = sphere_count_ = decisive_count_ = 0;
   for (std::size_t t = 0; t < threads; ++t) {
     box_count_ += run_boxes_[t];
     sphere_count_ += run_spheres_[t];
+    decisive_count_ += run_decisive_[t];
   }
 }
 
@@ -316,9 +361,13 @@ void BoxLocalSurfaceEstimation<PointT>::computeFeature(PointCloudOut& output) {
 template <typename PointT>
 void BoxLocalSurfaceEstimation<PointT>::computeAligned(pcl::PointCloud<pcl::Normal>& normals,
                                                        std::vector<std::uint32_t>* counts) {
-  surface_detail::resetAligned(this->input_.get(), normals, counts);
-  box_count_ = sphere_count_ = 0;
-  if (!initCompute()) return;
+  box_count_ = sphere_count_ = decisive_count_ = 0;
+  if (!initCompute()) {
+    surface_detail::resetAligned(this->input_.get(), normals, counts);
+    return;
+  }
+  // estimateAll writes every index, so only the points between them need resetting.
+  surface_detail::resetAlignedBetween(this->input_.get(), normals, counts, this->indices_.get());
   estimateAll([&](std::size_t, pcl::index_t i, const pcl::Normal& normal, std::uint32_t count) {
     normals[i] = normal;
     if (counts) (*counts)[i] = count;

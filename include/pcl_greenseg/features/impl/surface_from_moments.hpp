@@ -102,6 +102,41 @@ void resetAligned(const pcl::PointCloud<PointT>* input, pcl::PointCloud<pcl::Nor
   if (counts) counts->assign(n, 0);
 }
 
+/// As resetAligned, for an estimator that writes every one of `written` (sorted, unique)
+/// itself: only the points between them are set, half the traffic of a 640x480 frame's
+/// 10 MB of normals. Unsorted indices take the full reset.
+template <typename PointT>
+void resetAlignedBetween(const pcl::PointCloud<PointT>* input,
+                         pcl::PointCloud<pcl::Normal>& normals, std::vector<std::uint32_t>* counts,
+                         const pcl::Indices* written) {
+  if (!input || !written || !std::is_sorted(written->begin(), written->end()) ||
+      std::adjacent_find(written->begin(), written->end()) != written->end()) {
+    resetAligned(input, normals, counts);
+    return;
+  }
+  const std::size_t n = input->size();
+  normals.resize(n);
+  if (counts) counts->resize(n);
+  normals.width = input->width;
+  normals.height = input->height;
+  normals.header = input->header;
+  const pcl::Normal none = noNormal();
+  std::size_t from = 0;
+  const auto fillTo = [&](std::size_t to) {
+    std::fill(normals.begin() + static_cast<std::ptrdiff_t>(from),
+              normals.begin() + static_cast<std::ptrdiff_t>(to), none);
+    if (counts)
+      std::fill(counts->begin() + static_cast<std::ptrdiff_t>(from),
+                counts->begin() + static_cast<std::ptrdiff_t>(to), 0U);
+  };
+  for (const auto i : *written) {
+    if (i < 0 || static_cast<std::size_t>(i) >= n) continue;
+    fillTo(static_cast<std::size_t>(i));
+    from = static_cast<std::size_t>(i) + 1;
+  }
+  fillTo(n);
+}
+
 }  // namespace surface_detail
 
 }  // namespace pcl_greenseg
