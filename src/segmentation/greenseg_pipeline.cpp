@@ -131,6 +131,7 @@ struct GreenSegPipeline::Workspace {
   pcl::IndicesPtr kappa_candidates = pcl::make_shared<pcl::Indices>();
   pcl::IndicesPtr halo_points = pcl::make_shared<pcl::Indices>();
   std::vector<std::uint8_t> boundary_state;  ///< per pixel: the box path's boundary pass
+  std::vector<std::uint8_t> boundary_rows, boundary_near;  ///< its states ORed over squares
   pcl::Indices boundary;
   pcl::IndicesPtr refined = pcl::make_shared<pcl::Indices>();
   pcl::IndicesPtr refined_rho = pcl::make_shared<pcl::Indices>();
@@ -395,6 +396,28 @@ Decisions decisionsOf(const GreenSegParameters& p) {
   return decisions;
 }
 
+/// near[i] = the OR of `states` over the square of side 2 reach + 1 around pixel i (clipped
+/// to the image), by rows then by columns: one pass each, no per-pixel window.
+void orOverSquares(const std::vector<std::uint8_t>& states, int width, int height, int reach,
+                   std::vector<std::uint8_t>& rows, std::vector<std::uint8_t>& near) {
+  rows.assign(states.size(), 0);
+  near.assign(states.size(), 0);
+  for (int v = 0; v < height; ++v) {
+    const std::uint8_t* in = states.data() + static_cast<std::size_t>(v) * width;
+    std::uint8_t* out = rows.data() + static_cast<std::size_t>(v) * width;
+    for (int u = 0; u < width; ++u)
+      for (int x = std::max(0, u - reach); x <= std::min(width - 1, u + reach); ++x)
+        out[u] |= in[x];
+  }
+  for (int v = 0; v < height; ++v) {
+    std::uint8_t* out = near.data() + static_cast<std::size_t>(v) * width;
+    for (int y = std::max(0, v - reach); y <= std::min(height - 1, v + reach); ++y) {
+      const std::uint8_t* in = rows.data() + static_cast<std::size_t>(y) * width;
+      for (int u = 0; u < width; ++u) out[u] |= in[u];
+    }
+  }
+}
+
 }  // namespace
 
 void GreenSegPipeline::verify(GreenSegResult& result, bool organized) const {
@@ -531,17 +554,12 @@ void GreenSegPipeline::refineBoxBoundary(GreenSegResult& result) const {
   const auto opposite = [](std::uint8_t state) {
     return state == kCandidate ? kBlocker : state == kBlocker ? kCandidate : kNone;
   };
-  const auto pushIfOpposite = [&](pcl::index_t i, std::uint8_t state) {
-    const std::uint8_t other = opposite(state);
-    if (other == kNone) return;
-    forSquare(i, [&](pcl::index_t j) {
-      if (ws.boundary_state[j] != other) return false;
-      ws.boundary.push_back(i);
-      return true;
-    });
-  };
+  // The first side of every change at once: which states lie within reach of each pixel
+  // (the states are bits: kCandidate 1, kBlocker 2).
+  orOverSquares(ws.boundary_state, width, height, reach, ws.boundary_rows, ws.boundary_near);
   ws.boundary.clear();
-  for (const auto i : *ws.base_ground) pushIfOpposite(i, ws.boundary_state[i]);
+  for (const auto i : *ws.base_ground)
+    if (ws.boundary_near[i] & opposite(ws.boundary_state[i])) ws.boundary.push_back(i);
   // A point whose sphere turns it puts its neighbours on the other side in question in
   // turn: on until no sphere turns one (or kMaxBoundaryPasses).
   for (int pass = 0; pass < kMaxBoundaryPasses && !ws.boundary.empty(); ++pass) {
