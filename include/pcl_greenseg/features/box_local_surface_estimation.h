@@ -17,9 +17,10 @@
 namespace pcl_greenseg {
 
 /// The real-time path of LocalSurfaceEstimation (Eqs. 10-12, 15) for organized clouds: the
-/// same outputs — normal m_i (up), kappa_i as `curvature`, |N_i| — from box sums, with no
-/// sphere test at all. Its contract is quality (labels measured against the exact organized
-/// path), not bit-exactness.
+/// same outputs — normal m_i (up), kappa_i as `curvature`, |N_i| — from box sums wherever a
+/// box can stand for Eq. 10's sphere, and from the sphere, sampled, where none can. Its
+/// contract is quality (labels measured against the exact organized path), not
+/// bit-exactness.
 ///
 /// - **The box stands for the disk.** Around a point, the sphere of Eq. 10 cuts the ground
 ///   in a disk of radius r. The box is the image rectangle whose half widths are setBoxSide
