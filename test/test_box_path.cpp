@@ -293,6 +293,45 @@ TEST(BoxLocalSurfaceEstimation, ABoxBelowThePlaneCountsEveryPointOfTheBox) {
   EXPECT_GT(checked, 5000U);
 }
 
+TEST(BoxLocalSurfaceEstimation, AWideBoxStandsForItsBlock) {
+  // With setWideBoxShare(8) (the default) a box at least 8 pixels from its centre to each
+  // edge serves its whole 4 x 4 pixel block: every point's answer is, bit for bit, the
+  // answer of a pixel of its block without sharing, fewer boxes are computed, and near the
+  // camera many points take another pixel's box. With 0 nothing is shared.
+  const Cloud camera = renderBoxes(0.002F);
+  const auto run = [&](float share, Estimate& e, std::size_t& boxes) {
+    BoxLocalSurfaceEstimation<pcl::PointXYZL> box;
+    prepare(camera, e, box);
+    box.setWideBoxShare(share);
+    box.computeAligned(e.normals, &e.counts);
+    boxes = box.getBoxCount();
+  };
+  Estimate shared, own, off;
+  std::size_t shared_boxes = 0, own_boxes = 0, off_boxes = 0;
+  run(8.0F, shared, shared_boxes);
+  run(0.0F, own, own_boxes);
+  run(1e9F, off, off_boxes);
+  std::size_t moved = 0;
+  for (const auto i : *own.valid) {
+    ASSERT_EQ(off.counts[i], own.counts[i]) << "pixel " << i;
+    ASSERT_TRUE(sameNormal(off.normals[i], own.normals[i])) << "pixel " << i;
+    if (shared.counts[i] == own.counts[i] && sameNormal(shared.normals[i], own.normals[i]))
+      continue;
+    const int u0 = static_cast<int>(i) % kWidth / 4 * 4, v0 = static_cast<int>(i) / kWidth / 4 * 4;
+    bool found = false;
+    for (int v = v0; v < std::min(v0 + 4, kHeight) && !found; ++v)
+      for (int u = u0; u < std::min(u0 + 4, kWidth) && !found; ++u) {
+        const std::size_t j = static_cast<std::size_t>(v) * kWidth + u;
+        found = shared.counts[i] == own.counts[j] && sameNormal(shared.normals[i], own.normals[j]);
+      }
+    ASSERT_TRUE(found) << "pixel " << i << ": no pixel of its block has its answer";
+    ++moved;
+  }
+  EXPECT_GT(moved, 1000U);
+  EXPECT_LT(shared_boxes, own_boxes * 9 / 10);  // near the camera; far boxes are narrow
+  EXPECT_EQ(off_boxes, own_boxes);
+}
+
 TEST(BoxLocalSurfaceEstimation, ReusedOutputsHoldNothingOfTheLastFrame) {
   // The pipeline reuses its normals frame after frame: a second compute over every third
   // point leaves the other points with no normal and count 0, and gives the third points

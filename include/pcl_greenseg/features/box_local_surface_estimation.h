@@ -53,8 +53,11 @@ namespace pcl_greenseg {
 ///   sphere decides. Both are refined like the others where a label changes.
 /// - **One box per cell.** The pixels of a 2 x 2 cell share the box of the first of them in
 ///   index order that needs it: boxes are 7-30 pixels wide at Table 2's r, so a pixel's
-///   shift changes them by a few per cent. Spheres are not shared (a cell on a flat top's
-///   rim would take the answer of a pixel on the top and join it to the floor).
+///   shift changes them by a few per cent. A box at least setWideBoxShare (8) pixels from
+///   its centre to each edge also stands for the other cells of its 4 x 4 pixel block (the
+///   first box of the block, for the points on its surface): a shift of at most 3 pixels. Spheres
+///   are not shared (a cell on a flat top's rim would take the answer of a pixel on the top and
+///   join it to the floor).
 ///
 /// Work buffers persist between calls: frames of one size allocate nothing.
 template <typename PointT>
@@ -96,6 +99,9 @@ class BoxLocalSurfaceEstimation : public pcl::Feature<PointT, pcl::Normal> {
   /// Points beyond the gate below the plane take a box among their like (default true);
   /// false: their sampled spheres, as above the plane.
   void setBelowPlaneBoxes(bool below_boxes) { below_boxes_ = below_boxes; }
+  /// The first box of a 4 x 4 pixel block stands for the block's other cells when both its
+  /// half widths are at least this many pixels (default 8; 0 = every cell its own box).
+  void setWideBoxShare(float half_width_px) { wide_box_px_ = half_width_px; }
   /// A point beyond the gate above the plane whose coarse sphere gives |m . n| < rho or
   /// kappa > kappa keeps that answer instead of taking the sampled sphere; the pipeline
   /// sets values well inside Eqs. 14 and 16's rejections (rho < 0 = off, the default).
@@ -127,6 +133,7 @@ class BoxLocalSurfaceEstimation : public pcl::Feature<PointT, pcl::Normal> {
 
  private:
   static constexpr int kCell = 2;       ///< pixels per cell side
+  static constexpr int kBlock = 4;      ///< pixels per side of the block a wide box serves
   static constexpr int kChannels = 10;  ///< n, x, y, z, xx, xy, xz, yy, yz, zz
   /// The table's layers: the points within the gate, those beyond it below the plane.
   static constexpr int kMaxLayers = 2;
@@ -145,6 +152,7 @@ class BoxLocalSurfaceEstimation : public pcl::Feature<PointT, pcl::Normal> {
     pcl::Normal normal;
     std::uint32_t count = 0;
     Eigen::Vector3f mean = Eigen::Vector3f::Zero();  ///< of the box's points
+    float half_width = 0.0F;                         ///< [pixels] the box's smaller half width
   };
   static constexpr float kOnSurface = 0.5F;  ///< share of the gate: on the box's surface
 
@@ -191,6 +199,7 @@ class BoxLocalSurfaceEstimation : public pcl::Feature<PointT, pcl::Normal> {
   GroundPlane plane_;
   float raised_height_ = 0.0F;
   bool below_boxes_ = true;
+  float wide_box_px_ = 8.0F;
   float decisive_rho_ = -1.0F, decisive_kappa_ = 0.0F;
   std::size_t box_count_ = 0, sphere_count_ = 0, decisive_count_ = 0;
   unsigned int threads_ = 1;
@@ -202,11 +211,14 @@ class BoxLocalSurfaceEstimation : public pcl::Feature<PointT, pcl::Normal> {
   std::vector<std::uint8_t> valid_;  ///< per pixel, a State
   /// Per row, the x (y, z) of its even columns, then of its odd ones; kFar where not valid.
   std::vector<float> soa_x_, soa_y_, soa_z_;
-  std::vector<double> table_;       ///< (cells_u + 1) x (cells_v + 1) x entrySize()
-  std::vector<double> row_;         ///< one row of cells' sums while building
-  std::vector<Answer> answers_;     ///< per cell and layer: its box
-  std::vector<std::uint8_t> done_;  ///< per cell: bit l, its box of layer l answered
-  int layers_ = 1;                  ///< in this frame's table: 2 when points lie below
+  std::vector<double> table_;             ///< (cells_u + 1) x (cells_v + 1) x entrySize()
+  std::vector<double> row_;               ///< one row of cells' sums while building
+  std::vector<Answer> answers_;           ///< per cell and layer: its box
+  std::vector<std::uint8_t> done_;        ///< per cell: bit l, its box of layer l answered
+  std::vector<Answer> block_answers_;     ///< per 4 x 4 block and layer: its first box
+  std::vector<std::uint8_t> block_done_;  ///< per block: bit l, that box of layer l set
+  int blocks_u_ = 0;
+  int layers_ = 1;  ///< in this frame's table: 2 when points lie below
   /// Per point, what refineWithSpheres would do: nothing (kFinal: no answer, or refined
   /// already), take a sampled sphere (kBoxed), or the exact one (kSampled).
   enum Refinement : std::uint8_t { kFinal = 0, kBoxed = 1, kSampled = 2 };

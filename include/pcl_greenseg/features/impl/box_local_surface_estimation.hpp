@@ -53,6 +53,10 @@ bool BoxLocalSurfaceEstimation<PointT>::initCompute() {
   const std::size_t cells = static_cast<std::size_t>(cells_u_) * cells_v_;
   answers_.resize(cells * kMaxLayers);
   done_.assign(cells, 0);
+  blocks_u_ = (cells_u_ + 1) / 2;
+  const std::size_t blocks = static_cast<std::size_t>(blocks_u_) * ((cells_v_ + 1) / 2);
+  block_answers_.resize(blocks * kMaxLayers);
+  block_done_.assign(blocks, 0);
   refinement_.assign(cloud.size(), kFinal);
   return true;
 }
@@ -171,6 +175,7 @@ void BoxLocalSurfaceEstimation<PointT>::estimateBox(pcl::index_t i, Answer& answ
     last = std::max(last, own);
   };
   int cu0 = 0, cu1 = 0, cv0 = 0, cv1 = 0;
+  answer.half_width = std::min(half_u, half_v);
   edges(pu, half_u, cu0, cu1);
   edges(pv, half_v, cv0, cv1);
   // The quantized box on the plane: its area and in-plane spread against the disk's
@@ -268,13 +273,13 @@ void BoxLocalSurfaceEstimation<PointT>::estimateAll(Write write) {
   const auto& cloud = *this->input_;
   const std::size_t width = cloud.width;
   const auto& indices = *this->indices_;
-  // Runs of whole cell rows, so that no cell is in two runs: equal shares of the points,
-  // each cut back to the start of its cell row. Unsorted indices take one run.
+  // Runs of whole block rows, so that no cell or block is in two runs: equal shares of the
+  // points, each cut back to the start of its block row. Unsorted indices take one run.
   const std::size_t threads = std::is_sorted(indices.begin(), indices.end())
                                   ? teamSize(threads_, static_cast<std::size_t>(cells_v_))
                                   : 1;
   run_start_[0] = 0;
-  const std::size_t row_pixels = width * kCell;
+  const std::size_t row_pixels = width * kBlock;
   for (std::size_t t = 1; t < threads; ++t) {
     const auto share = static_cast<std::size_t>(indices[t * indices.size() / threads]);
     const auto first = static_cast<pcl::index_t>(share / row_pixels * row_pixels);
@@ -305,16 +310,33 @@ void BoxLocalSurfaceEstimation<PointT>::estimateAll(Write write) {
       const bool raised = raised_height_ > 0.0F && plane_.signedDistance(p) > raised_height_;
       const int layer = state == kWithinGate ? 0 : state == kBelowGate && layers_ > 1 ? 1 : -1;
       if (layer >= 0 && !raised) {
-        Answer& box = answers_[cell * kMaxLayers + static_cast<std::size_t>(layer)];
+        const auto slot = static_cast<std::size_t>(layer);
         const auto bit = static_cast<std::uint8_t>(1U << layer);
+        const auto onSurface = [&](const Answer& box) {
+          return std::isfinite(box.normal.normal_x) &&
+                 offAlongRay(p, box.normal.getNormalVector3fMap(), box.mean) <=
+                     kOnSurface * gate_used_;
+        };
+        const std::size_t block =
+            (static_cast<std::size_t>(i) / width / kBlock) * blocks_u_ + (i % width) / kBlock;
+        Answer& wide = block_answers_[block * kMaxLayers + slot];
+        if (wide_box_px_ > 0.0F && (block_done_[block] & bit) && wide.half_width >= wide_box_px_ &&
+            onSurface(wide)) {
+          refinement_[i] = kBoxed;
+          write(k, i, wide.normal, wide.count);
+          continue;
+        }
+        Answer& box = answers_[cell * kMaxLayers + slot];
         if (!(done_[cell] & bit)) {
           done_[cell] |= bit;
           estimateBox(i, box, layer);
           ++boxes;
+          if (!(block_done_[block] & bit)) {
+            block_done_[block] |= bit;
+            wide = box;
+          }
         }
-        if (std::isfinite(box.normal.normal_x) &&
-            offAlongRay(p, box.normal.getNormalVector3fMap(), box.mean) <=
-                kOnSurface * gate_used_) {
+        if (onSurface(box)) {
           refinement_[i] = kBoxed;
           write(k, i, box.normal, box.count);
           continue;
