@@ -55,9 +55,9 @@ namespace pcl_greenseg {
 ///   index order that needs it: boxes are 7-30 pixels wide at Table 2's r, so a pixel's
 ///   shift changes them by a few per cent. A box at least setWideBoxShare (8) pixels from
 ///   its centre to each edge also stands for the other cells of its 4 x 4 pixel block (the
-///   first box of the block, for the points on its surface): a shift of at most 3 pixels. Spheres
-///   are not shared (a cell on a flat top's rim would take the answer of a pixel on the top and
-///   join it to the floor).
+///   first box of the block, for the points on its surface): a shift of at most 3 pixels.
+///   Spheres are not shared (a cell on a flat top's rim would take the answer of a pixel on
+///   the top and join it to the floor).
 ///
 /// Work buffers persist between calls: frames of one size allocate nothing.
 template <typename PointT>
@@ -93,8 +93,8 @@ class BoxLocalSurfaceEstimation : public pcl::Feature<PointT, pcl::Normal> {
   /// plane, where the raised rule (RaisedRule) needs the hose's own tilted normal.
   void setRaisedHeight(float height) { raised_height_ = height; }
   /// Threads for one call (0 = one per hardware thread; default 1). The input is cut into
-  /// runs of whole cell rows, so every cell's box is still that of its first pixel in index
-  /// order: the output is the same bit for bit whatever the number.
+  /// runs of whole 4 x 4 block rows, so every cell's and block's box is still that of its
+  /// first pixel in index order: the output is the same bit for bit whatever the number.
   void setNumberOfThreads(unsigned int threads) { threads_ = threads; }
   /// Points beyond the gate below the plane take a box among their like (default true);
   /// false: their sampled spheres, as above the plane.
