@@ -14,6 +14,8 @@
 #include "pcl_greenseg/common/labels.h"
 #include "pcl_greenseg/features/box_local_surface_estimation.h"
 #include "pcl_greenseg/features/organized_projection.h"
+#include "pcl_greenseg/filters/curvature_filter.h"
+#include "pcl_greenseg/filters/normal_consistency_filter.h"
 #include "pcl_greenseg/io/extrinsics.h"
 #include "pcl_greenseg/segmentation/greenseg_pipeline.h"
 #include "ray_cast_scene.h"
@@ -606,6 +608,49 @@ TEST(BoxPipeline, TheBoundaryGivesTheObstaclesFeetBack) {
   EXPECT_LT(after * 2, before) << after << " vs " << before;
   EXPECT_GT(agreementOf(boundary, exact).same, agreementOf(boxes, exact).same + 0.003);
   EXPECT_LT(differing(boundary, false), differing(boxes, false) + 20);
+}
+
+TEST(BoxPipeline, TheBoundaryPassKeepsTheFiltersCandidates) {
+  // The pass decides Eqs. 14 and 16 point by point as its spheres turn points; what it
+  // hands to region growing must be what the two filters give on the final normals.
+  const Cloud camera = renderBoxes(0.002F);
+  GreenSegParameters parameters;
+  parameters.search = SearchMethod::kBox;
+  const GreenSegResult boxes = runPipeline(camera, parameters);
+  parameters.box_boundary = 0;
+  const GreenSegResult unrefined = runPipeline(camera, parameters);
+  GreenSegPipeline base(parameters, Method::kBase);
+  base.setExtrinsics(kMount);
+  GreenSegResult base_labels;
+  base.compute(camera, base_labels);
+  auto base_ground = pcl::make_shared<pcl::Indices>();
+  for (std::size_t i = 0; i < base_labels.cloud->size(); ++i)
+    if (labelFromValue((*base_labels.cloud)[i].label) == Label::kGround)
+      base_ground->push_back(static_cast<pcl::index_t>(i));
+  ASSERT_EQ(base_ground->size(), boxes.base_ground_points);
+
+  NormalConsistencyFilter<pcl::PointXYZL> rho_filter;
+  rho_filter.setInputCloud(boxes.cloud);
+  rho_filter.setIndices(base_ground);
+  rho_filter.setInputNormals(boxes.normals);
+  rho_filter.setGroundPlane(boxes.plane);
+  rho_filter.setRhoMin(static_cast<float>(parameters.rho_min));
+  auto rho = pcl::make_shared<pcl::Indices>();
+  rho_filter.filter(*rho);
+  CurvatureFilter<pcl::PointXYZL> kappa_filter;
+  kappa_filter.setInputCloud(boxes.cloud);
+  kappa_filter.setIndices(rho);
+  kappa_filter.setInputNormals(boxes.normals);
+  kappa_filter.setKappaMax(static_cast<float>(parameters.kappa_max));
+  pcl::Indices kappa;
+  kappa_filter.filter(kappa);
+  EXPECT_EQ(boxes.rho_candidates, rho->size());
+  EXPECT_EQ(boxes.kappa_candidates, kappa.size());
+  // Not trivially: the pass turned points, so the candidates of the boxes alone differ.
+  EXPECT_NE(unrefined.kappa_candidates, boxes.kappa_candidates);
+  std::size_t in_region = 0;
+  for (const auto i : kappa) in_region += labelFromValue((*boxes.cloud)[i].label) == Label::kGround;
+  EXPECT_EQ(in_region, boxes.region_points);  // the verified ground is within the candidates
 }
 
 TEST(BoxPipeline, NeedsAPixelGrid) {

@@ -127,15 +127,14 @@ struct GreenSegPipeline::Workspace {
   GroundPlaneFitter<Point> fitter;
   pcl::IndicesPtr valid = pcl::make_shared<pcl::Indices>();
   pcl::IndicesPtr base_ground = pcl::make_shared<pcl::Indices>();
-  pcl::IndicesPtr rho_candidates = pcl::make_shared<pcl::Indices>();
   pcl::IndicesPtr kappa_candidates = pcl::make_shared<pcl::Indices>();
   pcl::IndicesPtr halo_points = pcl::make_shared<pcl::Indices>();
   std::vector<std::uint8_t> boundary_state;  ///< per pixel: the box path's boundary pass
   std::vector<std::uint8_t> boundary_rows, boundary_near;  ///< its states ORed over squares
   pcl::Indices boundary;
   pcl::IndicesPtr refined = pcl::make_shared<pcl::Indices>();
-  pcl::IndicesPtr refined_rho = pcl::make_shared<pcl::Indices>();
-  pcl::IndicesPtr refined_kept = pcl::make_shared<pcl::Indices>();
+  pcl::Indices refined_kept;
+  std::vector<std::uint8_t> candidate_state;  ///< per base ground point: Eqs. 14 and 16 passed
   pcl::Indices halo_rescued;
   pcl::PointIndices inliers;
   pcl::PointIndices region;
@@ -473,13 +472,18 @@ void GreenSegPipeline::verify(GreenSegResult& result, bool organized) const {
     applyDensityThreshold(result, *ws.base_ground);
   for (const auto i : *ws.base_ground)
     result.rho[i] = normalConsistency((*result.normals)[i], result.plane.normal);  // Eq. 13
-  if (organized && p.search == SearchMethod::kBox) refineBoxBoundary(result);
+  // The box path's boundary pass decides Eqs. 14 and 16 point by point as it refines.
+  const bool boundary_pass = organized && p.search == SearchMethod::kBox && p.box_boundary > 0;
+  if (boundary_pass) refineBoxBoundary(result);
   clock.lap("local_surface");
   if (p.halo_tolerance > 0.0) {
     findHalo(result, organized);
     clock.lap("halo");
   }
-  filterCandidates(result);
+  if (boundary_pass)
+    collectCandidates(result);
+  else
+    filterCandidates(result);
   clock.lap("filters");
 
   if (organized) {  // Eqs. 17-19
@@ -568,13 +572,11 @@ void GreenSegPipeline::refineBoxBoundary(GreenSegResult& result) const {
     if (p.density_fill > 0.0) applyDensityThreshold(result, *ws.refined);
     for (const auto i : *ws.refined)
       result.rho[i] = normalConsistency((*result.normals)[i], result.plane.normal);  // Eq. 13
-    ws.rho_filter.setIndices(ws.refined);  // Eqs. 14, 16 on the refined points alone
-    ws.rho_filter.filter(*ws.refined_rho);
-    ws.kappa_filter.setIndices(ws.refined_rho);
-    ws.kappa_filter.filter(*ws.refined_kept);
+    ws.refined_kept.clear();
+    decideCandidates(result, *ws.refined, ws.refined_kept);  // Eqs. 14, 16 on these alone
     for (const auto i : *ws.refined)
       ws.boundary_state[i] = std::isfinite((*result.normals)[i].normal_x) ? kBlocker : kNone;
-    for (const auto i : *ws.refined_kept) ws.boundary_state[i] = kCandidate;
+    for (const auto i : ws.refined_kept) ws.boundary_state[i] = kCandidate;
     // The neighbours on the other side of each refined point's new state.
     ws.boundary.clear();
     for (const auto i : *ws.refined) {
@@ -613,23 +615,53 @@ void GreenSegPipeline::findHalo(GreenSegResult& result, bool organized) const {
   ws.halo.compute(ws.halo_rescued);
 }
 
+namespace {
+constexpr std::uint8_t kPassesRho = 1, kPassesBoth = 2;  // candidate_state's bits
+}  // namespace
+
 void GreenSegPipeline::filterCandidates(GreenSegResult& result) const {
   auto& ws = *workspace_;
   const auto& p = parameters_;
-  ws.rho_filter.setInputCloud(result.cloud);  // Eq. 14
-  ws.rho_filter.setIndices(ws.base_ground);
-  ws.rho_filter.setInputNormals(result.normals);
-  ws.rho_filter.setGroundPlane(result.plane);
+  ws.rho_filter.setGroundPlane(result.plane);  // Eq. 14
   ws.rho_filter.setRhoMin(static_cast<float>(p.rho_min));
   ws.rho_filter.setRaisedRule(RaisedRule::of(p));
-  ws.rho_filter.filter(*ws.rho_candidates);
-  result.rho_candidates = ws.rho_candidates->size();
+  ws.kappa_filter.setKappaMax(static_cast<float>(p.kappa_max));  // Eq. 16
+  ws.candidate_state.resize(result.cloud->size());
+  ws.kappa_candidates->clear();
+  result.rho_candidates = decideCandidates(result, *ws.base_ground, *ws.kappa_candidates);
+  result.kappa_candidates = ws.kappa_candidates->size();
+}
 
-  ws.kappa_filter.setInputCloud(result.cloud);  // Eq. 16
-  ws.kappa_filter.setIndices(ws.rho_candidates);
-  ws.kappa_filter.setInputNormals(result.normals);
-  ws.kappa_filter.setKappaMax(static_cast<float>(p.kappa_max));
-  ws.kappa_filter.filter(*ws.kappa_candidates);
+std::size_t GreenSegPipeline::decideCandidates(const GreenSegResult& result,
+                                               const pcl::Indices& points,
+                                               pcl::Indices& kept) const {
+  auto& ws = *workspace_;
+  // The filters' own tests, both in one pass: the rho filter's output fed to the kappa
+  // filter, without the two passes over the points and their lists.
+  std::size_t rho_passed = 0;
+  for (const auto i : points) {
+    const pcl::Normal& m = (*result.normals)[i];
+    const bool rho = NormalConsistencyFilter<Point>::hasSurface(m) &&
+                     ws.rho_filter.accepts((*result.cloud)[i], m);
+    const bool both = rho && ws.kappa_filter.accepts(m);
+    ws.candidate_state[i] =
+        static_cast<std::uint8_t>((rho ? kPassesRho : 0) | (both ? kPassesBoth : 0));
+    rho_passed += rho ? 1 : 0;
+    if (both) kept.push_back(i);
+  }
+  return rho_passed;
+}
+
+void GreenSegPipeline::collectCandidates(GreenSegResult& result) const {
+  auto& ws = *workspace_;
+  ws.kappa_candidates->clear();
+  std::size_t rho_passed = 0;
+  for (const auto i : *ws.base_ground) {
+    const std::uint8_t state = ws.candidate_state[i];
+    rho_passed += (state & kPassesRho) ? 1 : 0;
+    if (state & kPassesBoth) ws.kappa_candidates->push_back(i);
+  }
+  result.rho_candidates = rho_passed;
   result.kappa_candidates = ws.kappa_candidates->size();
 }
 

@@ -19,11 +19,11 @@ class CurvatureFilter : public NormalPredicateFilter<PointT> {
 
   void setKappaMax(float kappa_max) { kappa_max_ = kappa_max; }
   float getKappaMax() const { return kappa_max_; }
+  /// The test itself, for a point with a local surface (see NormalConsistencyFilter::accepts).
+  bool accepts(const pcl::Normal& m) const { return m.curvature <= kappa_max_; }
 
  protected:
-  bool passes(const PointT&, const pcl::Normal& m) const override {
-    return m.curvature <= kappa_max_;
-  }
+  bool passes(const PointT&, const pcl::Normal& m) const override { return accepts(m); }
 
  private:
   float kappa_max_ = 0.05F;

@@ -40,13 +40,18 @@ class NormalConsistencyFilter : public NormalPredicateFilter<PointT> {
   float getRhoMin() const { return rho_min_; }
   /// RaisedRule().rho_min = 0: off (the paper).
   void setRaisedRule(const RaisedRule& rule) { raised_ = rule; }
-
- protected:
-  bool passes(const PointT& point, const pcl::Normal& m) const override {
+  /// The test itself, for a point with a local surface (hasSurface): callers that decide
+  /// Eqs. 14 and 16 in one pass (GreenSegPipeline) use it without a filter pass of its own.
+  bool accepts(const PointT& point, const pcl::Normal& m) const {
     const float rho = normalConsistency(m, plane_.normal);
     if (!(rho >= rho_min_)) return false;
     return !raised_.on() ||
            raised_.passes(rho, plane_.signedDistance(point.getVector3fMap()), m.curvature);
+  }
+
+ protected:
+  bool passes(const PointT& point, const pcl::Normal& m) const override {
+    return accepts(point, m);
   }
 
  private:

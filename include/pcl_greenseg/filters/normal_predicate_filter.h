@@ -1,5 +1,7 @@
 #pragma once
 
+#include <cmath>
+
 #include <pcl/filters/filter_indices.h>
 #include <pcl/point_types.h>
 
@@ -20,6 +22,11 @@ class NormalPredicateFilter : public pcl::FilterIndices<PointT> {
 
   void setInputNormals(const NormalCloud::ConstPtr& normals) { normals_ = normals; }
   NormalCloud::ConstPtr getInputNormals() const { return normals_; }
+  /// Whether a normal describes a local surface (the points without one never pass).
+  static bool hasSurface(const pcl::Normal& normal) {
+    return std::isfinite(normal.normal_x) && std::isfinite(normal.normal_y) &&
+           std::isfinite(normal.normal_z) && std::isfinite(normal.curvature);
+  }
 
  protected:
   /// The test of one point; only called for finite normals.

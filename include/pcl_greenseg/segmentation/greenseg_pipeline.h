@@ -80,7 +80,14 @@ class GreenSegPipeline {
   /// Everything after Eq. 1; `transform_ms` is what Eq. 1 took.
   void run(GreenSegResult& result, double transform_ms) const;
   bool chooseOrganized(GreenSegResult& result) const;
+  /// Eqs. 14 and 16 over the base ground: P_ground^kappa and the counts.
   void filterCandidates(GreenSegResult& result) const;
+  /// Eqs. 14 and 16 for `points` alone (their state kept per point); those that pass both
+  /// are appended to `kept`. Returns how many pass Eq. 14.
+  std::size_t decideCandidates(const GreenSegResult& result, const pcl::Indices& points,
+                               pcl::Indices& kept) const;
+  /// P_ground^kappa and the counts from the states decideCandidates kept.
+  void collectCandidates(GreenSegResult& result) const;
   /// halo_tolerance > 0: the rejected base ground that passes on its own surface.
   void findHalo(GreenSegResult& result, bool organized) const;
   /// density_fill > 0 on the lattice path: the Sec. 3.2.1 sparse test at each point's own

@@ -20,9 +20,7 @@ void NormalPredicateFilter<PointT>::applyFilter(pcl::Indices& indices) {
   indices.reserve(this->indices_->size());
   for (const auto i : *this->indices_) {
     const pcl::Normal& normal = (*normals_)[i];
-    const bool has_surface = std::isfinite(normal.normal_x) && std::isfinite(normal.normal_y) &&
-                             std::isfinite(normal.normal_z) && std::isfinite(normal.curvature);
-    if (has_surface && passes((*this->input_)[i], normal) != this->negative_)
+    if (hasSurface(normal) && passes((*this->input_)[i], normal) != this->negative_)
       indices.push_back(i);
     else if (this->extract_removed_indices_)
       this->removed_indices_->push_back(i);
