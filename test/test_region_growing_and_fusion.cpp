@@ -273,6 +273,16 @@ TEST(OrganizedSeededRegionGrowing, SpeckledFloorGivesTheKdTreeRegion) {
     EXPECT_GT(organized.getBorderCount(), 4000U) << max_step;
     EXPECT_GT(reference_region.indices.size(), 3000U) << max_step;
     EXPECT_EQ(organized_region.indices, reference_region.indices) << max_step;
+    EXPECT_EQ(organized.getSeedIndex(), reference.getSeedIndex()) << max_step;
+    // Indices in any order: the region is still in index order, the seed the same point.
+    auto reversed = pcl::make_shared<pcl::Indices>(cloud->size());
+    for (std::size_t k = 0; k < reversed->size(); ++k)
+      (*reversed)[k] = static_cast<pcl::index_t>(reversed->size() - 1 - k);
+    organized.setIndices(reversed);
+    pcl::PointIndices reversed_region;
+    organized.segment(reversed_region);
+    EXPECT_EQ(reversed_region.indices, reference_region.indices) << max_step;
+    EXPECT_EQ(organized.getSeedIndex(), reference.getSeedIndex()) << max_step;
   }
 }
 

@@ -309,9 +309,8 @@ void GreenSegPipeline::run(GreenSegResult& result, double transform_ms) const {
   result.plane_found = ws.fitter.segment(ws.inliers, ws.coefficients);
   result.plane = ws.fitter.getPlane();
   ws.fitter.applyLabels(*cloud);
-  ws.base_ground->clear();
-  for (const auto i : *ws.valid)
-    if ((*cloud)[i].label == toValue(Label::kGround)) ws.base_ground->push_back(i);
+  // Eq. 6's ground is the fitter's P_ground^(0), the same test in the same order.
+  ws.base_ground->assign(ws.inliers.indices.begin(), ws.inliers.indices.end());
   result.base_ground_points = ws.base_ground->size();
   clock.lap("ground_plane");
 

@@ -1,6 +1,7 @@
 #include "pcl_greenseg/segmentation/impl/ground_plane.hpp"
 
 #include <algorithm>
+#include <cstdint>
 
 #include <pcl/point_types.h>
 
@@ -34,18 +35,31 @@ bool GroundPlane::fromCoefficients(const pcl::ModelCoefficients& coefficients, G
   return true;
 }
 
-std::size_t countInliersAbove(const float* xs, const float* ys, const float* zs, std::size_t n,
-                              const GroundPlane& plane, float tolerance, std::size_t to_beat) {
+// Built for AVX2 as well (chosen at load time, as SphereRowMoments::add): eight points a
+// step. AVX2 alone, without FMA, so the products round as on the baseline build and the
+// count is the same.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+__attribute__((target_clones("avx2", "default")))
+#endif
+std::size_t
+countInliersAbove(const float* xs, const float* ys, const float* zs, std::size_t n,
+                  const GroundPlane& plane, float tolerance, std::size_t to_beat) {
   // Blocks long enough for the branch-free inner loop to vectorise, short enough to stop
-  // early: most hypotheses are lost after a fraction of the points.
+  // early: most hypotheses are lost after a fraction of the points. A block's count is
+  // 32-bit, the width of its lanes.
   constexpr std::size_t kBlock = 2048;
   const float nx = plane.normal.x(), ny = plane.normal.y(), nz = plane.normal.z(), d = plane.d;
   std::size_t count = 0;
   for (std::size_t begin = 0; begin < n; begin += kBlock) {
     if (count + (n - begin) <= to_beat) return count;
-    const std::size_t end = std::min(n, begin + kBlock);
-    for (std::size_t k = begin; k < end; ++k)
-      count += std::abs(nx * xs[k] + ny * ys[k] + nz * zs[k] + d) <= tolerance ? 1 : 0;
+    const auto size = static_cast<std::uint32_t>(std::min(kBlock, n - begin));
+    const float* x = xs + begin;
+    const float* y = ys + begin;
+    const float* z = zs + begin;
+    std::uint32_t block = 0;
+    for (std::uint32_t k = 0; k < size; ++k)
+      block += std::abs(nx * x[k] + ny * y[k] + nz * z[k] + d) <= tolerance ? 1U : 0U;
+    count += block;
   }
   return count;
 }

@@ -101,7 +101,9 @@ class OrganizedSeededRegionGrowing : public pcl::PCLBase<PointT> {
   std::vector<std::uint8_t> framed_;  ///< eligible_ with a one-pixel frame (2: outside)
   std::vector<pcl::index_t> parent_;
   std::vector<float> delta_;             ///< delta_i (Eq. 5) of eligible pixels
-  std::vector<pcl::index_t> members_;    ///< eligible indices, in index order
+  std::vector<pcl::index_t> members_;    ///< eligible indices, in the indices' order
+  std::vector<float> member_distance_;   ///< per member: its distance to the robot (Eq. 17)
+  bool members_sorted_ = true;           ///< members_ ascending (the pipeline's candidates)
   std::vector<std::uint32_t> in_band_;   ///< per root
   std::vector<int> border_columns_;      ///< border pixels' columns, row after row
   std::vector<pcl::index_t> row_start_;  ///< where each row's run starts in border_columns_

@@ -197,15 +197,16 @@ pcl::index_t OrganizedSeededRegionGrowing<PointT>::chooseRoot(pcl::index_t close
   // SeededRegionGrowing visits components in the order of their first candidate (in index
   // order) and keeps the first with most candidates in the band, unless a later one with as
   // many holds the closest candidate.
+  // The parents are flat here (segment): a member's root is its parent.
   const float band_limit = closest_distance + seed_band_;
-  for (const auto i : members_) in_band_[find(i)] = 0;
-  for (const auto i : members_)
-    if (distanceToRobot((*input_)[i]) <= band_limit) ++in_band_[find(i)];
-  const pcl::index_t closest_root = find(closest);
+  for (const auto i : members_) in_band_[parent_[i]] = 0;
+  for (std::size_t k = 0; k < members_.size(); ++k)
+    if (member_distance_[k] <= band_limit) ++in_band_[parent_[members_[k]]];
+  const pcl::index_t closest_root = parent_[closest];
   pcl::index_t best = -1;
   std::uint32_t best_count = 0;
   for (const auto i : members_) {
-    const pcl::index_t root = find(i);
+    const pcl::index_t root = parent_[i];
     // Read once, at the component's first candidate; a component with nothing left to
     // count cannot win, so later candidates of it change nothing.
     const std::uint32_t count = in_band_[root];
@@ -248,6 +249,11 @@ void OrganizedSeededRegionGrowing<PointT>::segment(pcl::PointIndices& region) {
   delta_.resize(n);
   in_band_.resize(n);
   members_.clear();
+  member_distance_.clear();
+  members_sorted_ = true;
+  // Eq. 17 on the way; the strict comparison keeps the first of equally close candidates.
+  pcl::index_t closest = -1;
+  float closest_distance = 0.0F;
   for (const auto i : *indices_) {
     const Eigen::Vector3f p = cloud[i].getVector3fMap();
     const float delta = plane_.signedDistance(p);
@@ -257,19 +263,24 @@ void OrganizedSeededRegionGrowing<PointT>::segment(pcl::PointIndices& region) {
     eligible_[i] = 1;
     delta_[i] = delta;
     parent_[i] = i;
+    members_sorted_ = members_sorted_ && (members_.empty() || i > members_.back());
     members_.push_back(i);
+    const float distance = distanceToRobot(cloud[i]);
+    member_distance_.push_back(distance);
+    if (closest < 0 || distance < closest_distance) {
+      closest = i;
+      closest_distance = distance;
+    }
   }
   if (members_.empty()) {
     this->deinitCompute();
     return;
   }
 
-  // Eq. 17; the strict comparison keeps the first of equally close candidates.
-  float closest_distance = 0.0F;
-  const pcl::index_t closest = closestToRobot(cloud, members_, &closest_distance);
-
   linkGridNeighbours();
   linkAcrossGaps();
+  // Every member straight under its root: the reads below take one load, not a walk.
+  for (const auto i : members_) parent_[i] = find(i);
   if (components_.enabled()) {
     components_.setAreasKnown(projection_.valid());
     components_.reset(n);
@@ -292,12 +303,24 @@ void OrganizedSeededRegionGrowing<PointT>::segment(pcl::PointIndices& region) {
     }
   }
   const pcl::index_t root = chooseRoot(closest, closest_distance);
-  if (root >= 0) {
+  if (root >= 0 && members_sorted_) {
+    // In index order already; the seed is the first closest of them (Eq. 17 again).
+    float seed_distance = 0.0F;
+    for (std::size_t k = 0; k < members_.size(); ++k) {
+      const pcl::index_t i = members_[k];
+      if (parent_[i] != root) continue;
+      if (seed_ < 0 || member_distance_[k] < seed_distance) {
+        seed_ = i;
+        seed_distance = member_distance_[k];
+      }
+      region.indices.push_back(i);
+    }
+  } else if (root >= 0) {
     for (std::size_t i = 0; i < n; ++i)
-      if (eligible_[i] && find(static_cast<pcl::index_t>(i)) == root)
+      if (eligible_[i] && parent_[i] == root)
         region.indices.push_back(static_cast<pcl::index_t>(i));
+    seed_ = closestToRobot(cloud, region.indices);
   }
-  seed_ = closestToRobot(cloud, region.indices);
   this->deinitCompute();
 }
 
