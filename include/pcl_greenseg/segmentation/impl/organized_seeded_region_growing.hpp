@@ -1,6 +1,7 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "pcl_greenseg/features/impl/organized_local_surface_estimation.hpp"
@@ -156,35 +157,66 @@ void OrganizedSeededRegionGrowing<PointT>::linkAcrossGaps() {
     for (pcl::index_t k = last - 1; k >= first; --k)
       run_end_[k] = (k + 1 < last && run_root_[k + 1] == run_root_[k]) ? run_end_[k + 1] : k + 1;
   }
-  for (const auto i : members_) {
-    if (!border_[i]) continue;
-    const int u = i % width, v = i / width;
-    const Eigen::Vector3f p = cloud[i].getVector3fMap();
-    int half_u = 0, half_v = 0;
-    projection_.window(p, r_g_, half_u, half_v);
-    const int u0 = std::max(0, u - std::min(half_u, width)), u1 = std::min(width - 1, u + half_u);
-    const int v1 = std::min(height - 1, v + half_v);
-    pcl::index_t root_i = find(i);
-    // Each pair once, from its first pixel in raster order: the windows are conservative, so
-    // j within r_g of p_i lies in i's window and i in j's.
-    for (int y = v; y <= v1; ++y) {
-      const pcl::index_t last = row_start_[y + 1];
-      const int from = y == v ? u + 1 : u0;
-      pcl::index_t k =
-          from < width ? next_border_[static_cast<std::size_t>(y) * width + from] : last;
-      while (k < last && border_columns_[k] <= u1) {
-        if (find(run_root_[k]) == root_i) {
+  // The border pixels search row by row, in groups of up to kGroup consecutive entries of
+  // one component: a window row whose entries within the group's widest reach all belong
+  // to that component holds nothing any of them can join, and is passed over once for
+  // the whole group. Only pairs already in one component are skipped, so the partition
+  // (and the roots, each component's lowest index) is that of searching pair by pair.
+  constexpr int kGroup = 16;
+  struct Searcher {
+    pcl::index_t i;
+    int u, u0, u1, v1;
+  };
+  std::array<Searcher, kGroup> group;
+  for (int v = 0; v < height; ++v) {
+    const pcl::index_t row_end = row_start_[v + 1];
+    for (pcl::index_t g = row_start_[v]; g < row_end;) {
+      pcl::index_t root = find(run_root_[g]);
+      int size = 0, reach_u0 = width, reach_u1 = -1, reach_v1 = v;
+      for (; g < row_end && size < kGroup && find(run_root_[g]) == root; ++g) {
+        const int u = border_columns_[g];
+        const pcl::index_t i = static_cast<pcl::index_t>(v) * width + u;
+        int half_u = 0, half_v = 0;
+        projection_.window(cloud[i].getVector3fMap(), r_g_, half_u, half_v);
+        Searcher& q = group[size++];
+        q = {i, u, std::max(0, u - std::min(half_u, width)), std::min(width - 1, u + half_u),
+             std::min(height - 1, v + half_v)};
+        reach_u0 = std::min(reach_u0, q.u0);
+        reach_u1 = std::max(reach_u1, q.u1);
+        reach_v1 = std::max(reach_v1, q.v1);
+      }
+      // Each pair once, from its first pixel in raster order: the windows are conservative,
+      // so j within r_g of p_i lies in i's window and i in j's.
+      for (int y = v; y <= reach_v1; ++y) {
+        const pcl::index_t last = row_start_[y + 1];
+        const int from = y == v ? group[0].u + 1 : reach_u0;
+        pcl::index_t k =
+            from < width ? next_border_[static_cast<std::size_t>(y) * width + from] : last;
+        while (k < last && border_columns_[k] <= reach_u1 && find(run_root_[k]) == root)
           k = run_end_[k];
-          continue;
+        if (k >= last || border_columns_[k] > reach_u1) continue;
+        for (int s = 0; s < size; ++s) {
+          const Searcher& q = group[s];
+          if (y > q.v1) continue;
+          const Eigen::Vector3f p = cloud[q.i].getVector3fMap();
+          const int start = y == v ? q.u + 1 : q.u0;
+          k = start < width ? next_border_[static_cast<std::size_t>(y) * width + start] : last;
+          while (k < last && border_columns_[k] <= q.u1) {
+            if (find(run_root_[k]) == root) {
+              k = run_end_[k];
+              continue;
+            }
+            const pcl::index_t j = y * width + border_columns_[k];
+            if (organized_detail::squaredDistance(cloud[j].getVector3fMap(), p) < r2 &&
+                stepAllowed(q.i, j) &&
+                (gap_height_ <= 0.0F || !crossesRaisedSurface(q.i, j) ||
+                 !crossesRaisedSurface(j, q.i))) {
+              join(q.i, j);
+              root = find(q.i);
+            }
+            ++k;
+          }
         }
-        const pcl::index_t j = y * width + border_columns_[k];
-        if (organized_detail::squaredDistance(cloud[j].getVector3fMap(), p) < r2 &&
-            stepAllowed(i, j) &&
-            (gap_height_ <= 0.0F || !crossesRaisedSurface(i, j) || !crossesRaisedSurface(j, i))) {
-          join(i, j);
-          root_i = find(i);
-        }
-        ++k;
       }
     }
   }
