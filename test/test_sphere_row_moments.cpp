@@ -68,6 +68,28 @@ TEST(SphereRowMoments, TheLanesSumWhatAPointByPointLoopSums) {
   }
 }
 
+TEST(SphereRowMoments, RunsInOneCallSumWhatOneCallEachSums) {
+  // A window's rows handed over at once: the same lanes, bit for bit, in the same order.
+  const float cx = 1.0F, cy = -0.5F, cz = 0.2F, r2 = 0.05F * 0.05F;
+  const SampleRow all = scatter(400, 5U);
+  const std::vector<SphereRowMoments::Run> runs = {{0, 13},  {13, 0},    {20, 8},  {40, 1},
+                                                   {41, 77}, {200, 150}, {390, 10}};
+  SphereRowMoments one_by_one, at_once;
+  for (auto* moments : {&one_by_one, &at_once})  // lanes that hold sums already
+    moments->add(all.x.data(), all.y.data(), all.z.data(), 60, cx, cy, cz, r2);
+  for (const auto& run : runs)
+    one_by_one.add(all.x.data() + run.at, all.y.data() + run.at, all.z.data() + run.at, run.count,
+                   cx, cy, cz, r2);
+  at_once.addRuns(all.x.data(), all.y.data(), all.z.data(), runs.data(),
+                  static_cast<int>(runs.size()), cx, cy, cz, r2);
+  for (int c = 0; c < SphereRowMoments::kChannels; ++c)
+    for (int l = 0; l < SphereRowMoments::kLanes; ++l)
+      EXPECT_EQ(at_once.lanes[c][l], one_by_one.lanes[c][l]) << c << ' ' << l;
+  double sums[SphereRowMoments::kChannels];
+  at_once.total(sums);
+  EXPECT_GT(sums[0], 10.0);  // points inside: the comparison is not of zeros
+}
+
 TEST(SphereRowMoments, NothingCountsWithoutPoints) {
   const std::vector<float> far(SphereRowMoments::kLanes * 3, SphereRowMoments::kFar);
   SphereRowMoments moments;

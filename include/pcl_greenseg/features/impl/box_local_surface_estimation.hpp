@@ -1,6 +1,7 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "pcl_greenseg/features/box_local_surface_estimation.h"
@@ -246,11 +247,20 @@ void BoxLocalSurfaceEstimation<PointT>::estimateSphere(pcl::index_t i, Answer& a
   const int u_first = first(column, half_u, column_step);
   const std::size_t half_width = (static_cast<std::size_t>(width) + 1) / 2;
   SphereRowMoments moments;  // about p: the moments of a 5 cm sphere need no origin shift
+  // The window's runs in row order, handed over a batch at a time.
+  constexpr int kBatch = 64;
+  std::array<SphereRowMoments::Run, kBatch> runs;
+  int batched = 0;
+  const auto flush = [&]() {
+    moments.addRuns(soa_x_.data(), soa_y_.data(), soa_z_.data(), runs.data(), batched, p.x(), p.y(),
+                    p.z(), r2);
+    batched = 0;
+  };
   const auto addRun = [&](std::size_t row_start, int u0, int u1) {  // u0, u1 of one parity
     if (u1 < u0) return;
     const std::size_t at = row_start + (u0 & 1) * half_width + static_cast<std::size_t>(u0 >> 1);
-    moments.add(soa_x_.data() + at, soa_y_.data() + at, soa_z_.data() + at, (u1 - u0) / 2 + 1,
-                p.x(), p.y(), p.z(), r2);
+    runs[batched++] = {at, (u1 - u0) / 2 + 1};
+    if (batched == kBatch) flush();
   };
   for (int v = first(row, half_v, step); v <= v_end; v += step) {
     const std::size_t row_start = static_cast<std::size_t>(v) * 2 * half_width;
@@ -258,6 +268,7 @@ void BoxLocalSurfaceEstimation<PointT>::estimateSphere(pcl::index_t i, Answer& a
     addRun(row_start, u_first, last);
     if (column_step == 1) addRun(row_start, u_first + 1, u_end - ((u_end - u_first - 1) & 1));
   }
+  if (batched > 0) flush();
   double sums[kChannels];
   moments.total(sums);
   answer.count =
