@@ -195,12 +195,15 @@ void OrganizedSeededRegionGrowing<PointT>::linkAcrossGaps() {
         while (k < last && border_columns_[k] <= reach_u1 && find(run_root_[k]) == root)
           k = run_end_[k];
         if (k >= last || border_columns_[k] > reach_u1) continue;
+        // Everything before the first entry of another component is the group's, joins or not.
+        const pcl::index_t foreign = k;
         for (int s = 0; s < size; ++s) {
           const Searcher& q = group[s];
           if (y > q.v1) continue;
           const Eigen::Vector3f p = cloud[q.i].getVector3fMap();
           const int start = y == v ? q.u + 1 : q.u0;
           k = start < width ? next_border_[static_cast<std::size_t>(y) * width + start] : last;
+          k = std::max(k, foreign);
           while (k < last && border_columns_[k] <= q.u1) {
             if (find(run_root_[k]) == root) {
               k = run_end_[k];
