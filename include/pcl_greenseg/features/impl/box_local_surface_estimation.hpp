@@ -52,11 +52,11 @@ bool BoxLocalSurfaceEstimation<PointT>::initCompute() {
   tangent_v_ = n.cross(tangent_u_).normalized();
   buildTables();
   const std::size_t cells = static_cast<std::size_t>(cells_u_) * cells_v_;
-  answers_.resize(cells * kMaxLayers);
+  answers_.resize(cells * layers_);  // a first frame touches only the layers it has
   done_.assign(cells, 0);
   blocks_u_ = (cells_u_ + 1) / 2;
   const std::size_t blocks = static_cast<std::size_t>(blocks_u_) * ((cells_v_ + 1) / 2);
-  block_answers_.resize(blocks * kMaxLayers);
+  block_answers_.resize(blocks * layers_);
   block_done_.assign(blocks, 0);
   refinement_.assign(cloud.size(), kFinal);
   return true;
@@ -330,14 +330,14 @@ void BoxLocalSurfaceEstimation<PointT>::estimateAll(Write write) {
         };
         const std::size_t block =
             (static_cast<std::size_t>(i) / width / kBlock) * blocks_u_ + (i % width) / kBlock;
-        Answer& wide = block_answers_[block * kMaxLayers + slot];
+        Answer& wide = block_answers_[block * layers_ + slot];
         if (wide_box_px_ > 0.0F && (block_done_[block] & bit) && wide.half_width >= wide_box_px_ &&
             onSurface(wide)) {
           refinement_[i] = kBoxed;
           write(k, i, wide.normal, wide.count);
           continue;
         }
-        Answer& box = answers_[cell * kMaxLayers + slot];
+        Answer& box = answers_[cell * layers_ + slot];
         if (!(done_[cell] & bit)) {
           done_[cell] |= bit;
           estimateBox(i, box, layer);
