@@ -35,7 +35,7 @@ bool GroundPlane::fromCoefficients(const pcl::ModelCoefficients& coefficients, G
   return true;
 }
 
-// Built for AVX2 as well (chosen at load time, as SphereRowMoments::add): eight points a
+// Built for AVX2 as well (chosen at load time, as SphereRowMoments::addRuns): eight points a
 // step. AVX2 alone, without FMA, so the products round as on the baseline build and the
 // count is the same.
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)

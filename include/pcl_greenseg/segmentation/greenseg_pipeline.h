@@ -83,7 +83,8 @@ class GreenSegPipeline {
   /// Eqs. 14 and 16 over the base ground: P_ground^kappa and the counts.
   void filterCandidates(GreenSegResult& result) const;
   /// Eqs. 14 and 16 for `points` alone (their state kept per point); those that pass both
-  /// are appended to `kept`. Returns how many pass Eq. 14.
+  /// are appended to `kept`. Returns how many pass Eq. 14. Takes the filters' plane and
+  /// thresholds as the frame's filterCandidates set them, so it runs after it.
   std::size_t decideCandidates(const GreenSegResult& result, const pcl::Indices& points,
                                pcl::Indices& kept) const;
   /// P_ground^kappa and the counts from the states decideCandidates kept.
