@@ -112,10 +112,6 @@ std::string toString(Label label) {
   return "unknown";
 }
 
-Label labelFromValue(std::uint32_t value) {
-  return value < kNumLabels ? static_cast<Label>(value) : Label::kUnknown;
-}
-
 LabelColor labelColor(Label label) {
   switch (label) {
     case Label::kGround:

@@ -395,21 +395,26 @@ Decisions decisionsOf(const GreenSegParameters& p) {
 }
 
 /// near[i] = the OR of `states` over the square of side 2 reach + 1 around pixel i (clipped
-/// to the image), by rows then by columns: one pass each, no per-pixel window.
+/// to the image), by rows then by columns: one pass per offset, each a plain loop over a row
+/// that the compiler vectorizes (no per-pixel window).
 void orOverSquares(const std::vector<std::uint8_t>& states, int width, int height, int reach,
                    std::vector<std::uint8_t>& rows, std::vector<std::uint8_t>& near) {
-  rows.assign(states.size(), 0);
-  near.assign(states.size(), 0);
+  rows = states;
+  near.resize(states.size());
   for (int v = 0; v < height; ++v) {
     const std::uint8_t* in = states.data() + static_cast<std::size_t>(v) * width;
     std::uint8_t* out = rows.data() + static_cast<std::size_t>(v) * width;
-    for (int u = 0; u < width; ++u)
-      for (int x = std::max(0, u - reach); x <= std::min(width - 1, u + reach); ++x)
-        out[u] |= in[x];
+    for (int d = 1; d <= std::min(reach, width - 1); ++d) {
+      for (int u = d; u < width; ++u) out[u] |= in[u - d];
+      for (int u = 0; u + d < width; ++u) out[u] |= in[u + d];
+    }
   }
   for (int v = 0; v < height; ++v) {
     std::uint8_t* out = near.data() + static_cast<std::size_t>(v) * width;
+    const std::uint8_t* own = rows.data() + static_cast<std::size_t>(v) * width;
+    std::copy_n(own, width, out);
     for (int y = std::max(0, v - reach); y <= std::min(height - 1, v + reach); ++y) {
+      if (y == v) continue;
       const std::uint8_t* in = rows.data() + static_cast<std::size_t>(y) * width;
       for (int u = 0; u < width; ++u) out[u] |= in[u];
     }

@@ -45,8 +45,11 @@ std::string toString(LabelScheme scheme);
 /// "unknown", "ground", "obstacle", "above", "noise".
 std::string toString(Label label);
 
-/// Label from a raw greenseg-scheme value; out-of-range values are kUnknown.
-Label labelFromValue(std::uint32_t value);
+/// Label from a raw greenseg-scheme value; out-of-range values are kUnknown. Inline: the
+/// pipeline calls it once per point of every frame.
+inline Label labelFromValue(std::uint32_t value) {
+  return value < kNumLabels ? static_cast<Label>(value) : Label::kUnknown;
+}
 
 struct LabelColor {
   std::uint8_t r, g, b;
