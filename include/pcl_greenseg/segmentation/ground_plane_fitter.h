@@ -1,8 +1,8 @@
 #pragma once
 
-#include <vector>
-
+#include <cmath>
 #include <cstdint>
+#include <vector>
 
 #include <pcl/ModelCoefficients.h>
 #include <pcl/PointIndices.h>
@@ -16,9 +16,25 @@ namespace pcl_greenseg {
 
 /// Eq. 6 for one point: ground within h_ground of a valid plane; otherwise obstacle,
 /// above or noise by height, where the height is delta (HeightReference::kPlane, with a
-/// plane) or the base_link z.
-Label classifyBase(const Eigen::Vector3f& p, const GroundPlane* plane, float h_ground,
-                   float robot_height, HeightReference reference);
+/// plane) or the base_link z. Inline: applyLabels calls it once per valid point.
+inline Label classifyBase(const Eigen::Vector3f& p, const GroundPlane* plane, float h_ground,
+                          float robot_height, HeightReference reference) {
+  // Eq. 6. The plane's presence stands for |theta| <= theta_max: the fitter only keeps
+  // planes inside the horizontal prior.
+  if (plane != nullptr) {
+    const float delta = plane->signedDistance(p);
+    if (std::abs(delta) <= h_ground) return Label::kGround;
+    if (reference == HeightReference::kPlane) {
+      if (delta > h_ground && delta <= robot_height) return Label::kObstacle;
+      if (delta > robot_height) return Label::kAbove;
+      return Label::kNoise;  // below the floor: multipath ghosts, reflections
+    }
+  }
+  const float z = p.z();
+  if (z > h_ground && z <= robot_height) return Label::kObstacle;
+  if (z > robot_height) return Label::kAbove;
+  return Label::kNoise;
+}
 
 /// The base stage (Eqs. 3-8): finds the global ground plane under the horizontal prior
 /// |theta| <= theta_max (RANSAC or Ground Plane Fitting), refines it by least squares on
