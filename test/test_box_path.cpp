@@ -610,6 +610,32 @@ TEST(BoxPipeline, TheBoundaryGivesTheObstaclesFeetBack) {
   EXPECT_LT(differing(boundary, false), differing(boxes, false) + 20);
 }
 
+TEST(BoxPipeline, BoxPassesBoundTheRoundsOfTheBoundaryPass) {
+  // Each round takes the neighbours of the points the last one turned; a round that turns
+  // none ends the pass. So one round stops short of what eight give, and once the pass
+  // stops on its own more rounds change nothing.
+  const Cloud camera = renderBoxes(0.002F);
+  GreenSegParameters parameters;
+  parameters.search = SearchMethod::kBox;
+  const auto run = [&](int passes) {
+    parameters.box_passes = passes;
+    return runPipeline(camera, parameters);
+  };
+  const GreenSegResult one = run(1), eight = run(8), many = run(64);
+  const auto differing = [](const GreenSegResult& a, const GreenSegResult& b) {
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < a.cloud->size(); ++i)
+      n += (*a.cloud)[i].label != (*b.cloud)[i].label ? 1 : 0;
+    return n;
+  };
+  // Here 226 labels differ between one round and eight, the later rounds turning ground
+  // beside the boxes into obstacle (72,132 ground points against 71,906).
+  EXPECT_GT(differing(one, eight), 100U);
+  const auto ground = toValue(Label::kGround);
+  EXPECT_GT(one.label_counts[ground], eight.label_counts[ground]);
+  EXPECT_EQ(differing(eight, many), 0U);
+}
+
 TEST(BoxPipeline, TheBoundaryPassKeepsTheFiltersCandidates) {
   // The pass decides Eqs. 14 and 16 point by point as its spheres turn points; what it
   // hands to region growing must be what the two filters give on the final normals.

@@ -208,6 +208,10 @@ TEST(ParametersIo, TheBoxBoundaryIsZeroToEightPixels) {
   expectIntegerRange(&GreenSegParameters::box_boundary, "box_boundary", 1, {0, 1, 8}, {-1, 9});
 }
 
+TEST(ParametersIo, TheBoxPassesAreOneToSixtyFour) {
+  expectIntegerRange(&GreenSegParameters::box_passes, "box_passes", 8, {1, 4, 64}, {0, 65});
+}
+
 TEST(ParametersIo, RejectsSyntaxErrorsAndNonMappings) {
   expectParseError("rho_min: [0.5\nkappa_max: 0.1\n", "line 2: end of sequence flow not found");
   expectParseError("- rho_min\n- 0.5\n",

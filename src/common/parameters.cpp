@@ -78,6 +78,8 @@ std::string validate(const GreenSegParameters& p) {
     return describe("min_component_points", p.min_component_points, ">= 1");
   if (p.box_boundary < 0 || p.box_boundary > 8)
     return describe("box_boundary", p.box_boundary, "in [0, 8] pixels (0 = off)");
+  if (p.box_passes < 1 || p.box_passes > 64)
+    return describe("box_passes", p.box_passes, "in [1, 64]");
   if (p.frame_threads < 0 || p.frame_threads > 256)
     return describe("frame_threads", p.frame_threads, "in [0, 256] (0 = one per hardware thread)");
   return {};

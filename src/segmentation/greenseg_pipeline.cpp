@@ -569,8 +569,8 @@ void GreenSegPipeline::refineBoxBoundary(GreenSegResult& result) const {
   for (const auto i : *ws.base_ground)
     if (ws.boundary_near[i] & opposite(ws.boundary_state[i])) ws.boundary.push_back(i);
   // A point whose sphere turns it puts its neighbours on the other side in question in
-  // turn: on until no sphere turns one (or kMaxBoundaryPasses).
-  for (int pass = 0; pass < kMaxBoundaryPasses && !ws.boundary.empty(); ++pass) {
+  // turn: on until no sphere turns one (or box_passes rounds).
+  for (int pass = 0; pass < p.box_passes && !ws.boundary.empty(); ++pass) {
     ws.refined->clear();
     ws.box_surface.refineWithSpheres(ws.boundary, *result.normals, result.neighbours, *ws.refined);
     if (p.density_fill > 0.0) applyDensityThreshold(result, *ws.refined);

@@ -98,7 +98,6 @@ class GreenSegPipeline {
   /// spheres, where a box would smooth an obstacle's foot into the floor and a sampled
   /// sphere misjudge a narrow face.
   void refineBoxBoundary(GreenSegResult& result) const;
-  static constexpr int kMaxBoundaryPasses = 8;
   /// search = box: how far inside Eqs. 14 and 16's rejections a coarse sphere must lie to
   /// answer a point beyond the gate (BoxLocalSurfaceEstimation::setDecisiveRejection).
   static constexpr double kDecisiveRhoMargin = 0.2, kDecisiveKappaMargin = 0.03;
