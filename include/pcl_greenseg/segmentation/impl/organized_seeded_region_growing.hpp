@@ -136,14 +136,19 @@ void OrganizedSeededRegionGrowing<PointT>::linkAcrossGaps() {
     row_start_[v + 1] = static_cast<pcl::index_t>(border_columns_.size());
   }
   border_count_ = border_columns_.size();
+  // next_border_[v width + u]: the row's first entry at column u or beyond (its end when
+  // none), filled span by span between consecutive entries.
   next_border_.resize(static_cast<std::size_t>(width) * height);
   for (int v = 0; v < height; ++v) {
-    pcl::index_t k = row_start_[v + 1];
     pcl::index_t* next = next_border_.data() + static_cast<std::size_t>(v) * width;
-    for (int u = width - 1; u >= 0; --u) {
-      if (k > row_start_[v] && border_columns_[k - 1] == u) --k;
-      next[u] = k;
+    const pcl::index_t last = row_start_[v + 1];
+    int u = 0;
+    for (pcl::index_t k = row_start_[v]; k < last; ++k) {
+      const int column = border_columns_[k];
+      std::fill(next + u, next + column + 1, k);
+      u = column + 1;
     }
+    std::fill(next + u, next + width, last);
   }
   // Runs of consecutive border entries of a row that share a grid component: a run whose
   // component is already i's cannot join anything, so it is skipped whole (noisy ground is
