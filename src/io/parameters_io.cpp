@@ -169,8 +169,9 @@ const Field kFields[] = {
      "[pixels] search = box: points this near a label change take a finer sphere (boxed: sampled, "
      "sampled: exact); 0 = off"},
     {"box_passes", &P::box_passes,
-     "search = box: rounds of that pass (each takes the neighbours of the points the last one "
-     "turned); 8 = closest to the exact labels, 4 = same missed obstacles, higher mean IoU"},
+     "search = box: rounds of the box_boundary pass (each takes the neighbours of the points "
+     "the last one turned); 8 = closest to the exact labels, 4 = same missed obstacles, higher "
+     "mean IoU"},
     {"frame_threads", &P::frame_threads,
      "threads for the organized neighbourhoods of one frame (0 = all; same labels)"},
 };

@@ -128,11 +128,12 @@ struct GreenSegParameters {
   /// box, the exact one if it took a sampled sphere — and so on from every point whose
   /// label a sphere turns (GreenSegPipeline). 0 = off.
   int box_boundary = 1;
-  /// search = box: the rounds of that pass. The first takes the points beside every label
-  /// change, each next one the neighbours of the points whose label a sphere turned. 8 keeps
-  /// the labels closest to the exact path's; 4 gives the same missed obstacles on the
-  /// greenhouse trials and the learn frames with a higher mean IoU, 2-3 ms faster a frame
-  /// (docs/box.md, "Fewer rounds").
+  /// search = box: the rounds of the box_boundary pass. The first takes the points beside
+  /// every label change, each next one the neighbours of the points whose label a sphere
+  /// turned. 8 keeps the labels closest to the exact path's; 4 gives the same missed
+  /// obstacles on the greenhouse trials and the learn frames with a higher mean IoU, but
+  /// fewer frames at the agreement bar, and is hardly faster (0-4 ms a greenhouse frame;
+  /// docs/box.md, "Fewer rounds").
   int box_passes = 8;
   /// Threads for the organized neighbourhood work of one frame (0 = one per hardware
   /// thread). The labels do not depend on it.
