@@ -15,7 +15,7 @@
 # TIFFs, office1, TUM, NYU, CAPE, the D435 bag and PNG). PCL_TEST (a checkout's test/ folder
 # of https://github.com/PointCloudLibrary/pcl, which holds five_people.pcd) adds that frame.
 # Env: BUILD (default build; BUILD_DIR is read too, as depth_scenes.sh does), DATA,
-#      EXTRINSICS, PCL_TEST.
+#      EXTRINSICS, PCL_TEST, CANDIDATE, REFERENCE, CANDIDATE_FLAGS, MIN_AGREEMENT, MIN_GROUND_IOU.
 set -uo pipefail  # no -e: one failing frame must not end the run
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${BUILD:-${BUILD_DIR:-$root/build}}
@@ -32,6 +32,8 @@ min_ground_iou=${MIN_GROUND_IOU:-0.995}
 # bars (issue 18): CANDIDATE=lattice REFERENCE=organized MIN_AGREEMENT=0.99 MIN_GROUND_IOU=0.99.
 candidate=${CANDIDATE:-organized}
 reference=${REFERENCE:-kdtree}
+# More pcl_greenseg options for the candidate's runs alone, e.g. CANDIDATE_FLAGS="-decimation 2".
+read -r -a candidate_flags <<<"${CANDIDATE_FLAGS:-}"
 
 # A scalar of a compact one-line JSON object (pcl_greenseg -json): "key":value. The keys
 # read here are unique in the summary ("total" only occurs in timings_ms).
@@ -131,7 +133,9 @@ frame() {
   mkdir -p "$(dirname "$base")"
   echo "[exactness] $name" >&2
   for search in "$candidate" "$reference"; do
-    if ! "$tools/pcl_greenseg" "$@" "$base.$search.pcd" -search "$search" -json \
+    local extra=()
+    [ "$search" = "$candidate" ] && extra=("${candidate_flags[@]}")
+    if ! "$tools/pcl_greenseg" "$@" "$base.$search.pcd" -search "$search" "${extra[@]}" -json \
       >"$base.$search.json" 2>"$base.$search.err"; then
       echo "| $name | $mount | | | | | | | error ($search): $(first_error "$base.$search.err") |"
       status=1
@@ -153,7 +157,9 @@ recording() {
   echo "[exactness] $name" >&2
   for search in "$candidate" "$reference"; do
     rm -rf "$base.$search"
-    if ! "$tools/pcl_greenseg" "$@" -output_dir "$base.$search" -search "$search" -json \
+    local extra=()
+    [ "$search" = "$candidate" ] && extra=("${candidate_flags[@]}")
+    if ! "$tools/pcl_greenseg" "$@" -output_dir "$base.$search" -search "$search" "${extra[@]}" -json \
       >"$base.$search.json" 2>"$base.$search.err"; then
       echo "| $name | $mount | | | | | | | error ($search): $(first_error "$base.$search.err") |"
       status=1

@@ -212,6 +212,10 @@ TEST(ParametersIo, TheBoxPassesAreOneToSixtyFour) {
   expectIntegerRange(&GreenSegParameters::box_passes, "box_passes", 8, {1, 4, 64}, {0, 65});
 }
 
+TEST(ParametersIo, TheDecimationIsOneToFour) {
+  expectIntegerRange(&GreenSegParameters::decimation, "decimation", 1, {1, 2, 4}, {0, 5});
+}
+
 TEST(ParametersIo, RejectsSyntaxErrorsAndNonMappings) {
   expectParseError("rho_min: [0.5\nkappa_max: 0.1\n", "line 2: end of sequence flow not found");
   expectParseError("- rho_min\n- 0.5\n",

@@ -48,9 +48,9 @@ using Cloud = pcl::PointCloud<pcl::PointXYZL>;
 using Clock = std::chrono::steady_clock;
 
 /// GreenSegResult::timings stage names, in pipeline order: the table's columns.
-constexpr std::array<const char*, 8> kStages = {"transform",      "range_filter",  "ground_plane",
-                                                "projection",     "local_surface", "filters",
-                                                "region_growing", "fusion"};
+constexpr std::array<const char*, 10> kStages = {
+    "transform",     "range_filter", "decimation",     "ground_plane", "projection",
+    "local_surface", "filters",      "region_growing", "fusion",       "upsampling"};
 using Laps = std::array<double, kStages.size()>;  ///< ms per stage of one frame, NaN = not run
 
 std::size_t stageIndex(const std::string& stage) {
@@ -175,6 +175,7 @@ struct FrameFacts {
   std::optional<std::size_t> labels_differing;  ///< organized vs kd-tree reference
   std::size_t lattice_differing = 0;            ///< lattice vs organized
   std::size_t box_differing = 0;                ///< box vs organized
+  std::size_t decimated_differing = 0;          ///< box, decimation 2 vs organized
 };
 
 /// Long runs say what they are doing, on stderr (stdout holds the tables or the JSON).
@@ -197,10 +198,11 @@ gs::GreenSegPipeline makePipeline(const Settings& settings, gs::SearchMethod sea
 /// kd-tree path warms up with the Base method because one of its frames takes seconds.
 Row pipelineRow(const Settings& settings, const SizedFrame& frame, gs::SearchMethod search,
                 gs::Method warmup_method, int frames, gs::GreenSegResult& result,
-                int frame_threads = 1) {
+                int frame_threads = 1, int decimation = 1) {
   const tools::HeapProbe setup;
   Settings row_settings = settings;
   row_settings.parameters.frame_threads = frame_threads;
+  row_settings.parameters.decimation = decimation;
   gs::GreenSegPipeline pipeline = makePipeline(row_settings, search, warmup_method);
   pipeline.compute(*frame.camera, result);
   pipeline.setMethod(gs::Method::kGreenSeg);
@@ -208,6 +210,7 @@ Row pipelineRow(const Settings& settings, const SizedFrame& frame, gs::SearchMet
   std::string name =
       search == gs::SearchMethod::kKdTree ? "kdtree reference" : gs::toString(search);
   if (frame_threads != 1) name += ", frame_threads " + std::to_string(frame_threads);
+  if (decimation != 1) name += ", decimation " + std::to_string(decimation);
   Row row = timeFrames(name, frames, result.valid_points, [&](Laps& laps) {
     pipeline.compute(*frame.camera, result);
     copyLaps(result, laps);
@@ -229,8 +232,8 @@ std::size_t labelsDiffering(const gs::GreenSegResult& a, const gs::GreenSegResul
 }
 
 /// The paper's scenes: the simulated D435 frame 5 s into each trajectory (848x480, noon,
-/// seed 1, docs/simulator.md) on its own mount, organized, lattice and box rows, labelled
-/// "848x480 greenhouse <trajectory>".
+/// seed 1, docs/simulator.md) on its own mount, organized, lattice, box and box with
+/// decimation 2 rows, labelled "848x480 greenhouse <trajectory>".
 
 void greenhouseRows(const Settings& settings, std::vector<Row>& rows) {
   namespace sim = pcl_greenseg::sim;
@@ -246,7 +249,7 @@ void greenhouseRows(const Settings& settings, std::vector<Row>& rows) {
     Settings scene_settings = settings;
     scene_settings.mount = simulation.mount().cast<float>();
     const std::string label = "848x480 greenhouse " + sim::Trajectory::toString(kind);
-    gs::GreenSegResult organized, lattice, box;
+    gs::GreenSegResult organized, lattice, box, decimated;
     for (const gs::SearchMethod search :
          {gs::SearchMethod::kOrganized, gs::SearchMethod::kLattice, gs::SearchMethod::kBox}) {
       std::cerr << kTool << ": " << label << ' ' << gs::toString(search) << std::endl;
@@ -258,7 +261,12 @@ void greenhouseRows(const Settings& settings, std::vector<Row>& rows) {
       row.size = label;
       rows.push_back(std::move(row));
     }
-    for (const auto* other : {&lattice, &box})
+    std::cerr << kTool << ": " << label << " box, decimation 2" << std::endl;
+    Row row = pipelineRow(scene_settings, frame, gs::SearchMethod::kBox, gs::Method::kGreenSeg,
+                          settings.repeat, decimated, 1, 2);
+    row.size = label;
+    rows.push_back(std::move(row));
+    for (const auto* other : {&lattice, &box, &decimated})
       std::cerr << kTool << ": " << label << ": " << labelsDiffering(*other, organized) << " of "
                 << organized.valid_points << " valid points labelled differently by the "
                 << other->search << std::endl;
@@ -435,6 +443,7 @@ struct Ratios {
   double floor = kNaN;       ///< organized total / floor
   double lattice = kNaN;     ///< organized total / lattice total
   double box = kNaN;         ///< organized total / box total
+  double decimated = kNaN;   ///< organized total / box, decimation 2 total
   double voxel = kNaN;       ///< kd-tree reference total / voxel total
 };
 
@@ -455,6 +464,7 @@ Ratios ratiosOf(const std::vector<Row>& rows, const std::string& size) {
   r.floor = over(total("organized"), total("floor (read depth, write label)"));
   r.lattice = over(total("organized"), total("lattice"));
   r.box = over(total("organized"), total("box"));
+  r.decimated = over(total("organized"), total("box, decimation 2"));
   r.voxel = over(total("kdtree reference"), total("voxel"));
   return r;
 }
@@ -473,15 +483,17 @@ void printTables(std::ostream& out, const Settings& settings, const std::vector<
       << "before the frame and allocations; heap held = buffers kept after the warm-up\n\n";
 
   out << "| size | points | valid | base ground | exact pass | labels organized != kdtree | "
-         "labels lattice != organized | labels box != organized | fx | fy | cx | cy |\n"
-         "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+         "labels lattice != organized | labels box != organized | labels box, decimation 2 != "
+         "organized | fx | fy | cx | cy |\n"
+         "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const FrameFacts& f : facts) {
     const auto& d = f.frame->depth;
     out << "| " << f.frame->size.text() << (f.frame->real ? " (real)" : "") << " | "
         << f.frame->camera->size() << " | " << f.valid << " | " << f.base_ground << " | " << f.exact
         << " | " << (f.labels_differing ? std::to_string(*f.labels_differing) : std::string("-"))
-        << " | " << f.lattice_differing << " | " << f.box_differing << " | " << number(d.fx)
-        << " | " << number(d.fy) << " | " << number(d.cx) << " | " << number(d.cy) << " |\n";
+        << " | " << f.lattice_differing << " | " << f.box_differing << " | "
+        << f.decimated_differing << " | " << number(d.fx) << " | " << number(d.fy) << " | "
+        << number(d.cx) << " | " << number(d.cy) << " |\n";
   }
 
   out << "\n| size | path | frames |";
@@ -503,12 +515,14 @@ void printTables(std::ostream& out, const Settings& settings, const std::vector<
   out << "\n| size | kdtree reference / organized | naive PCL / organized | organized "
          "local_surface / IntegralImage COVARIANCE_MATRIX | organized local_surface / "
          "IntegralImage AVERAGE_3D_GRADIENT | organized / floor | organized / lattice | "
-         "organized / box | kdtree reference / voxel |\n|---|---|---|---|---|---|---|---|---|\n";
+         "organized / box | organized / box, decimation 2 | kdtree reference / voxel "
+         "|\n|---|---|---|---|---|---|---|---|---|---|\n";
   for (const FrameFacts& f : facts) {
     const Ratios r = ratiosOf(rows, f.frame->size.text());
     out << "| " << r.size << " | " << times(r.reference) << " | " << times(r.naive) << " | "
         << times(r.covariance) << " | " << times(r.gradient) << " | " << times(r.floor) << " | "
-        << times(r.lattice) << " | " << times(r.box) << " | " << times(r.voxel) << " |\n";
+        << times(r.lattice) << " | " << times(r.box) << " | " << times(r.decimated) << " | "
+        << times(r.voxel) << " |\n";
   }
 }
 
@@ -542,6 +556,7 @@ void printJson(std::ostream& out, const Settings& settings, const std::vector<Fr
                                                  : nlohmann::ordered_json()},
          {"lattice_labels_differing", f.lattice_differing},
          {"box_labels_differing", f.box_differing},
+         {"box_decimation_2_labels_differing", f.decimated_differing},
          {"intrinsics", {{"fx", d.fx}, {"fy", d.fy}, {"cx", d.cx}, {"cy", d.cy}}}});
   }
   json["rows"] = nlohmann::ordered_json::array();
@@ -573,6 +588,7 @@ void printJson(std::ostream& out, const Settings& settings, const std::vector<Fr
          {"organized_over_floor", finite(r.floor)},
          {"organized_over_lattice", finite(r.lattice)},
          {"organized_over_box", finite(r.box)},
+         {"organized_over_box_decimation_2", finite(r.decimated)},
          {"kdtree_reference_over_voxel", finite(r.voxel)}});
   }
   out << json.dump(2) << std::endl;
@@ -747,6 +763,11 @@ int run(int argc, char** argv) {
     size_rows.push_back(pipelineRow(settings, frame, gs::SearchMethod::kBox, gs::Method::kGreenSeg,
                                     settings.repeat, box));
     fact.box_differing = labelsDiffering(box, organized);
+    progress(size, "box, decimation 2", settings.repeat);
+    gs::GreenSegResult decimated;
+    size_rows.push_back(pipelineRow(settings, frame, gs::SearchMethod::kBox, gs::Method::kGreenSeg,
+                                    settings.repeat, decimated, 1, 2));
+    fact.decimated_differing = labelsDiffering(decimated, organized);
     progress(size, "voxel", settings.repeat);
     gs::GreenSegResult voxel;
     size_rows.push_back(pipelineRow(settings, frame, gs::SearchMethod::kVoxel,

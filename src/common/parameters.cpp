@@ -80,6 +80,8 @@ std::string validate(const GreenSegParameters& p) {
     return describe("box_boundary", p.box_boundary, "in [0, 8] pixels (0 = off)");
   if (p.box_passes < 1 || p.box_passes > 64)
     return describe("box_passes", p.box_passes, "in [1, 64]");
+  if (p.decimation < 1 || p.decimation > 4)
+    return describe("decimation", p.decimation, "in [1, 4] (1 = every pixel)");
   if (p.frame_threads < 0 || p.frame_threads > 256)
     return describe("frame_threads", p.frame_threads, "in [0, 256] (0 = one per hardware thread)");
   return {};

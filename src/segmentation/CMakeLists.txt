@@ -8,6 +8,7 @@ target_sources(pcl_greenseg PRIVATE
   ground_plane_fitter.cpp
   ground_set_labels.cpp
   label_fuser.cpp
+  label_upsampler.cpp
   organized_multi_plane_ground_segmentation.cpp
   organized_seeded_region_growing.cpp
   sac_plane_ground_segmentation.cpp

@@ -23,6 +23,7 @@
 #include "pcl_greenseg/segmentation/ground_plane_fitter.h"
 #include "pcl_greenseg/segmentation/impl/greenseg_pipeline.hpp"
 #include "pcl_greenseg/segmentation/label_fuser.h"
+#include "pcl_greenseg/segmentation/label_upsampler.h"
 #include "pcl_greenseg/segmentation/organized_multi_plane_ground_segmentation.h"
 #include "pcl_greenseg/segmentation/organized_seeded_region_growing.h"
 #include "pcl_greenseg/segmentation/sac_plane_ground_segmentation.h"
@@ -41,11 +42,22 @@ class StageClock {
   explicit StageClock(GreenSegResult& result) : result_(result), start_(Clock::now()) {}
   void lap(const char* stage) {
     const auto now = Clock::now();
-    const double ms = std::chrono::duration<double, std::milli>(now - start_).count();
-    result_.timings.push_back({stage, ms});
-    result_.total_ms += ms;
+    add(stage, std::chrono::duration<double, std::milli>(now - start_).count());
     start_ = now;
   }
+  /// `ms` more for `stage`: a stage that runs twice (decimation: on the lattice, then on
+  /// every pixel) keeps one entry, the sum.
+  void add(const char* stage, double ms) {
+    result_.total_ms += ms;
+    for (auto& timing : result_.timings) {
+      if (timing.stage == stage) {
+        timing.ms += ms;
+        return;
+      }
+    }
+    result_.timings.push_back({stage, ms});
+  }
+  void restart() { start_ = Clock::now(); }
 
  private:
   GreenSegResult& result_;
@@ -155,6 +167,12 @@ struct GreenSegPipeline::Workspace {
   std::vector<float> column_confidences;
   SacPlaneGroundSegmentation<Point> sac_plane;
   OrganizedMultiPlaneGroundSegmentation<Point> multiplane;
+  // decimation > 1:
+  std::unique_ptr<GreenSegPipeline> lattice;  ///< runs Eqs. 3-21 on the lattice
+  pcl::PointCloud<Point> lattice_cloud;
+  GreenSegResult lattice_result;
+  LabelUpsampler<Point> upsampler;
+  std::vector<std::uint8_t> valid_mask;  ///< per pixel: in P_valid (Eq. 2)
 };
 
 GreenSegPipeline::GreenSegPipeline(const GreenSegParameters& parameters, Method method)
@@ -301,6 +319,13 @@ void GreenSegPipeline::run(GreenSegResult& result, double transform_ms) const {
     return;
   }
 
+  if (method_ == Method::kGreenSeg && p.decimation > 1 && cloud->height > 1 &&
+      p.search != SearchMethod::kKdTree && p.search != SearchMethod::kVoxel) {
+    runDecimated(result);
+    for (const auto& point : *cloud) ++result.label_counts[toValue(labelFromValue(point.label))];
+    return;
+  }
+
   // Eqs. 3-8.
   ws.fitter.setParameters(p);
   ws.fitter.setRefineOnSample(p.search == SearchMethod::kLattice || p.search == SearchMethod::kBox);
@@ -334,6 +359,92 @@ void GreenSegPipeline::run(GreenSegResult& result, double transform_ms) const {
   }
   for (const auto& point : *cloud) ++result.label_counts[toValue(labelFromValue(point.label))];
 }
+GreenSegParameters GreenSegPipeline::latticeParameters(const GreenSegParameters& parameters) {
+  GreenSegParameters p = parameters;
+  const int share = p.decimation * p.decimation;  // of the pixels a lattice sphere holds
+  p.n_neighbors = std::max(1, (p.n_neighbors + share - 1) / share);
+  p.min_component_points = std::max(1, (p.min_component_points + share - 1) / share);
+  p.decimation = 1;
+  return p;
+}
+
+void GreenSegPipeline::runDecimated(GreenSegResult& result) const {
+  constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+  auto& ws = *workspace_;
+  const auto& p = parameters_;
+  auto& cloud = *result.cloud;
+  const std::size_t n = cloud.size();
+  const int S = p.decimation;
+  StageClock clock(result);
+
+  // The lattice: pixel (i, j) is pixel (S i, S j), NaN where Eq. 2 removed it, so that the
+  // lattice's own Eq. 2 keeps exactly its share of P_valid.
+  ws.valid_mask.assign(n, 0);
+  for (const auto i : *ws.valid) ws.valid_mask[i] = 1;
+  auto& lattice = ws.lattice_cloud;
+  lattice.header = cloud.header;
+  lattice.width = LabelUpsampler<Point>::latticeSize(cloud.width, S);
+  lattice.height = LabelUpsampler<Point>::latticeSize(cloud.height, S);
+  lattice.is_dense = false;
+  lattice.sensor_origin_ = cloud.sensor_origin_;
+  lattice.sensor_orientation_ = cloud.sensor_orientation_;
+  lattice.resize(static_cast<std::size_t>(lattice.width) * lattice.height);
+  Point missing;
+  missing.x = missing.y = missing.z = kNaN;
+  missing.label = 0;
+  for (std::uint32_t j = 0; j < lattice.height; ++j) {
+    const std::size_t row = static_cast<std::size_t>(j) * S * cloud.width;
+    for (std::uint32_t i = 0; i < lattice.width; ++i) {
+      const std::size_t source = row + static_cast<std::size_t>(i) * S;
+      lattice[static_cast<std::size_t>(j) * lattice.width + i] =
+          ws.valid_mask[source] != 0 ? cloud[source] : missing;
+    }
+  }
+  clock.lap("decimation");
+
+  if (!ws.lattice)
+    ws.lattice = std::make_unique<GreenSegPipeline>(latticeParameters(p), method_);
+  else
+    ws.lattice->setParameters(latticeParameters(p));
+  // The lattice is in base_link already; the camera is where Eq. 1 put it.
+  ws.lattice->clearExtrinsics();
+  const std::optional<Eigen::Isometry3f> pose = extrinsics_ ? extrinsics_ : camera_pose_;
+  if (pose)
+    ws.lattice->setCameraPose(*pose);
+  else
+    ws.lattice->clearCameraPose();
+  auto& inner = ws.lattice_result;
+  ws.lattice->compute(lattice, inner);
+  for (const auto& timing : inner.timings)
+    if (timing.stage != "transform") clock.add(timing.stage.c_str(), timing.ms);
+  clock.restart();
+  result.plane_found = inner.plane_found;
+  result.plane = inner.plane;
+  result.search = inner.search;
+  result.search_note = inner.search_note;
+  result.exact_points = inner.exact_points;
+  result.rho_candidates = inner.rho_candidates;  // counted on the lattice
+  result.kappa_candidates = inner.kappa_candidates;
+  if (inner.seed >= 0) {
+    const auto seed = static_cast<std::size_t>(inner.seed);
+    result.seed = static_cast<pcl::index_t>((seed / lattice.width) * S * cloud.width +
+                                            (seed % lattice.width) * S);
+  }
+
+  // Eq. 6 on every pixel against the lattice's plane, and the lattice's verification.
+  LabelUpsampler<Point>::BaseTest base;
+  base.plane = result.plane_found ? &result.plane : nullptr;
+  base.h_ground = static_cast<float>(p.max_surface_height);
+  base.robot_height = static_cast<float>(p.robot_height);
+  base.reference = p.height_reference;
+  ws.upsampler.setDecimation(S);
+  const auto counts = ws.upsampler.transfer(cloud, ws.valid_mask, base, inner, *result.normals,
+                                            result.rho, result.neighbours, result.obstacle_indices);
+  result.base_ground_points = counts.base_ground;
+  result.region_points = counts.verified;
+  clock.lap("upsampling");
+}
+
 void GreenSegPipeline::runComparator(GreenSegResult& result) const {
   auto& ws = *workspace_;
   auto& cloud = *result.cloud;

@@ -79,6 +79,12 @@ class GreenSegPipeline {
 
   /// Everything after Eq. 1; `transform_ms` is what Eq. 1 took.
   void run(GreenSegResult& result, double transform_ms) const;
+  /// decimation > 1 on an organized cloud, after Eq. 2: Eqs. 3-21 on the lattice of every
+  /// S-th pixel, Eq. 6 on every pixel with the lattice's plane, and the lattice's
+  /// verification carried to the base ground by LabelUpsampler.
+  void runDecimated(GreenSegResult& result) const;
+  /// What the lattice runs with: the counts that are thresholds divided by S^2.
+  static GreenSegParameters latticeParameters(const GreenSegParameters& parameters);
   bool chooseOrganized(GreenSegResult& result) const;
   /// Eqs. 14 and 16 over the base ground: P_ground^kappa and the counts.
   void filterCandidates(GreenSegResult& result) const;

@@ -1,0 +1,142 @@
+#pragma once
+
+#include <algorithm>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include "pcl_greenseg/common/labels.h"
+#include "pcl_greenseg/segmentation/ground_plane_fitter.h"
+#include "pcl_greenseg/segmentation/label_upsampler.h"
+
+namespace pcl_greenseg {
+
+template <typename PointT>
+void LabelUpsampler<PointT>::readSampleRow(const PointCloud& cloud,
+                                           const std::vector<std::uint8_t>& valid,
+                                           const BaseTest& base, int j) {
+  if (j >= static_cast<int>(lattice_height_)) return;
+  const std::size_t row = static_cast<std::size_t>(j) * decimation_ * cloud.width;
+  std::uint8_t* flags = sample_is_ground_.data() + static_cast<std::size_t>(j) * lattice_width_;
+  for (std::uint32_t i = 0; i < lattice_width_; ++i) {
+    const std::size_t pixel = row + static_cast<std::size_t>(i) * decimation_;
+    flags[i] =
+        valid[pixel] != 0 && classifyBase(cloud[pixel].getVector3fMap(), base.plane, base.h_ground,
+                                          base.robot_height, base.reference) == Label::kGround
+            ? 1
+            : 0;
+  }
+}
+
+template <typename PointT>
+std::int64_t LabelUpsampler<PointT>::nearestSample(const PointCloud& cloud,
+                                                   const Eigen::Vector3f& point, int i0, int i1,
+                                                   int j0, int j1) const {
+  i0 = std::max(i0, 0);
+  j0 = std::max(j0, 0);
+  i1 = std::min(i1, static_cast<int>(lattice_width_) - 1);
+  j1 = std::min(j1, static_cast<int>(lattice_height_) - 1);
+  const auto S = static_cast<std::size_t>(decimation_);
+  std::int64_t best = -1;
+  float best_distance = std::numeric_limits<float>::infinity();
+  for (int j = j0; j <= j1; ++j) {
+    const std::size_t lattice_row = static_cast<std::size_t>(j) * lattice_width_;
+    const std::size_t cloud_row = static_cast<std::size_t>(j) * S * cloud.width;
+    for (int i = i0; i <= i1; ++i) {
+      if (sample_is_ground_[lattice_row + i] == 0) continue;
+      const float distance = (cloud[cloud_row + i * S].getVector3fMap() - point).squaredNorm();
+      if (distance < best_distance) {  // the first of equals: deterministic
+        best_distance = distance;
+        best = static_cast<std::int64_t>(lattice_row + i);
+      }
+    }
+  }
+  return best;
+}
+
+template <typename PointT>
+typename LabelUpsampler<PointT>::Counts LabelUpsampler<PointT>::transfer(
+    PointCloud& cloud, const std::vector<std::uint8_t>& valid, const BaseTest& base,
+    const GreenSegResult& lattice, pcl::PointCloud<pcl::Normal>& normals, std::vector<float>& rho,
+    std::vector<std::uint32_t>& neighbours, pcl::Indices& obstacles) {
+  if (decimation_ < 2) throw std::invalid_argument("LabelUpsampler: decimation must be >= 2");
+  const int S = decimation_;
+  lattice_width_ = latticeSize(cloud.width, S);
+  lattice_height_ = latticeSize(cloud.height, S);
+  const auto& samples = *lattice.cloud;
+  if (cloud.height < 2 || cloud.size() != static_cast<std::size_t>(cloud.width) * cloud.height ||
+      valid.size() != cloud.size() || samples.width != lattice_width_ ||
+      samples.height != lattice_height_ ||
+      samples.size() != static_cast<std::size_t>(lattice_width_) * lattice_height_ ||
+      lattice.normals->size() != samples.size() || lattice.rho.size() != samples.size() ||
+      lattice.neighbours.size() != samples.size())
+    throw std::invalid_argument("LabelUpsampler: the lattice is not the " +
+                                std::to_string(lattice_width_) + "x" +
+                                std::to_string(lattice_height_) + " one of this cloud");
+  constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+  normals.resize(cloud.size());
+  normals.width = cloud.width;
+  normals.height = cloud.height;
+  rho.resize(cloud.size());
+  neighbours.resize(cloud.size());
+  obstacles.clear();
+  pcl::Normal none;
+  none.normal_x = none.normal_y = none.normal_z = none.curvature = kNaN;
+  const auto scale = static_cast<std::uint32_t>(S * S);
+  const auto ground = toValue(Label::kGround), obstacle = toValue(Label::kObstacle);
+
+  // The samples' Eq. 6, a lattice row ahead of the square the fallback reads.
+  sample_is_ground_.resize(samples.size());
+  readSampleRow(cloud, valid, base, 0);
+  readSampleRow(cloud, valid, base, 1);
+  Counts counts;
+  for (int v = 0; v < static_cast<int>(cloud.height); ++v) {
+    const int j0 = v / S, j1 = v % S != 0 ? j0 + 1 : j0;
+    if (v % S == 0) readSampleRow(cloud, valid, base, j0 + 2);
+    const std::size_t row = static_cast<std::size_t>(v) * cloud.width;
+    for (int u = 0; u < static_cast<int>(cloud.width); ++u) {
+      const std::size_t index = row + static_cast<std::size_t>(u);
+      auto& point = cloud[index];
+      const Eigen::Vector3f p = point.getVector3fMap();
+      const Label label = valid[index] == 0 ? Label::kUnknown
+                                            : classifyBase(p, base.plane, base.h_ground,
+                                                           base.robot_height, base.reference);
+      std::int64_t k = -1;
+      if (label == Label::kGround) {
+        ++counts.base_ground;
+        const int i0 = u / S, i1 = u % S != 0 ? i0 + 1 : i0;
+        const std::size_t own = static_cast<std::size_t>(j0) * lattice_width_ + i0;
+        k = i0 == i1 && j0 == j1 && sample_is_ground_[own] != 0
+                ? static_cast<std::int64_t>(own)  // the sample itself
+                : nearestSample(cloud, p, i0, i1, j0, j1);
+        if (k < 0) k = nearestSample(cloud, p, i0 - 1, i1 + 1, j0 - 1, j1 + 1);
+        if (k < 0) ++counts.orphans;
+      } else if (label != Label::kUnknown) {
+        point.label = toValue(label);
+        if (label == Label::kObstacle) obstacles.push_back(static_cast<pcl::index_t>(index));
+      }
+      if (k < 0) {
+        if (label == Label::kGround) {
+          point.label = obstacle;
+          obstacles.push_back(static_cast<pcl::index_t>(index));
+        }
+        normals[index] = none;
+        rho[index] = kNaN;
+        neighbours[index] = 0;
+        continue;
+      }
+      const auto sample = static_cast<std::size_t>(k);
+      point.label = samples[sample].label;
+      if (point.label == ground)
+        ++counts.verified;
+      else
+        obstacles.push_back(static_cast<pcl::index_t>(index));  // rejected ground
+      normals[index] = (*lattice.normals)[sample];
+      rho[index] = lattice.rho[sample];
+      neighbours[index] = lattice.neighbours[sample] * scale;
+    }
+  }
+  return counts;
+}
+
+}  // namespace pcl_greenseg

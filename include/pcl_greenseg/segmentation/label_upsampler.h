@@ -1,0 +1,83 @@
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+#include <pcl/types.h>
+
+#include "pcl_greenseg/common/parameters.h"
+#include "pcl_greenseg/segmentation/greenseg_result.h"
+#include "pcl_greenseg/segmentation/ground_plane.h"
+
+namespace pcl_greenseg {
+
+/// Carries the verification stage (Eqs. 10-21) of a lattice — every S-th pixel of an
+/// organized cloud in both directions, pixel (i, j) of the lattice being pixel (S i, S j) of
+/// the cloud — back to every pixel of the cloud (parameter `decimation`), in one pass that
+/// also gives every pixel its Eq. 6 label.
+///
+/// A base ground pixel takes the final label, m_i, kappa_i, rho_i and |N_i| (scaled by S^2,
+/// the share of the pixels a lattice sphere holds) of the base ground sample nearest to it
+/// in 3D among the lattice pixels around it: the up to 2 x 2 whose cell it lies in, else
+/// the 4 x 4 around those (ties: the first in row-major order). Taking the nearest sample,
+/// not a vote, keeps a pixel on its own side of a depth step: an object's foot takes the
+/// object's samples, the floor beside it the floor's. A pixel with no base ground sample
+/// around it is rejected ground (Eq. 21) and becomes an obstacle: its neighbourhood is all
+/// obstacle, no data or off the plane.
+template <typename PointT>
+class LabelUpsampler {
+ public:
+  using PointCloud = pcl::PointCloud<PointT>;
+
+  /// Eq. 6 as the base stage applies it.
+  struct BaseTest {
+    const GroundPlane* plane = nullptr;  ///< nullptr: no plane found
+    float h_ground = 0.12F;
+    float robot_height = 0.5F;
+    HeightReference reference = HeightReference::kPlane;
+  };
+
+  /// What one transfer found.
+  struct Counts {
+    std::size_t base_ground = 0;  ///< |P_ground^(0)|
+    std::size_t verified = 0;     ///< base ground that stays ground (Eq. 20)
+    std::size_t orphans = 0;      ///< base ground with no base ground sample around it
+  };
+
+  /// S >= 2.
+  void setDecimation(int decimation) { decimation_ = decimation; }
+  int getDecimation() const { return decimation_; }
+
+  /// The lattice of a width x height cloud: ceil(width / S) x ceil(height / S).
+  static std::uint32_t latticeSize(std::uint32_t size, int decimation) {
+    const auto s = static_cast<std::uint32_t>(decimation);
+    return (size + s - 1) / s;
+  }
+
+  /// Labels every pixel of `cloud` (in base_link) whose `valid` entry is non-zero (P_valid,
+  /// Eq. 2): Eq. 6 by `base`, then its base ground from `lattice`. Writes every pixel's
+  /// normal, rho and |N_i| (NaN / 0 off the base ground) and `obstacles`, Eq. 21's
+  /// P_obs^RG in index order (base obstacles and all rejected ground). Other pixels keep
+  /// their labels. Throws std::invalid_argument when the lattice is not the cloud's.
+  Counts transfer(PointCloud& cloud, const std::vector<std::uint8_t>& valid, const BaseTest& base,
+                  const GreenSegResult& lattice, pcl::PointCloud<pcl::Normal>& normals,
+                  std::vector<float>& rho, std::vector<std::uint32_t>& neighbours,
+                  pcl::Indices& obstacles);
+
+ private:
+  /// Lattice row j's flags: which samples are valid base ground.
+  void readSampleRow(const PointCloud& cloud, const std::vector<std::uint8_t>& valid,
+                     const BaseTest& base, int j);
+  /// The lattice pixel of i0..i1 x j0..j1 (inclusive, clamped to the lattice) whose sample
+  /// is base ground and nearest to `point`, or -1.
+  std::int64_t nearestSample(const PointCloud& cloud, const Eigen::Vector3f& point, int i0, int i1,
+                             int j0, int j1) const;
+
+  int decimation_ = 2;
+  std::uint32_t lattice_width_ = 0, lattice_height_ = 0;
+  std::vector<std::uint8_t> sample_is_ground_;  ///< per lattice pixel
+};
+
+}  // namespace pcl_greenseg

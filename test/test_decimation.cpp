@@ -1,0 +1,296 @@
+// decimation > 1: Eqs. 10-19 on a lattice of every S-th pixel, carried back to every pixel
+// by LabelUpsampler (issue 18).
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <stdexcept>
+
+#include <gtest/gtest.h>
+
+#include <pcl/common/transforms.h>
+
+#include "pcl_greenseg/segmentation/label_upsampler.h"
+#include "two_box_scene.h"
+
+namespace pcl_greenseg::test {
+namespace {
+
+using namespace two_box;  // NOLINT(google-build-using-namespace): the shared scene
+
+constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+
+/// A 4 x 4 cloud, pixel (u, v) at (u, v, 0) cm: base ground on the plane z = 0.
+Cloud gridCloud() {
+  Cloud cloud(4, 4);
+  for (int v = 0; v < 4; ++v) {
+    for (int u = 0; u < 4; ++u) {
+      auto& p = cloud.at(u, v);
+      p.x = 0.01F * static_cast<float>(u);
+      p.y = 0.01F * static_cast<float>(v);
+      p.z = 0.0F;
+      p.label = 0;
+    }
+  }
+  return cloud;
+}
+
+/// 20 cm up: an obstacle by Eq. 6 (h_ground 0.12 < 0.2 <= H_robot 0.5).
+void raise(Cloud& cloud, int u, int v) { cloud.at(u, v).z = 0.2F; }
+
+/// The 2 x 2 lattice of gridCloud() labelled A B / C D, sample k with |N| = 10 + k and
+/// curvature 0.01 k.
+GreenSegResult gridLattice(Label a, Label b, Label c, Label d) {
+  GreenSegResult lattice;
+  lattice.cloud->resize(4);
+  lattice.cloud->width = 2;
+  lattice.cloud->height = 2;
+  const Label labels[4] = {a, b, c, d};
+  lattice.normals->resize(4);
+  lattice.rho.resize(4);
+  lattice.neighbours.resize(4);
+  for (std::size_t k = 0; k < 4; ++k) {
+    (*lattice.cloud)[k].label = toValue(labels[k]);
+    (*lattice.normals)[k].normal_z = 1.0F;
+    (*lattice.normals)[k].curvature = 0.01F * static_cast<float>(k);
+    lattice.rho[k] = 1.0F;
+    lattice.neighbours[k] = 10 + static_cast<std::uint32_t>(k);
+  }
+  return lattice;
+}
+
+struct Transferred {
+  pcl::PointCloud<pcl::Normal> normals;
+  std::vector<float> rho;
+  std::vector<std::uint32_t> neighbours;
+  pcl::Indices obstacles;
+  LabelUpsampler<pcl::PointXYZL>::Counts counts;
+};
+
+const GroundPlane kFloor;  // z = 0
+
+Transferred transfer(Cloud& cloud, const GreenSegResult& lattice,
+                     std::vector<std::uint8_t> valid = std::vector<std::uint8_t>(16, 1)) {
+  LabelUpsampler<pcl::PointXYZL> upsampler;
+  upsampler.setDecimation(2);
+  LabelUpsampler<pcl::PointXYZL>::BaseTest base;
+  base.plane = &kFloor;
+  Transferred out;
+  out.counts = upsampler.transfer(cloud, valid, base, lattice, out.normals, out.rho, out.neighbours,
+                                  out.obstacles);
+  return out;
+}
+
+Label labelAt(const Cloud& cloud, int u, int v) { return labelFromValue(cloud.at(u, v).label); }
+
+TEST(LabelUpsampler, EveryBaseGroundPixelTakesItsNearestGroundSample) {
+  Cloud cloud = gridCloud();
+  cloud.at(1, 0).x = 0.018F;  // nearer to sample B (pixel 2, 0) than to A (0, 0)
+  cloud.at(3, 1).y = 0.015F;  // nearer to D (2, 2) than to B (2, 0)
+  raise(cloud, 1, 3);         // an obstacle by Eq. 6: kept
+  std::vector<std::uint8_t> valid(16, 1);
+  valid[2 * 4 + 3] = 0;  // pixel (3, 2): not in P_valid
+  const GreenSegResult lattice =
+      gridLattice(Label::kGround, Label::kObstacle, Label::kNoise, Label::kGround);
+  const Transferred out = transfer(cloud, lattice, valid);
+
+  EXPECT_EQ(out.counts.orphans, 0U);
+  EXPECT_EQ(out.counts.base_ground, 14U);
+  EXPECT_EQ(labelAt(cloud, 0, 0), Label::kGround);    // A itself
+  EXPECT_EQ(labelAt(cloud, 1, 0), Label::kObstacle);  // B, the nearer
+  EXPECT_EQ(labelAt(cloud, 2, 0), Label::kObstacle);  // B itself
+  EXPECT_EQ(labelAt(cloud, 3, 0), Label::kObstacle);  // beyond the last column: B alone
+  EXPECT_EQ(labelAt(cloud, 3, 1), Label::kGround);    // D, the nearer
+  EXPECT_EQ(labelAt(cloud, 0, 2), Label::kNoise);     // C itself
+  EXPECT_EQ(labelAt(cloud, 0, 1), Label::kGround);    // A and C at 1 cm: the first, A
+  EXPECT_EQ(labelAt(cloud, 1, 3), Label::kObstacle);  // its base label
+  EXPECT_EQ(labelAt(cloud, 3, 3), Label::kGround);    // D alone
+  EXPECT_EQ(labelAt(cloud, 3, 2), Label::kUnknown);   // untouched
+  std::size_t ground = 0;
+  for (const auto& p : cloud) ground += labelFromValue(p.label) == Label::kGround ? 1 : 0;
+  EXPECT_EQ(out.counts.verified, ground);
+  // Eq. 21: every obstacle and every rejected ground pixel (the noise too), in index order.
+  pcl::Indices expected;
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const Label label = labelFromValue(cloud[i].label);
+    if (label == Label::kObstacle || label == Label::kNoise)
+      expected.push_back(static_cast<pcl::index_t>(i));
+  }
+  EXPECT_EQ(out.obstacles, expected);
+  // The sample's surface, |N_i| scaled to every pixel (x 4); nothing off the base ground.
+  const std::size_t d = 3 * 4 + 3, off = 3 * 4 + 1;
+  EXPECT_FLOAT_EQ(out.normals[d].curvature, 0.03F);
+  EXPECT_EQ(out.neighbours[d], 13U * 4U);
+  EXPECT_FLOAT_EQ(out.rho[d], 1.0F);
+  EXPECT_TRUE(std::isnan(out.normals[off].normal_x));
+  EXPECT_TRUE(std::isnan(out.rho[off]));
+  EXPECT_EQ(out.neighbours[off], 0U);
+  EXPECT_EQ(out.normals.width, 4U);
+  EXPECT_EQ(out.normals.height, 4U);
+}
+
+TEST(LabelUpsampler, ASampleOffTheBaseGroundIsNeverTaken) {
+  // B's own pixel is an obstacle by Eq. 6, so whatever the lattice called B does not count:
+  // its neighbours take A or D.
+  Cloud cloud = gridCloud();
+  raise(cloud, 2, 0);
+  const GreenSegResult lattice =
+      gridLattice(Label::kGround, Label::kNoise, Label::kGround, Label::kGround);
+  transfer(cloud, lattice);
+  EXPECT_EQ(labelAt(cloud, 2, 0), Label::kObstacle);
+  EXPECT_EQ(labelAt(cloud, 1, 0), Label::kGround);
+  EXPECT_EQ(labelAt(cloud, 3, 0), Label::kGround);  // the wider square: D
+}
+
+TEST(LabelUpsampler, GroundWithNoGroundSampleAroundIsAnObstacle) {
+  Cloud cloud = gridCloud();
+  for (int v = 0; v < 4; ++v)
+    for (int u = 0; u < 4; ++u)
+      if (u != 1 || v != 1) raise(cloud, u, v);
+  const GreenSegResult lattice =
+      gridLattice(Label::kGround, Label::kGround, Label::kGround, Label::kGround);
+  const Transferred out = transfer(cloud, lattice);
+  EXPECT_EQ(out.counts.orphans, 1U);
+  EXPECT_EQ(out.counts.verified, 0U);
+  EXPECT_EQ(labelAt(cloud, 1, 1), Label::kObstacle);
+  EXPECT_TRUE(std::isnan(out.normals[1 * 4 + 1].curvature));
+  EXPECT_EQ(out.obstacles.size(), 16U);
+}
+
+TEST(LabelUpsampler, RefusesALatticeOfAnotherSize) {
+  Cloud cloud = gridCloud();
+  GreenSegResult lattice =
+      gridLattice(Label::kGround, Label::kGround, Label::kGround, Label::kGround);
+  lattice.cloud->width = 4;
+  lattice.cloud->height = 1;
+  EXPECT_THROW(transfer(cloud, lattice), std::invalid_argument);
+  lattice.cloud->width = 2;
+  lattice.cloud->height = 2;
+  EXPECT_THROW(transfer(cloud, lattice, std::vector<std::uint8_t>(15, 1)), std::invalid_argument);
+  EXPECT_EQ(LabelUpsampler<pcl::PointXYZL>::latticeSize(641, 2), 321U);
+  EXPECT_EQ(LabelUpsampler<pcl::PointXYZL>::latticeSize(480, 3), 160U);
+}
+
+GreenSegParameters decimated(SearchMethod search, int decimation) {
+  GreenSegParameters parameters;
+  parameters.search = search;
+  parameters.decimation = decimation;
+  return parameters;
+}
+
+TEST(DecimatedPipeline, AgreesWithTheExactOrganizedPath) {
+  for (const float noise : {0.0F, 0.002F}) {
+    const Cloud camera = renderBoxes(noise);
+    const GreenSegResult exact = runPipeline(camera, SearchMethod::kOrganized);
+    for (const SearchMethod search : {SearchMethod::kBox, SearchMethod::kOrganized}) {
+      const GreenSegResult fast = runPipeline(camera, decimated(search, 2));
+      EXPECT_EQ(fast.search, toString(search));
+      EXPECT_EQ(fast.cloud->width, static_cast<std::uint32_t>(kWidth));
+      EXPECT_EQ(fast.cloud->height, static_cast<std::uint32_t>(kHeight));
+      EXPECT_EQ(fast.normals->size(), fast.cloud->size());
+      const Agreement agreement = agreementOf(fast, exact);  // also: the same valid points
+      ASSERT_GT(agreement.valid, 40000U);
+      // A 160 x 120 lattice of this 320 x 240 image: the far floor's spheres (r = 5 cm is
+      // 5 pixels at 3 m) hold a quarter of the samples, and 2 mm of noise costs 2.5 %.
+      EXPECT_GE(agreement.same, 0.97) << "noise " << noise << ' ' << toString(search);
+      EXPECT_GE(agreement.ground_iou, 0.97) << "noise " << noise << ' ' << toString(search);
+      EXPECT_EQ(fast.base_ground_points, exact.base_ground_points);  // Eq. 6 on every pixel
+    }
+  }
+}
+
+TEST(DecimatedPipeline, TheWallsAreNeverGround) {
+  const GreenSegResult fast = runPipeline(renderBoxes(0.0F), decimated(SearchMethod::kBox, 2));
+  std::size_t walls = 0;
+  for (const pcl::PointXYZL& p : *fast.cloud) {
+    if (labelFromValue(p.label) == Label::kUnknown || !(onTallBox(p) || onLowBox(p))) continue;
+    if (p.z < 0.03F) continue;  // the feet, as on the box path
+    ++walls;
+    EXPECT_NE(labelFromValue(p.label), Label::kGround) << p.x << ' ' << p.y << ' ' << p.z;
+  }
+  EXPECT_GT(walls, 1000U);
+}
+
+TEST(DecimatedPipeline, TheResultDescribesEveryPixel) {
+  const Cloud camera = renderBoxes(0.002F);
+  const GreenSegResult fast = runPipeline(camera, decimated(SearchMethod::kBox, 2));
+  std::size_t ground = 0, obstacles = 0;
+  for (std::size_t i = 0; i < fast.cloud->size(); ++i) {
+    const Label label = labelFromValue((*fast.cloud)[i].label);
+    EXPECT_EQ(label == Label::kUnknown, !std::isfinite(camera[i].z)) << i;
+    ground += label == Label::kGround ? 1 : 0;
+    obstacles += label == Label::kObstacle ? 1 : 0;
+    if (label != Label::kGround) continue;
+    EXPECT_TRUE(std::isfinite((*fast.normals)[i].curvature)) << i;
+    EXPECT_GE(fast.neighbours[i], 30U) << i;  // n_neighbors, counted on every pixel
+  }
+  EXPECT_EQ(fast.region_points, ground);
+  EXPECT_EQ(fast.label_counts[toValue(Label::kGround)], ground);
+  // Eq. 21's obstacle cloud: every obstacle, and rejected ground that became noise.
+  EXPECT_GE(fast.obstacle_indices.size(), obstacles);
+  ASSERT_GE(fast.seed, 0);
+  EXPECT_EQ(labelFromValue((*fast.cloud)[fast.seed].label), Label::kGround);
+  // One timing per stage; they add up to the total.
+  double sum = 0.0;
+  bool decimation = false, upsampling = false;
+  for (const auto& timing : fast.timings) {
+    sum += timing.ms;
+    decimation |= timing.stage == "decimation";
+    upsampling |= timing.stage == "upsampling";
+    for (const auto& other : fast.timings) {
+      if (&other == &timing) continue;
+      EXPECT_NE(other.stage, timing.stage);
+    }
+  }
+  EXPECT_TRUE(decimation && upsampling);
+  EXPECT_NEAR(sum, fast.total_ms, 1e-9);
+}
+
+TEST(DecimatedPipeline, SameLabelsRunAfterRunAndOnAFreshPipeline) {
+  const Cloud camera = renderBoxes(0.002F);
+  GreenSegPipeline pipeline(decimated(SearchMethod::kBox, 2));
+  pipeline.setExtrinsics(kMount);
+  GreenSegResult first, second;
+  pipeline.compute(camera, first);
+  pipeline.compute(camera, second);
+  const GreenSegResult fresh = runPipeline(camera, decimated(SearchMethod::kBox, 2));
+  for (std::size_t i = 0; i < first.cloud->size(); ++i) {
+    ASSERT_EQ((*first.cloud)[i].label, (*second.cloud)[i].label) << i;
+    ASSERT_EQ((*first.cloud)[i].label, (*fresh.cloud)[i].label) << i;
+  }
+  EXPECT_EQ(0, std::memcmp(first.rho.data(), fresh.rho.data(), first.rho.size() * sizeof(float)));
+}
+
+TEST(DecimatedPipeline, OddSizesAndStridesOfThreeRun) {
+  // A 319 x 239 crop has a partial last lattice column and row.
+  const Cloud full = renderBoxes(0.002F);
+  Cloud crop(319, 239);
+  for (int v = 0; v < 239; ++v)
+    for (int u = 0; u < 319; ++u) crop.at(u, v) = full.at(u, v);
+  const GreenSegResult exact = runPipeline(crop, SearchMethod::kOrganized);
+  for (const int s : {2, 3}) {
+    const GreenSegResult fast = runPipeline(crop, decimated(SearchMethod::kBox, s));
+    EXPECT_EQ(fast.cloud->width, 319U);
+    EXPECT_EQ(fast.cloud->height, 239U);
+    const Agreement agreement = agreementOf(fast, exact);
+    // S = 3 leaves a far sphere of this small image a handful of samples (89 % agree).
+    EXPECT_GE(agreement.same, s == 2 ? 0.97 : 0.85) << s;
+  }
+}
+
+TEST(DecimatedPipeline, AnUnorganizedCloudIgnoresIt) {
+  // No pixel grid, no lattice: the voxel path on every point, as without decimation.
+  Cloud camera = renderBoxes(0.0F);
+  camera.width = static_cast<std::uint32_t>(camera.size());
+  camera.height = 1;
+  GreenSegParameters parameters = decimated(SearchMethod::kAuto, 2);
+  const GreenSegResult fast = runPipeline(camera, parameters);
+  parameters.decimation = 1;
+  const GreenSegResult plain = runPipeline(camera, parameters);
+  EXPECT_EQ(fast.search, "voxel");
+  for (std::size_t i = 0; i < fast.cloud->size(); ++i)
+    ASSERT_EQ((*fast.cloud)[i].label, (*plain.cloud)[i].label) << i;
+}
+
+}  // namespace
+}  // namespace pcl_greenseg::test
