@@ -1,6 +1,9 @@
 #pragma once
 
 #include <algorithm>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -10,6 +13,23 @@
 #include "pcl_greenseg/segmentation/label_upsampler.h"
 
 namespace pcl_greenseg {
+
+namespace upsampler_detail {
+/// Writes a normal past the caches where SSE2 can: a frame's normals (32 B a pixel, 10 MB
+/// at 640x480) are written once and not read back by this frame, and a plain store would
+/// first read every line it fills.
+inline void storeNormal(pcl::Normal& to, const pcl::Normal& from) {
+#if defined(__SSE2__)
+  static_assert(sizeof(pcl::Normal) == 32 && alignof(pcl::Normal) >= 16);
+  auto* out = reinterpret_cast<float*>(&to);
+  const auto* in = reinterpret_cast<const float*>(&from);
+  _mm_stream_ps(out, _mm_load_ps(in));
+  _mm_stream_ps(out + 4, _mm_load_ps(in + 4));
+#else
+  to = from;
+#endif
+}
+}  // namespace upsampler_detail
 
 template <typename PointT>
 void LabelUpsampler<PointT>::readSampleRow(const PointCloud& cloud,
@@ -120,7 +140,7 @@ typename LabelUpsampler<PointT>::Counts LabelUpsampler<PointT>::transfer(
           point.label = obstacle;
           obstacles.push_back(static_cast<pcl::index_t>(index));
         }
-        normals[index] = none;
+        upsampler_detail::storeNormal(normals[index], none);
         rho[index] = kNaN;
         neighbours[index] = 0;
         continue;
@@ -131,11 +151,14 @@ typename LabelUpsampler<PointT>::Counts LabelUpsampler<PointT>::transfer(
         ++counts.verified;
       else
         obstacles.push_back(static_cast<pcl::index_t>(index));  // rejected ground
-      normals[index] = (*lattice.normals)[sample];
+      upsampler_detail::storeNormal(normals[index], (*lattice.normals)[sample]);
       rho[index] = lattice.rho[sample];
       neighbours[index] = lattice.neighbours[sample] * scale;
     }
   }
+#if defined(__SSE2__)
+  _mm_sfence();  // the streamed normals are visible before the result is handed on
+#endif
   return counts;
 }
 
