@@ -110,5 +110,44 @@ TEST(RealData, FrameThreadsChangeNoBitOfTheOutput) {
   }
 }
 
+TEST(RealData, DecimationTwoKeepsLearn0sScores) {
+  // docs/decimation.md: on learn0 the lattice of every second pixel gives 99.83 % of the
+  // exact labels and the same scores to within a few thousandths.
+  const Frame frame = loadFrame("learn0.pcd");
+  const auto run = [&frame](SearchMethod search, int decimation, int frame_threads) {
+    GreenSegParameters parameters;
+    parameters.search = search;
+    parameters.decimation = decimation;
+    parameters.frame_threads = frame_threads;
+    GreenSegPipeline pipeline(parameters);
+    pipeline.setExtrinsics(frame.extrinsics.cast<float>());
+    GreenSegResult result;
+    pipeline.compute(frame.cloud, result);
+    return result;
+  };
+  const GreenSegResult exact = run(SearchMethod::kOrganized, 1, 1);
+  const GreenSegResult decimated = run(SearchMethod::kBox, 2, 1);
+  ASSERT_EQ(decimated.search, "box");
+  EXPECT_EQ(decimated.cloud->width, 640U);
+  EXPECT_EQ(decimated.cloud->height, 480U);
+  std::size_t valid = 0, same = 0;
+  for (std::size_t i = 0; i < exact.cloud->size(); ++i) {
+    const auto reference = (*exact.cloud)[i].label;
+    ASSERT_EQ(reference == 0, (*decimated.cloud)[i].label == 0) << i;  // the same P_valid
+    if (reference == 0) continue;
+    ++valid;
+    same += (*decimated.cloud)[i].label == reference ? 1 : 0;
+  }
+  EXPECT_GE(static_cast<double>(same) / static_cast<double>(valid), 0.995);
+  const ConfusionMatrix exact_scores = score(frame, exact);
+  const ConfusionMatrix scores = score(frame, decimated);
+  EXPECT_GT(scores.mean().iou, exact_scores.mean().iou - 0.005);
+  EXPECT_LT(scores.missedObstacleRate(), exact_scores.missedObstacleRate() + 0.002);
+  // The lattice's threads change nothing either.
+  const GreenSegResult threaded = run(SearchMethod::kBox, 2, 2);
+  for (std::size_t i = 0; i < exact.cloud->size(); ++i)
+    ASSERT_EQ((*threaded.cloud)[i].label, (*decimated.cloud)[i].label) << i;
+}
+
 }  // namespace
 }  // namespace pcl_greenseg::test

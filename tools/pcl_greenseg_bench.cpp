@@ -606,7 +606,8 @@ std::vector<tools::OptionSpec> options() {
       {"-reference_repeat", "N", "timed frames of the kd-tree reference row (seconds each)", "1"},
       {"-skip_slow", "", "skip the kd-tree reference and naive PCL rows", ""},
       {"-greenhouse", "",
-       "add organized and lattice rows on a simulated 848x480 greenhouse frame of each trajectory",
+       "add organized, lattice, box and box with decimation 2 rows on a simulated 848x480 "
+       "greenhouse frame of each trajectory",
        ""},
       {"-json", "", "print the measurements as one JSON object instead of the tables", ""},
   };
