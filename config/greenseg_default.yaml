@@ -46,5 +46,5 @@ density_fill: 0.0                   # organized: |N_i| needs min(n_neighbors, th
 search: auto                        # auto | organized | kdtree | lattice | box | voxel: neighbours for Eqs. 10-19: image grid (organized, exact), its lattice or depth-gated boxes (real time), kd-tree (the reference) or 1 cm voxels (fast, any cloud)
 box_boundary: 1                     # [pixels] search = box: points this near a label change take a finer sphere (boxed: sampled, sampled: exact); 0 = off
 box_passes: 8                       # search = box: rounds of the box_boundary pass (each takes the neighbours of the points the last one turned); 8 = closest to the exact labels, 4 = same missed obstacles, higher mean IoU
-decimation: 1                       # [pixels] organized clouds: Eqs. 10-19 on every S-th pixel, labels carried to the rest by the nearest sample; 1 = every pixel
+decimation: 1                       # [pixels] organized clouds: Eqs. 3-21 on every S-th pixel (1, 2 and 6 on all), labels carried to the rest by the nearest sample; 1 = every pixel
 frame_threads: 1                    # threads for the organized neighbourhoods of one frame (0 = all; same labels)

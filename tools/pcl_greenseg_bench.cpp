@@ -19,6 +19,7 @@
 #include <sstream>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include <pcl/features/integral_image_normal.h>
@@ -266,10 +267,12 @@ void greenhouseRows(const Settings& settings, std::vector<Row>& rows) {
                           settings.repeat, decimated, 1, 2);
     row.size = label;
     rows.push_back(std::move(row));
-    for (const auto* other : {&lattice, &box, &decimated})
+    const std::pair<const char*, const gs::GreenSegResult*> others[] = {
+        {"lattice", &lattice}, {"box", &box}, {"box, decimation 2", &decimated}};
+    for (const auto& [name, other] : others)
       std::cerr << kTool << ": " << label << ": " << labelsDiffering(*other, organized) << " of "
-                << organized.valid_points << " valid points labelled differently by the "
-                << other->search << std::endl;
+                << organized.valid_points << " valid points labelled differently by the " << name
+                << " path" << std::endl;
   }
 }
 

@@ -173,8 +173,8 @@ const Field kFields[] = {
      "the last one turned); 8 = closest to the exact labels, 4 = same missed obstacles, higher "
      "mean IoU"},
     {"decimation", &P::decimation,
-     "[pixels] organized clouds: Eqs. 10-19 on every S-th pixel, labels carried to the rest by "
-     "the nearest sample; 1 = every pixel"},
+     "[pixels] organized clouds: Eqs. 3-21 on every S-th pixel (1, 2 and 6 on all), labels "
+     "carried to the rest by the nearest sample; 1 = every pixel"},
     {"frame_threads", &P::frame_threads,
      "threads for the organized neighbourhoods of one frame (0 = all; same labels)"},
 };

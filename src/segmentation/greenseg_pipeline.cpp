@@ -277,6 +277,9 @@ void GreenSegPipeline::run(GreenSegResult& result, double transform_ms) const {
     result.normals->width = cloud->width;
     result.normals->height = cloud->height;
   };
+  const auto countLabels = [&result, &cloud]() {
+    for (const auto& point : *cloud) ++result.label_counts[toValue(labelFromValue(point.label))];
+  };
   result.timings.push_back({"transform", transform_ms});
   result.total_ms = transform_ms;
   StageClock clock(result);
@@ -315,14 +318,14 @@ void GreenSegPipeline::run(GreenSegResult& result, double transform_ms) const {
                                          : label == Label::kObstacle)
         result.obstacle_indices.push_back(i);
     }
-    for (const auto& point : *cloud) ++result.label_counts[toValue(labelFromValue(point.label))];
+    countLabels();
     return;
   }
 
   if (method_ == Method::kGreenSeg && p.decimation > 1 && cloud->height > 1 &&
       p.search != SearchMethod::kKdTree && p.search != SearchMethod::kVoxel) {
     runDecimated(result);
-    for (const auto& point : *cloud) ++result.label_counts[toValue(labelFromValue(point.label))];
+    countLabels();
     return;
   }
 
@@ -357,7 +360,7 @@ void GreenSegPipeline::run(GreenSegResult& result, double transform_ms) const {
     fuse(result);
     fusion_clock.lap("fusion");
   }
-  for (const auto& point : *cloud) ++result.label_counts[toValue(labelFromValue(point.label))];
+  countLabels();
 }
 GreenSegParameters GreenSegPipeline::latticeParameters(const GreenSegParameters& parameters) {
   GreenSegParameters p = parameters;
@@ -415,8 +418,9 @@ void GreenSegPipeline::runDecimated(GreenSegResult& result) const {
     ws.lattice->clearCameraPose();
   auto& inner = ws.lattice_result;
   ws.lattice->compute(lattice, inner);
+  // The lattice's own Eq. 1 is the identity: a copy of the lattice, counted as its making.
   for (const auto& timing : inner.timings)
-    if (timing.stage != "transform") clock.add(timing.stage.c_str(), timing.ms);
+    clock.add(timing.stage == "transform" ? "decimation" : timing.stage.c_str(), timing.ms);
   clock.restart();
   result.plane_found = inner.plane_found;
   result.plane = inner.plane;

@@ -135,11 +135,12 @@ struct GreenSegParameters {
   /// fewer frames at the agreement bar, and is hardly faster (0-4 ms a greenhouse frame;
   /// docs/box.md, "Fewer rounds").
   int box_passes = 8;
-  /// [pixels] S: organized clouds run Eqs. 10-19 on a lattice of every S-th pixel in both
-  /// directions (a 640x480 frame on 320x240 for S = 2), whose labels every base ground
-  /// pixel then takes from its nearest base ground sample (LabelUpsampler); Eqs. 1-8 stay
-  /// on every pixel, n_neighbors and min_component_points are divided by S^2 on the
-  /// lattice. 1 = off (every pixel; the labels of the path `search` names). docs/decimation.md.
+  /// [pixels] S: organized clouds run Eqs. 3-21 (plane and verification) on a lattice of
+  /// every S-th pixel in both directions (a 640x480 frame on 320x240 for S = 2), whose
+  /// labels every base ground pixel then takes from its nearest base ground sample
+  /// (LabelUpsampler); Eqs. 1, 2 and 6 stay on every pixel, n_neighbors and
+  /// min_component_points are divided by S^2 on the lattice. 1 = off (every pixel; the
+  /// labels of the path `search` names). docs/decimation.md.
   int decimation = 1;
   /// Threads for the organized neighbourhood work of one frame (0 = one per hardware
   /// thread). The labels do not depend on it.

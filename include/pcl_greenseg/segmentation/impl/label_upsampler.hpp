@@ -105,7 +105,8 @@ typename LabelUpsampler<PointT>::Counts LabelUpsampler<PointT>::transfer(
   const auto scale = static_cast<std::uint32_t>(S * S);
   const auto ground = toValue(Label::kGround), obstacle = toValue(Label::kObstacle);
 
-  // The samples' Eq. 6, a lattice row ahead of the square the fallback reads.
+  // The samples' Eq. 6, two lattice rows ahead of the row being transferred (the fallback's
+  // square reaches that far), so that a sample row is classified while it is in cache.
   sample_is_ground_.resize(samples.size());
   readSampleRow(cloud, valid, base, 0);
   readSampleRow(cloud, valid, base, 1);
