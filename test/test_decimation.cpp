@@ -226,8 +226,19 @@ TEST(DecimatedPipeline, TheResultDescribesEveryPixel) {
   }
   EXPECT_EQ(fast.region_points, ground);
   EXPECT_EQ(fast.label_counts[toValue(Label::kGround)], ground);
-  // Eq. 21's obstacle cloud: every obstacle, and rejected ground that became noise.
-  EXPECT_GE(fast.obstacle_indices.size(), obstacles);
+  // Eq. 21's obstacle cloud, in index order: every obstacle, and beside them only noise
+  // (rejected ground that became noise; the base stage's noise is not in it).
+  std::size_t listed_obstacles = 0;
+  for (std::size_t k = 0; k < fast.obstacle_indices.size(); ++k) {
+    const auto i = fast.obstacle_indices[k];
+    if (k > 0) {
+      EXPECT_LT(fast.obstacle_indices[k - 1], i);
+    }
+    const Label label = labelFromValue((*fast.cloud)[i].label);
+    EXPECT_TRUE(label == Label::kObstacle || label == Label::kNoise) << i;
+    listed_obstacles += label == Label::kObstacle ? 1 : 0;
+  }
+  EXPECT_EQ(listed_obstacles, obstacles);
   ASSERT_GE(fast.seed, 0);
   EXPECT_EQ(labelFromValue((*fast.cloud)[fast.seed].label), Label::kGround);
   // One timing per stage; they add up to the total.
