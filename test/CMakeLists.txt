@@ -91,6 +91,7 @@ greenseg_add_test(test_lattice_path test_lattice_path.cpp)
 greenseg_add_test(test_box_path test_box_path.cpp)
 # decimation > 1: the verification on a lattice of every S-th pixel (LabelUpsampler).
 greenseg_add_test(test_decimation test_decimation.cpp)
+greenseg_add_test(test_full_resolution test_full_resolution.cpp)
 greenseg_add_test(test_sphere_row_moments test_sphere_row_moments.cpp)
 # The voxel path (-search voxel) against the kd-tree reference (issue 18).
 greenseg_add_test(test_voxel_path test_voxel_path.cpp)

@@ -214,6 +214,8 @@ TEST(ParametersIo, TheBoxPassesAreOneToSixtyFour) {
 
 TEST(ParametersIo, TheDecimationIsOneToFour) {
   expectIntegerRange(&GreenSegParameters::decimation, "decimation", 1, {1, 2, 4}, {0, 5});
+  expectIntegerRange(&GreenSegParameters::decimation_rows, "decimation_rows", 4, {0, 4, 64},
+                     {-1, 65});
 }
 
 TEST(ParametersIo, RejectsSyntaxErrorsAndNonMappings) {

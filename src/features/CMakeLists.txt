@@ -2,6 +2,7 @@
 # k-d tree reference, the organized fast path with its sphere tile grid and neighbourhood
 # brackets, the lattice and voxel approximations and the halo refinement.
 target_sources(pcl_greenseg PRIVATE
+  full_resolution_sphere_refinement.cpp
   halo_surface_refinement.cpp
   lattice_local_surface_estimation.cpp
   box_local_surface_estimation.cpp

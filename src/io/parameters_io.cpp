@@ -175,6 +175,9 @@ const Field kFields[] = {
     {"decimation", &P::decimation,
      "[pixels] organized clouds: Eqs. 3-21 on every S-th pixel (1, 2 and 6 on all), labels "
      "carried to the rest by the nearest sample; 1 = every pixel"},
+    {"decimation_rows", &P::decimation_rows,
+     "[lattice rows] decimation > 1: rejected base ground whose disk spans fewer lattice rows "
+     "takes its sphere on every pixel (the far floor); 0 = off"},
     {"frame_threads", &P::frame_threads,
      "threads for the organized neighbourhoods of one frame (0 = all; same labels)"},
 };

@@ -11,6 +11,7 @@
 #include <pcl/point_types.h>
 
 #include "pcl_greenseg/features/box_local_surface_estimation.h"
+#include "pcl_greenseg/features/full_resolution_sphere_refinement.h"
 #include "pcl_greenseg/features/halo_surface_refinement.h"
 #include "pcl_greenseg/features/lattice_local_surface_estimation.h"
 #include "pcl_greenseg/features/local_surface_estimation.h"
@@ -173,6 +174,12 @@ struct GreenSegPipeline::Workspace {
   GreenSegResult lattice_result;
   LabelUpsampler<Point> upsampler;
   std::vector<std::uint8_t> valid_mask;  ///< per pixel: in P_valid (Eq. 2)
+  /// On a lattice: the full-resolution cloud and P_valid (nullptr otherwise), the lattice's
+  /// thin spheres taken on it.
+  const pcl::PointCloud<Point>* full_cloud = nullptr;
+  const std::vector<std::uint8_t>* full_valid = nullptr;
+  int full_decimation = 1;
+  FullResolutionSphereRefinement<Point> full_sphere;
 };
 
 GreenSegPipeline::GreenSegPipeline(const GreenSegParameters& parameters, Method method)
@@ -411,6 +418,15 @@ void GreenSegPipeline::runDecimated(GreenSegResult& result) const {
     ws.lattice->setParameters(latticeParameters(p));
   // The lattice is in base_link already; the camera is where Eq. 1 put it.
   ws.lattice->clearExtrinsics();
+  ws.lattice->workspace_->full_cloud = &cloud;
+  ws.lattice->workspace_->full_valid = &ws.valid_mask;
+  ws.lattice->workspace_->full_decimation = S;
+  auto& refinement = ws.lattice->workspace_->full_sphere;
+  refinement.setFullResolution(cloud, ws.valid_mask, S);
+  refinement.setRadius(static_cast<float>(p.r_neighbors));
+  refinement.setMinNeighbours(
+      neededNeighbours(p.n_neighbors, static_cast<float>(p.density_fill), 0.0F));
+  refinement.setMaxLatticeRows(p.decimation_rows);
   const std::optional<Eigen::Isometry3f> pose = extrinsics_ ? extrinsics_ : camera_pose_;
   if (pose)
     ws.lattice->setCameraPose(*pose);
@@ -594,12 +610,14 @@ void GreenSegPipeline::verify(GreenSegResult& result, bool organized) const {
   // The box path's boundary pass decides Eqs. 14 and 16 point by point as it refines.
   const bool boundary_pass = organized && p.search == SearchMethod::kBox && p.box_boundary > 0;
   if (boundary_pass) refineBoxBoundary(result);
+  const bool full_resolution = organized && ws.full_sphere.enabled();
+  if (full_resolution) refineOnFullResolution(result, boundary_pass);
   clock.lap("local_surface");
   if (p.halo_tolerance > 0.0) {
     findHalo(result, organized);
     clock.lap("halo");
   }
-  if (boundary_pass)
+  if (boundary_pass || full_resolution)
     collectCandidates(result);
   else
     filterCandidates(result);
@@ -607,6 +625,7 @@ void GreenSegPipeline::verify(GreenSegResult& result, bool organized) const {
 
   if (organized) {  // Eqs. 17-19
     ws.organized_growing.setProjection(ws.projection);
+    ws.organized_growing.setFullResolution(ws.full_cloud, ws.full_valid, ws.full_decimation);
     growRegion(ws.organized_growing, ws, p, result);
   } else if (p.search != SearchMethod::kKdTree) {
     // Voxels of r_g / 2.5 (2 cm at Table 2's r_g) for the joins: about twelve in a disk of
@@ -769,6 +788,25 @@ std::size_t GreenSegPipeline::decideCandidates(const GreenSegResult& result,
     if (both) kept.push_back(i);
   }
   return rho_passed;
+}
+
+void GreenSegPipeline::refineOnFullResolution(GreenSegResult& result, bool decided) const {
+  auto& ws = *workspace_;
+  const auto& p = parameters_;
+  if (!decided) filterCandidates(result);
+  // The rejected base ground: a thin lattice sphere rejects the far floor (Eq. 14).
+  ws.boundary.clear();
+  for (const auto i : *ws.base_ground)
+    if (!(ws.candidate_state[i] & kPassesBoth)) ws.boundary.push_back(i);
+  ws.refined->clear();
+  ws.full_sphere.refine(ws.projection, result.plane.normal, *result.cloud, ws.boundary,
+                        *result.normals, result.neighbours, *ws.refined);
+  if (p.density_fill > 0.0) applyDensityThreshold(result, *ws.refined);
+  for (const auto i : *ws.refined)
+    result.rho[i] = normalConsistency((*result.normals)[i], result.plane.normal);  // Eq. 13
+  ws.refined_kept.clear();
+  decideCandidates(result, *ws.refined, ws.refined_kept);  // Eqs. 14, 16 on these alone
+  result.exact_points += ws.refined->size();
 }
 
 void GreenSegPipeline::collectCandidates(GreenSegResult& result) const {

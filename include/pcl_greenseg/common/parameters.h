@@ -142,6 +142,11 @@ struct GreenSegParameters {
   /// min_component_points are divided by S^2 on the lattice. 1 = off (every pixel; the
   /// labels of the path `search` names). docs/decimation.md.
   int decimation = 1;
+  /// [lattice rows] decimation > 1: rejected base ground whose disk (the sphere of Eq. 10 on
+  /// a plane parallel to the ground) spans fewer lattice rows than this takes its sphere on
+  /// every pixel instead (FullResolutionSphereRefinement): the far floor at a grazing angle,
+  /// which a lattice sphere of one or two rows rejects. 0 = off. docs/decimation.md.
+  int decimation_rows = 4;
   /// Threads for the organized neighbourhood work of one frame (0 = one per hardware
   /// thread). The labels do not depend on it.
   int frame_threads = 1;

@@ -104,6 +104,10 @@ class GreenSegPipeline {
   /// spheres, where a box would smooth an obstacle's foot into the floor and a sampled
   /// sphere misjudge a narrow face.
   void refineBoxBoundary(GreenSegResult& result) const;
+  /// On a lattice (decimation > 1): the rejected base ground whose lattice sphere is thin
+  /// takes its sphere on the full-resolution cloud (FullResolutionSphereRefinement) and
+  /// is decided again. `decided`: the candidates' states are already those of the frame.
+  void refineOnFullResolution(GreenSegResult& result, bool decided) const;
   /// search = box: how far inside Eqs. 14 and 16's rejections a coarse sphere must lie to
   /// answer a point beyond the gate (BoxLocalSurfaceEstimation::setDecisiveRejection).
   static constexpr double kDecisiveRhoMargin = 0.2, kDecisiveKappaMargin = 0.03;

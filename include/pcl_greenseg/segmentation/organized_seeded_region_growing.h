@@ -51,6 +51,18 @@ class OrganizedSeededRegionGrowing : public pcl::PCLBase<PointT> {
   void setGrowingRadius(float r_g) { r_g_ = r_g; }
   /// Largest |delta_i - delta_j| of one link (as SeededRegionGrowing); <= 0 is no limit.
   void setMaxStep(float max_step) { max_step_ = max_step; }
+  /// The input is a lattice of every S-th pixel of `cloud` (parameter decimation; P_valid
+  /// as a byte per pixel in `valid`), or nullptr: not a lattice. Two grid neighbours more
+  /// than r_g apart are then still joined when the pixels between them in `cloud` chain
+  /// them in steps under r_g, each in P_valid and within h_ground of the plane: the links
+  /// of the full-resolution region that the lattice's spacing hides (the far floor, where
+  /// two lattice rows lie 5 cm apart).
+  void setFullResolution(const pcl::PointCloud<PointT>* cloud,
+                         const std::vector<std::uint8_t>* valid, int decimation) {
+    full_cloud_ = cloud;
+    full_valid_ = valid;
+    decimation_ = decimation;
+  }
   void setSeedRule(SeedRule rule, float band = 0.0F) {
     seed_rule_ = rule;
     seed_band_ = band;
@@ -76,6 +88,8 @@ class OrganizedSeededRegionGrowing : public pcl::PCLBase<PointT> {
   /// gap_height > 0: true when the image line from i to j crosses a valid point more than
   /// gap_height above both (the wall of a bowl between its floor and the table outside).
   bool crossesRaisedSurface(pcl::index_t i, pcl::index_t j) const;
+  /// setFullResolution: the pixels between lattice grid neighbours i and j chain them.
+  bool chainedAtFullResolution(pcl::index_t i, pcl::index_t j) const;
   /// The step condition of a link i -> j (always true without a limit).
   bool stepAllowed(pcl::index_t i, pcl::index_t j) const {
     return max_step_ <= 0.0F || std::abs(delta_[i] - delta_[j]) <= max_step_;
@@ -92,6 +106,9 @@ class OrganizedSeededRegionGrowing : public pcl::PCLBase<PointT> {
   SeedRule seed_rule_ = SeedRule::kBand;
   float seed_band_ = 0.5F;
   PlaneComponents components_;
+  const pcl::PointCloud<PointT>* full_cloud_ = nullptr;
+  const std::vector<std::uint8_t>* full_valid_ = nullptr;
+  int decimation_ = 1;
   pcl::index_t seed_ = -1;
   std::size_t border_count_ = 0;
 

@@ -42,6 +42,28 @@ bool OrganizedSeededRegionGrowing<PointT>::crossesRaisedSurface(pcl::index_t i,
 }
 
 template <typename PointT>
+bool OrganizedSeededRegionGrowing<PointT>::chainedAtFullResolution(pcl::index_t i,
+                                                                   pcl::index_t j) const {
+  const auto& full = *full_cloud_;
+  const int width = static_cast<int>(input_->width), full_width = static_cast<int>(full.width);
+  const int S = decimation_;
+  const int du = j % width - i % width, dv = j / width - i / width;
+  const float r2 = r_g_ * r_g_;
+  const int u = (i % width) * S, v = (i / width) * S;
+  Eigen::Vector3f previous = (*input_)[i].getVector3fMap();
+  for (int k = 1; k < S; ++k) {  // lattice pixel (u, v) is full-resolution pixel (S u, S v)
+    const auto m = static_cast<std::size_t>(v + k * dv) * full_width + (u + k * du);
+    if ((*full_valid_)[m] == 0) return false;
+    const Eigen::Vector3f q = full[m].getVector3fMap();
+    if (!(organized_detail::squaredDistance(q, previous) < r2) ||
+        !(std::abs(plane_.signedDistance(q)) <= h_ground_))
+      return false;
+    previous = q;
+  }
+  return organized_detail::squaredDistance((*input_)[j].getVector3fMap(), previous) < r2;
+}
+
+template <typename PointT>
 pcl::index_t OrganizedSeededRegionGrowing<PointT>::find(pcl::index_t i) {
   while (parent_[i] != i) {
     parent_[i] = parent_[parent_[i]];  // path halving
@@ -98,8 +120,9 @@ void OrganizedSeededRegionGrowing<PointT>::linkGridNeighbours() {
       for (int k = 0; k < 4; ++k) {
         if (at[forward_framed[k]] != 1) continue;
         const pcl::index_t j = i + forward_cloud[k];
-        if (organized_detail::squaredDistance(cloud[j].getVector3fMap(), p) < r2 &&
-            stepAllowed(i, j)) {
+        const bool linked = organized_detail::squaredDistance(cloud[j].getVector3fMap(), p) < r2 ||
+                            (full_cloud_ != nullptr && chainedAtFullResolution(i, j));
+        if (linked && stepAllowed(i, j)) {
           if (root_i < 0) root_i = find(i);
           const pcl::index_t root_j = find(j);
           if (root_j < root_i) {

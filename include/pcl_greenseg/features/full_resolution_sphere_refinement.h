@@ -1,0 +1,74 @@
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+#include <pcl/types.h>
+
+#include "pcl_greenseg/features/organized_projection.h"
+
+namespace pcl_greenseg {
+
+/// Eq. 10's sphere of a lattice sample taken on the full-resolution cloud, for the samples
+/// whose sphere the lattice holds too thinly (parameter `decimation`, docs/decimation.md).
+///
+/// The lattice keeps every S-th row. Far down a floor seen at a grazing angle, Eq. 10's
+/// sphere spans a few image rows; on the lattice it holds one or two, its normal's tilt
+/// across the rows is barely constrained and Eq. 14 rejects the floor there (11 % of the
+/// floor beyond 2 m on the greenhouse trials, against under 1 % at full resolution). Those
+/// spheres are the small ones, so taking them exactly on every pixel costs little: each
+/// sample where the disk in which the sphere cuts a plane parallel to the ground plane
+/// spans fewer than setMaxLatticeRows lattice rows in the image gets the exact sphere of the
+/// full-resolution P_valid — m_i, kappa_i (Eqs. 11-12, 15), |N_i| — every pixel of its
+/// conservative window (OrganizedProjection::window) tested against r.
+template <typename PointT>
+class FullResolutionSphereRefinement {
+ public:
+  using PointCloud = pcl::PointCloud<PointT>;
+
+  /// The full-resolution cloud (in the lattice's frame), its P_valid as a byte per pixel
+  /// and S. The cloud and mask must outlive the calls to refine.
+  void setFullResolution(const PointCloud& cloud, const std::vector<std::uint8_t>& valid,
+                         int decimation) {
+    cloud_ = &cloud;
+    valid_ = &valid;
+    decimation_ = decimation;
+  }
+  void setRadius(float radius) { radius_ = radius; }
+  /// n_neighbors at full resolution: fewer in the sphere, no normal (NaN).
+  void setMinNeighbours(int min_neighbours) { min_neighbours_ = min_neighbours; }
+  /// A sample is refined when its disk spans fewer lattice rows than this (0 = never).
+  void setMaxLatticeRows(int rows) { max_lattice_rows_ = rows; }
+  int getMaxLatticeRows() const { return max_lattice_rows_; }
+  bool enabled() const { return cloud_ != nullptr && max_lattice_rows_ > 0 && decimation_ > 1; }
+
+  /// For each of `points` (lattice indices) whose disk, on `projection` (the lattice's)
+  /// and about the plane normal `up` (in the cloud's frame), is thin: its exact
+  /// full-resolution sphere, written into the lattice's aligned outputs (|N_i| as the
+  /// lattice counts it: the full count over S^2, rounded up) and appended to `refined`.
+  void refine(const OrganizedProjection& projection, const Eigen::Vector3f& up,
+              const PointCloud& lattice, const pcl::Indices& points,
+              pcl::PointCloud<pcl::Normal>& normals, std::vector<std::uint32_t>& counts,
+              pcl::Indices& refined) const;
+
+  /// Eq. 10's sphere of full-resolution pixel (u, v) with window half widths (half_u,
+  /// half_v): the normal (NaN when |N_i| < n_neighbors or no unique normal) and |N_i|.
+  std::uint32_t sphereAt(int u, int v, int half_u, int half_v, pcl::Normal& normal) const;
+
+  /// The image rows [pixels of `projection`] spanned by the disk of radius r about p on the
+  /// plane of normal `up` (first order: r times the v gradient's part in the plane).
+  static float diskRows(const OrganizedProjection& projection, const Eigen::Vector3f& p,
+                        const Eigen::Vector3f& up, float radius);
+
+ private:
+  const PointCloud* cloud_ = nullptr;
+  const std::vector<std::uint8_t>* valid_ = nullptr;
+  int decimation_ = 1;
+  float radius_ = 0.05F;
+  int min_neighbours_ = 30;
+  int max_lattice_rows_ = 0;
+};
+
+}  // namespace pcl_greenseg

@@ -1,0 +1,90 @@
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+
+#include "pcl_greenseg/features/full_resolution_sphere_refinement.h"
+#include "pcl_greenseg/features/impl/surface_from_moments.hpp"
+
+namespace pcl_greenseg {
+
+template <typename PointT>
+std::uint32_t FullResolutionSphereRefinement<PointT>::sphereAt(int u, int v, int half_u, int half_v,
+                                                               pcl::Normal& normal) const {
+  const auto& cloud = *cloud_;
+  const auto& valid = *valid_;
+  const int width = static_cast<int>(cloud.width), height = static_cast<int>(cloud.height);
+  const Eigen::Vector3f centre = cloud[static_cast<std::size_t>(v) * width + u].getVector3fMap();
+  const float r2 = radius_ * radius_;
+  // Eq. 10 over P_valid; moments of the offsets from p_i (Eq. 11), in double.
+  std::array<double, 10> m{};
+  for (int y = std::max(0, v - half_v); y <= std::min(height - 1, v + half_v); ++y) {
+    const std::size_t row = static_cast<std::size_t>(y) * width;
+    for (int x = std::max(0, u - half_u); x <= std::min(width - 1, u + half_u); ++x) {
+      if (valid[row + x] == 0) continue;
+      const Eigen::Vector3f d = cloud[row + x].getVector3fMap() - centre;
+      if (!(d.squaredNorm() <= r2)) continue;
+      const double dx = d.x(), dy = d.y(), dz = d.z();
+      m[0] += 1.0;
+      m[1] += dx;
+      m[2] += dy;
+      m[3] += dz;
+      m[4] += dx * dx;
+      m[5] += dx * dy;
+      m[6] += dx * dz;
+      m[7] += dy * dy;
+      m[8] += dy * dz;
+      m[9] += dz * dz;
+    }
+  }
+  const auto count = static_cast<std::uint32_t>(m[0]);
+  if (static_cast<int>(count) < min_neighbours_ ||
+      !surface_detail::surfaceOfMoments(m.data(), normal))  // Eqs. 11-12, 15
+    normal = surface_detail::noNormal();
+  return count;
+}
+
+template <typename PointT>
+float FullResolutionSphereRefinement<PointT>::diskRows(const OrganizedProjection& projection,
+                                                       const Eigen::Vector3f& p,
+                                                       const Eigen::Vector3f& up, float radius) {
+  const Eigen::Vector3f c = projection.toCamera(p);
+  if (!(c.z() > radius)) return std::numeric_limits<float>::infinity();
+  // v = f_y y / z: its gradient (f_y / z) (0, 1, -y / z), less its part along the normal.
+  const Eigen::Vector3f n = projection.cloudToCamera().linear() * up;
+  const Eigen::Vector3f g(0.0F, 1.0F, -c.y() / c.z());
+  const float in_plane = std::sqrt(std::max(0.0F, g.squaredNorm() - n.dot(g) * n.dot(g)));
+  return 2.0F * radius * projection.fy() / c.z() * in_plane;
+}
+
+template <typename PointT>
+void FullResolutionSphereRefinement<PointT>::refine(
+    const OrganizedProjection& projection, const Eigen::Vector3f& up, const PointCloud& lattice,
+    const pcl::Indices& points, pcl::PointCloud<pcl::Normal>& normals,
+    std::vector<std::uint32_t>& counts, pcl::Indices& refined) const {
+  if (!enabled() || !projection.valid()) return;
+  const int S = decimation_;
+  const auto share = static_cast<std::uint32_t>(S * S);
+  const auto lattice_width = static_cast<pcl::index_t>(lattice.width);
+  // Lattice pixel (i, j) is pixel (S i, S j): the full-resolution model is the lattice's
+  // scaled by S, residual too.
+  OrganizedProjection full;
+  full.set(S * projection.fx(), S * projection.fy(), S * projection.cx(), S * projection.cy(),
+           projection.cloudToCamera().inverse(), S * projection.residual());
+  for (const auto i : points) {
+    const Eigen::Vector3f p = lattice[i].getVector3fMap();
+    // The lattice holds a disk of this many rows or more well enough.
+    if (!(diskRows(projection, p, up, radius_) < static_cast<float>(max_lattice_rows_))) continue;
+    int half_u = 0, half_v = 0;
+    if (!full.window(p, radius_, half_u, half_v)) continue;
+    const int u = static_cast<int>(i % lattice_width) * S;
+    const int v = static_cast<int>(i / lattice_width) * S;
+    const std::uint32_t count = sphereAt(u, v, half_u, half_v, normals[i]);
+    counts[i] = (count + share - 1) / share;
+    refined.push_back(i);
+  }
+}
+
+}  // namespace pcl_greenseg
