@@ -146,8 +146,8 @@ TEST(FullResolutionSphereRefinement, RefinesOnlyTheThinDisks) {
     pcl::Normal expected;  // every pixel of the image tested
     const std::uint32_t count = refinement.sphereAt(2 * (i % 20), 2 * (i / 20), 40, 40, expected);
     EXPECT_EQ(counts[i], (count + 3) / 4) << i;  // the lattice's share, rounded up
-    EXPECT_FLOAT_EQ(normals[i].normal_z, expected.normal_z) << i;
-    EXPECT_FLOAT_EQ(normals[i].curvature, expected.curvature) << i;
+    EXPECT_NEAR(normals[i].normal_z, expected.normal_z, 1e-6F) << i;  // float sums, 8 lanes
+    EXPECT_NEAR(normals[i].curvature, expected.curvature, 1e-6F) << i;
     EXPECT_NEAR(normals[i].normal_z, 1.0F, 1e-4F) << i;  // the floor's
   }
   EXPECT_EQ(counts[0], 0U);  // not asked for

@@ -8,6 +8,7 @@
 #include <pcl/types.h>
 
 #include "pcl_greenseg/features/organized_projection.h"
+#include "pcl_greenseg/features/sphere_row_moments.h"
 
 namespace pcl_greenseg {
 
@@ -22,7 +23,12 @@ namespace pcl_greenseg {
 /// sample where the disk in which the sphere cuts a plane parallel to the ground plane
 /// spans fewer than setMaxLatticeRows lattice rows in the image gets the exact sphere of the
 /// full-resolution P_valid — m_i, kappa_i (Eqs. 11-12, 15), |N_i| — every pixel of its
-/// conservative window (OrganizedProjection::window) tested against r.
+/// conservative window (OrganizedProjection::window) tested against r. The window's rows are
+/// summed eight pixels at a time (SphereRowMoments) from structure-of-arrays copies of the
+/// cloud, made once a frame when a sample needs them; sphereAt is the same sphere in double,
+/// one pixel at a time, for checking.
+///
+/// Work buffers persist between calls: frames of one size allocate nothing.
 template <typename PointT>
 class FullResolutionSphereRefinement {
  public:
@@ -51,7 +57,7 @@ class FullResolutionSphereRefinement {
   void refine(const OrganizedProjection& projection, const Eigen::Vector3f& up,
               const PointCloud& lattice, const pcl::Indices& points,
               pcl::PointCloud<pcl::Normal>& normals, std::vector<std::uint32_t>& counts,
-              pcl::Indices& refined) const;
+              pcl::Indices& refined);
 
   /// Eq. 10's sphere of full-resolution pixel (u, v) with window half widths (half_u,
   /// half_v): the normal (NaN when |N_i| < n_neighbors or no unique normal) and |N_i|.
@@ -63,12 +69,19 @@ class FullResolutionSphereRefinement {
                         const Eigen::Vector3f& up, float radius);
 
  private:
+  /// soa_x_, soa_y_, soa_z_ from the valid pixels (SphereRowMoments::kFar elsewhere).
+  void buildCopies();
+  /// sphereAt from the copies, eight pixels at a time in float.
+  std::uint32_t fastSphereAt(int u, int v, int half_u, int half_v, pcl::Normal& normal);
+
   const PointCloud* cloud_ = nullptr;
   const std::vector<std::uint8_t>* valid_ = nullptr;
   int decimation_ = 1;
   float radius_ = 0.05F;
   int min_neighbours_ = 30;
   int max_lattice_rows_ = 0;
+  std::vector<float> soa_x_, soa_y_, soa_z_;
+  std::vector<SphereRowMoments::Run> runs_;
 };
 
 }  // namespace pcl_greenseg

@@ -60,10 +60,50 @@ float FullResolutionSphereRefinement<PointT>::diskRows(const OrganizedProjection
 }
 
 template <typename PointT>
+void FullResolutionSphereRefinement<PointT>::buildCopies() {
+  const auto& cloud = *cloud_;
+  const auto& valid = *valid_;
+  const std::size_t size = cloud.size() + SphereRowMoments::kLanes;  // padded
+  soa_x_.assign(size, SphereRowMoments::kFar);
+  soa_y_.assign(size, SphereRowMoments::kFar);
+  soa_z_.assign(size, SphereRowMoments::kFar);
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    if (valid[i] == 0) continue;
+    soa_x_[i] = cloud[i].x;
+    soa_y_[i] = cloud[i].y;
+    soa_z_[i] = cloud[i].z;
+  }
+}
+
+template <typename PointT>
+std::uint32_t FullResolutionSphereRefinement<PointT>::fastSphereAt(int u, int v, int half_u,
+                                                                   int half_v,
+                                                                   pcl::Normal& normal) {
+  const auto& cloud = *cloud_;
+  const int width = static_cast<int>(cloud.width), height = static_cast<int>(cloud.height);
+  const int u0 = std::max(0, u - half_u), u1 = std::min(width - 1, u + half_u);
+  runs_.clear();
+  for (int y = std::max(0, v - half_v); y <= std::min(height - 1, v + half_v); ++y)
+    runs_.push_back({static_cast<std::size_t>(y) * width + u0, u1 - u0 + 1});
+  const auto& centre = cloud[static_cast<std::size_t>(v) * width + u];
+  SphereRowMoments moments;
+  moments.addRuns(soa_x_.data(), soa_y_.data(), soa_z_.data(), runs_.data(),
+                  static_cast<int>(runs_.size()), centre.x, centre.y, centre.z,
+                  radius_ * radius_);  // Eq. 10
+  double sums[SphereRowMoments::kChannels];
+  moments.total(sums);
+  const auto count = static_cast<std::uint32_t>(sums[0]);
+  if (static_cast<int>(count) < min_neighbours_ ||
+      !surface_detail::surfaceOfMoments(sums, normal))  // Eqs. 11-12, 15
+    normal = surface_detail::noNormal();
+  return count;
+}
+
+template <typename PointT>
 void FullResolutionSphereRefinement<PointT>::refine(
     const OrganizedProjection& projection, const Eigen::Vector3f& up, const PointCloud& lattice,
     const pcl::Indices& points, pcl::PointCloud<pcl::Normal>& normals,
-    std::vector<std::uint32_t>& counts, pcl::Indices& refined) const {
+    std::vector<std::uint32_t>& counts, pcl::Indices& refined) {
   if (!enabled() || !projection.valid()) return;
   const int S = decimation_;
   const auto share = static_cast<std::uint32_t>(S * S);
@@ -73,6 +113,7 @@ void FullResolutionSphereRefinement<PointT>::refine(
   OrganizedProjection full;
   full.set(S * projection.fx(), S * projection.fy(), S * projection.cx(), S * projection.cy(),
            projection.cloudToCamera().inverse(), S * projection.residual());
+  bool copied = false;  // the copies, once a frame, when a sample needs them
   for (const auto i : points) {
     const Eigen::Vector3f p = lattice[i].getVector3fMap();
     // The lattice holds a disk of this many rows or more well enough.
@@ -81,7 +122,9 @@ void FullResolutionSphereRefinement<PointT>::refine(
     if (!full.window(p, radius_, half_u, half_v)) continue;
     const int u = static_cast<int>(i % lattice_width) * S;
     const int v = static_cast<int>(i / lattice_width) * S;
-    const std::uint32_t count = sphereAt(u, v, half_u, half_v, normals[i]);
+    if (!copied) buildCopies();
+    copied = true;
+    const std::uint32_t count = fastSphereAt(u, v, half_u, half_v, normals[i]);
     counts[i] = (count + share - 1) / share;
     refined.push_back(i);
   }
