@@ -1,6 +1,7 @@
 // decimation > 1: Eqs. 10-19 on a lattice of every S-th pixel, carried back to every pixel
 // by LabelUpsampler (issue 18).
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -10,6 +11,7 @@
 
 #include <pcl/common/transforms.h>
 
+#include "pcl_greenseg/features/full_resolution_sphere_refinement.h"
 #include "pcl_greenseg/segmentation/label_upsampler.h"
 #include "two_box_scene.h"
 
@@ -70,9 +72,11 @@ struct Transferred {
 const GroundPlane kFloor;  // z = 0
 
 Transferred transfer(Cloud& cloud, const GreenSegResult& lattice,
-                     std::vector<std::uint8_t> valid = std::vector<std::uint8_t>(16, 1)) {
+                     std::vector<std::uint8_t> valid = std::vector<std::uint8_t>(16, 1),
+                     const LabelUpsampler<pcl::PointXYZL>::BoundaryTest* boundary = nullptr) {
   LabelUpsampler<pcl::PointXYZL> upsampler;
   upsampler.setDecimation(2);
+  if (boundary) upsampler.setBoundaryTest(*boundary);
   LabelUpsampler<pcl::PointXYZL>::BaseTest base;
   base.plane = &kFloor;
   Transferred out;
@@ -127,6 +131,87 @@ TEST(LabelUpsampler, EveryBaseGroundPixelTakesItsNearestGroundSample) {
   EXPECT_EQ(out.neighbours[off], 0U);
   EXPECT_EQ(out.normals.width, 4U);
   EXPECT_EQ(out.normals.height, 4U);
+}
+
+/// gridCloud() tilted 35 degrees about the y axis (z = 0.7 x): still base ground (at most
+/// 2.1 cm up), but a surface that Eq. 14 rejects (rho = 0.82 < rho_min = 0.9).
+Cloud tiltedGrid() {
+  Cloud cloud = gridCloud();
+  for (auto& p : cloud) p.z = 0.7F * p.x;
+  return cloud;
+}
+
+/// Every pixel's own sphere: a camera 10 cm above the grid, looking down, whose windows
+/// hold the whole 4 x 4 image.
+LabelUpsampler<pcl::PointXYZL>::BoundaryTest boundaryTestOn(
+    FullResolutionSphereRefinement<pcl::PointXYZL>& sphere) {
+  Eigen::Isometry3f down = Eigen::Isometry3f::Identity();
+  down.linear() = Eigen::AngleAxisf(3.14159265F, Eigen::Vector3f::UnitX()).toRotationMatrix();
+  down.translation() = Eigen::Vector3f(0.015F, 0.015F, 0.1F);
+  LabelUpsampler<pcl::PointXYZL>::BoundaryTest test;
+  test.sphere = &sphere;
+  test.projection.set(100.0F, 100.0F, 1.5F, 1.5F, down);
+  return test;
+}
+
+TEST(LabelUpsampler, APixelBesideASampleThatIsNotGroundDecidesOnItsOwnSphere) {
+  // A ground, B rejected ground, C and D ground; the surface is tilted, so every pixel's
+  // own sphere rejects it. Tested: the pixels that would take a ground sample while one of
+  // the 2 x 2 samples from their lattice pixel is not ground.
+  const std::vector<std::uint8_t> valid(16, 1);
+  const GreenSegResult lattice =
+      gridLattice(Label::kGround, Label::kObstacle, Label::kGround, Label::kGround);
+  Cloud plain = tiltedGrid();
+  transfer(plain, lattice);                         // without the test: the nearest sample
+  EXPECT_EQ(labelAt(plain, 1, 0), Label::kGround);  // A and B at 1 cm: the first, A
+
+  Cloud cloud = tiltedGrid();
+  FullResolutionSphereRefinement<pcl::PointXYZL> sphere;
+  sphere.setFullResolution(cloud, valid, 2);
+  sphere.setRadius(0.05F);
+  sphere.setMinNeighbours(3);
+  const auto test = boundaryTestOn(sphere);
+  const Transferred out = transfer(cloud, lattice, valid, &test);
+  // (1, 0) and (0, 1), (1, 1) see B among the samples from lattice pixel (0, 0): rejected
+  // ground with a surface and kappa ~ 0, obstacles (Eq. 20).
+  EXPECT_EQ(labelAt(cloud, 1, 0), Label::kObstacle);
+  EXPECT_EQ(labelAt(cloud, 0, 1), Label::kObstacle);
+  EXPECT_EQ(labelAt(cloud, 1, 1), Label::kObstacle);
+  EXPECT_EQ(labelAt(cloud, 0, 0), Label::kGround);  // a sample keeps its own label
+  EXPECT_EQ(labelAt(cloud, 2, 2), Label::kGround);
+  // From lattice pixel (1, 1) only D is in reach: not tested, D's label.
+  EXPECT_EQ(labelAt(cloud, 3, 3), Label::kGround);
+  EXPECT_EQ(labelAt(cloud, 0, 3), Label::kGround);  // C and D, both ground
+  EXPECT_EQ(out.counts.boundary_tested, 3U);
+  EXPECT_EQ(out.counts.boundary_rejected, 3U);
+  // A tested pixel carries its own surface: rho of the 35 degree tilt.
+  const std::size_t tested = 0 * 4 + 1;
+  EXPECT_NEAR(out.rho[tested], std::cos(std::atan(0.7F)), 1e-4F);
+  EXPECT_EQ(out.neighbours[tested], 16U);  // the whole grid, |N_i| of its own sphere
+  EXPECT_TRUE(std::find(out.obstacles.begin(), out.obstacles.end(),
+                        static_cast<pcl::index_t>(tested)) != out.obstacles.end());
+
+  // Too few neighbours in its own sphere: noise (Sec. 3.2.1).
+  Cloud sparse = tiltedGrid();
+  FullResolutionSphereRefinement<pcl::PointXYZL> strict;
+  strict.setFullResolution(sparse, valid, 2);
+  strict.setRadius(0.05F);
+  strict.setMinNeighbours(17);
+  const auto strict_test = boundaryTestOn(strict);
+  transfer(sparse, lattice, valid, &strict_test);
+  EXPECT_EQ(labelAt(sparse, 1, 0), Label::kNoise);
+
+  // A flat grid passes its own spheres: the pixels stay ground.
+  Cloud flat = gridCloud();
+  FullResolutionSphereRefinement<pcl::PointXYZL> flat_sphere;
+  flat_sphere.setFullResolution(flat, valid, 2);
+  flat_sphere.setRadius(0.05F);
+  flat_sphere.setMinNeighbours(3);
+  const auto flat_test = boundaryTestOn(flat_sphere);
+  const Transferred flat_out = transfer(flat, lattice, valid, &flat_test);
+  EXPECT_EQ(labelAt(flat, 1, 0), Label::kGround);
+  EXPECT_EQ(flat_out.counts.boundary_tested, 3U);
+  EXPECT_EQ(flat_out.counts.boundary_rejected, 0U);
 }
 
 TEST(LabelUpsampler, ASampleOffTheBaseGroundIsNeverTaken) {
@@ -196,6 +281,29 @@ TEST(DecimatedPipeline, AgreesWithTheExactOrganizedPath) {
       EXPECT_GE(agreement.ground_iou, 0.97) << "noise " << noise << ' ' << toString(search);
       EXPECT_EQ(fast.base_ground_points, exact.base_ground_points);  // Eq. 6 on every pixel
     }
+  }
+}
+
+TEST(DecimatedPipeline, TheBoundaryTestOnlyRejectsGroundAndComesCloserToTheExactPath) {
+  for (const float noise : {0.0F, 0.002F}) {
+    const Cloud camera = renderBoxes(noise);
+    const GreenSegResult exact = runPipeline(camera, SearchMethod::kOrganized);
+    GreenSegParameters parameters = decimated(SearchMethod::kBox, 2);
+    const GreenSegResult plain = runPipeline(camera, parameters);
+    parameters.decimation_boundary = 1;
+    const GreenSegResult tested = runPipeline(camera, parameters);
+    std::size_t turned = 0;
+    for (std::size_t i = 0; i < plain.cloud->size(); ++i) {
+      const Label before = labelFromValue((*plain.cloud)[i].label);
+      const Label after = labelFromValue((*tested.cloud)[i].label);
+      if (before == after) continue;
+      ++turned;
+      EXPECT_EQ(before, Label::kGround) << i;  // only ground is put in question
+      EXPECT_TRUE(after == Label::kObstacle || after == Label::kNoise) << i;
+      EXPECT_NE(i % kWidth % 2 == 0 && i / kWidth % 2 == 0, true) << i;  // never a sample
+    }
+    EXPECT_GT(turned, 0U) << "noise " << noise;  // the boxes' feet
+    EXPECT_GE(agreementOf(tested, exact).same, agreementOf(plain, exact).same) << noise;
   }
 }
 

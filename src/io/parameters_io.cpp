@@ -178,6 +178,9 @@ const Field kFields[] = {
     {"decimation_rows", &P::decimation_rows,
      "[lattice rows] decimation > 1: rejected base ground whose disk spans fewer lattice rows "
      "takes its sphere on every pixel (the far floor); 0 = off"},
+    {"decimation_boundary", &P::decimation_boundary,
+     "decimation > 1: 1 = a pixel beside a sample that is not ground decides on its own "
+     "sphere (thin stems; fewer missed obstacles, slower); 0 = off"},
     {"frame_threads", &P::frame_threads,
      "threads for the organized neighbourhoods of one frame (0 = all; same labels)"},
 };

@@ -458,6 +458,22 @@ void GreenSegPipeline::runDecimated(GreenSegResult& result) const {
   base.robot_height = static_cast<float>(p.robot_height);
   base.reference = p.height_reference;
   ws.upsampler.setDecimation(S);
+  LabelUpsampler<Point>::BoundaryTest boundary;
+  auto& lattice_ws = *ws.lattice->workspace_;
+  if (p.decimation_boundary > 0 && result.plane_found && lattice_ws.projection.valid() &&
+      (inner.search == "box" || inner.search == "organized" || inner.search == "lattice")) {
+    // The full-resolution model: the lattice's scaled by S.
+    const OrganizedProjection& model = lattice_ws.projection;
+    boundary.sphere = &lattice_ws.full_sphere;
+    boundary.projection.set(S * model.fx(), S * model.fy(), S * model.cx(), S * model.cy(),
+                            model.cloudToCamera().inverse(), S * model.residual());
+    boundary.radius = static_cast<float>(p.r_neighbors);
+    boundary.rho_min = static_cast<float>(p.rho_min);
+    boundary.kappa_max = static_cast<float>(p.kappa_max);
+    boundary.kappa_noise = static_cast<float>(p.kappa_noise);
+    boundary.raised = RaisedRule::of(p);
+  }
+  ws.upsampler.setBoundaryTest(boundary);
   const auto counts = ws.upsampler.transfer(cloud, ws.valid_mask, base, inner, *result.normals,
                                             result.rho, result.neighbours, result.obstacle_indices);
   result.base_ground_points = counts.base_ground;

@@ -147,6 +147,12 @@ struct GreenSegParameters {
   /// every pixel instead (FullResolutionSphereRefinement): the far floor at a grazing angle,
   /// which a lattice sphere of one or two rows rejects. 0 = off. docs/decimation.md.
   int decimation_rows = 4;
+  /// decimation > 1: 1 = a base ground pixel (not a sample) that would take a ground
+  /// sample's label while one of the 2 x 2 samples around it is neither ground nor missing
+  /// decides on its own Eq. 10 sphere on every pixel instead (LabelUpsampler::BoundaryTest):
+  /// stems and edges one or two pixels wide, which no sample sees. Fewer missed obstacles on
+  /// the greenhouse, 1.5-3 ms more a 640x480 frame, 5-14 ms more a greenhouse one. 0 = off.
+  int decimation_boundary = 0;
   /// Threads for the organized neighbourhood work of one frame (0 = one per hardware
   /// thread). The labels do not depend on it.
   int frame_threads = 1;

@@ -41,6 +41,7 @@ class FullResolutionSphereRefinement {
     cloud_ = &cloud;
     valid_ = &valid;
     decimation_ = decimation;
+    copied_ = false;
   }
   void setRadius(float radius) { radius_ = radius; }
   /// n_neighbors at full resolution: fewer in the sphere, no normal (NaN).
@@ -68,11 +69,13 @@ class FullResolutionSphereRefinement {
   static float diskRows(const OrganizedProjection& projection, const Eigen::Vector3f& p,
                         const Eigen::Vector3f& up, float radius);
 
+  /// sphereAt from the structure-of-arrays copies, eight pixels at a time in float (the
+  /// copies made at the first call after setFullResolution).
+  std::uint32_t fastSphereAt(int u, int v, int half_u, int half_v, pcl::Normal& normal);
+
  private:
   /// soa_x_, soa_y_, soa_z_ from the valid pixels (SphereRowMoments::kFar elsewhere).
   void buildCopies();
-  /// sphereAt from the copies, eight pixels at a time in float.
-  std::uint32_t fastSphereAt(int u, int v, int half_u, int half_v, pcl::Normal& normal);
 
   const PointCloud* cloud_ = nullptr;
   const std::vector<std::uint8_t>* valid_ = nullptr;
@@ -81,6 +84,7 @@ class FullResolutionSphereRefinement {
   int min_neighbours_ = 30;
   int max_lattice_rows_ = 0;
   std::vector<float> soa_x_, soa_y_, soa_z_;
+  bool copied_ = false;  ///< the copies are the cloud's
   std::vector<SphereRowMoments::Run> runs_;
 };
 

@@ -8,6 +8,9 @@
 #include <pcl/types.h>
 
 #include "pcl_greenseg/common/parameters.h"
+#include "pcl_greenseg/features/full_resolution_sphere_refinement.h"
+#include "pcl_greenseg/features/organized_projection.h"
+#include "pcl_greenseg/filters/raised_rule.h"
 #include "pcl_greenseg/segmentation/greenseg_result.h"
 #include "pcl_greenseg/segmentation/ground_plane.h"
 
@@ -26,6 +29,16 @@ namespace pcl_greenseg {
 /// object's samples, the floor beside it the floor's. A pixel with no base ground sample
 /// around it is rejected ground (Eq. 21) and becomes an obstacle: its neighbourhood is all
 /// obstacle, no data or off the plane.
+///
+/// At a label change the nearest sample is not always enough: a stem or a leaf's edge one
+/// or two pixels wide has no sample of its own, and its pixels lie nearest to the floor's
+/// samples. With setBoundaryTest, a pixel (u, v), not a sample, that would take a ground
+/// sample's label while one of the 2 x 2 samples from lattice pixel (u / S, v / S) is
+/// neither ground nor missing decides on its own Eq. 10 sphere on every pixel instead:
+/// ground when it passes Eqs. 14 and 16, noise without a surface (too few neighbours), else
+/// rejected ground, obstacle or noise as Eq. 20 makes it. (The cell alone is not enough: a
+/// pixel on a sample row has two samples in its cell, both on the floor, and the stem in
+/// the next sample row.)
 template <typename PointT>
 class LabelUpsampler {
  public:
@@ -39,12 +52,28 @@ class LabelUpsampler {
     HeightReference reference = HeightReference::kPlane;
   };
 
+  /// The pixels at a label change decide on their own spheres (sphere nullptr: off).
+  struct BoundaryTest {
+    FullResolutionSphereRefinement<PointT>* sphere = nullptr;  ///< on the cloud
+    OrganizedProjection projection;  ///< the cloud's, for the spheres' windows
+    float radius = 0.05F;            ///< r
+    float rho_min = 0.9F;
+    float kappa_max = 0.05F;
+    float kappa_noise = 0.25F;
+    RaisedRule raised;
+  };
+
   /// What one transfer found.
   struct Counts {
-    std::size_t base_ground = 0;  ///< |P_ground^(0)|
-    std::size_t verified = 0;     ///< base ground that stays ground (Eq. 20)
-    std::size_t orphans = 0;      ///< base ground with no base ground sample around it
+    std::size_t base_ground = 0;        ///< |P_ground^(0)|
+    std::size_t verified = 0;           ///< base ground that stays ground (Eq. 20)
+    std::size_t orphans = 0;            ///< base ground with no base ground sample around it
+    std::size_t boundary_tested = 0;    ///< pixels that took their own sphere
+    std::size_t boundary_rejected = 0;  ///< of those, rejected ground
   };
+
+  void setBoundaryTest(const BoundaryTest& test) { boundary_ = test; }
+  const BoundaryTest& getBoundaryTest() const { return boundary_; }
 
   /// S >= 2.
   void setDecimation(int decimation) { decimation_ = decimation; }
@@ -75,7 +104,16 @@ class LabelUpsampler {
   std::int64_t nearestSample(const PointCloud& cloud, const Eigen::Vector3f& point, int i0, int i1,
                              int j0, int j1) const;
 
+  /// Any sample of lattice pixels i0..i1 x j0..j1 (clamped) labelled neither ground nor
+  /// unknown.
+  bool cellChanges(const pcl::PointCloud<pcl::PointXYZL>& samples, int i0, int i1, int j0,
+                   int j1) const;
+  /// The label pixel (u, v) at p takes on its own sphere; writes its surface.
+  Label boundaryVerdict(int u, int v, const Eigen::Vector3f& p, const GroundPlane& plane,
+                        pcl::Normal& normal, float& rho, std::uint32_t& count) const;
+
   int decimation_ = 2;
+  BoundaryTest boundary_;
   std::uint32_t lattice_width_ = 0, lattice_height_ = 0;
   std::vector<std::uint8_t> sample_is_ground_;  ///< per lattice pixel
 };

@@ -79,6 +79,8 @@ template <typename PointT>
 std::uint32_t FullResolutionSphereRefinement<PointT>::fastSphereAt(int u, int v, int half_u,
                                                                    int half_v,
                                                                    pcl::Normal& normal) {
+  if (!copied_) buildCopies();
+  copied_ = true;
   const auto& cloud = *cloud_;
   const int width = static_cast<int>(cloud.width), height = static_cast<int>(cloud.height);
   const int u0 = std::max(0, u - half_u), u1 = std::min(width - 1, u + half_u);
@@ -113,7 +115,6 @@ void FullResolutionSphereRefinement<PointT>::refine(
   OrganizedProjection full;
   full.set(S * projection.fx(), S * projection.fy(), S * projection.cx(), S * projection.cy(),
            projection.cloudToCamera().inverse(), S * projection.residual());
-  bool copied = false;  // the copies, once a frame, when a sample needs them
   for (const auto i : points) {
     const Eigen::Vector3f p = lattice[i].getVector3fMap();
     // The lattice holds a disk of this many rows or more well enough.
@@ -122,8 +123,6 @@ void FullResolutionSphereRefinement<PointT>::refine(
     if (!full.window(p, radius_, half_u, half_v)) continue;
     const int u = static_cast<int>(i % lattice_width) * S;
     const int v = static_cast<int>(i / lattice_width) * S;
-    if (!copied) buildCopies();
-    copied = true;
     const std::uint32_t count = fastSphereAt(u, v, half_u, half_v, normals[i]);
     counts[i] = (count + share - 1) / share;
     refined.push_back(i);

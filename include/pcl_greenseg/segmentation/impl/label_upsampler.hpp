@@ -9,6 +9,8 @@
 #include <string>
 
 #include "pcl_greenseg/common/labels.h"
+#include "pcl_greenseg/features/impl/full_resolution_sphere_refinement.hpp"
+#include "pcl_greenseg/filters/normal_consistency_filter.h"
 #include "pcl_greenseg/segmentation/ground_plane_fitter.h"
 #include "pcl_greenseg/segmentation/label_upsampler.h"
 
@@ -75,6 +77,42 @@ std::int64_t LabelUpsampler<PointT>::nearestSample(const PointCloud& cloud,
 }
 
 template <typename PointT>
+bool LabelUpsampler<PointT>::cellChanges(const pcl::PointCloud<pcl::PointXYZL>& samples, int i0,
+                                         int i1, int j0, int j1) const {
+  i1 = std::min(i1, static_cast<int>(lattice_width_) - 1);
+  j1 = std::min(j1, static_cast<int>(lattice_height_) - 1);
+  const auto ground = toValue(Label::kGround), unknown = toValue(Label::kUnknown);
+  for (int j = j0; j <= j1; ++j)
+    for (int i = i0; i <= i1; ++i) {
+      const auto label = samples[static_cast<std::size_t>(j) * lattice_width_ + i].label;
+      if (label != ground && label != unknown) return true;
+    }
+  return false;
+}
+
+template <typename PointT>
+Label LabelUpsampler<PointT>::boundaryVerdict(int u, int v, const Eigen::Vector3f& p,
+                                              const GroundPlane& plane, pcl::Normal& normal,
+                                              float& rho, std::uint32_t& count) const {
+  int half_u = 0, half_v = 0;
+  if (!boundary_.projection.window(p, boundary_.radius, half_u, half_v)) return Label::kGround;
+  pcl::Normal own;
+  const std::uint32_t own_count = boundary_.sphere->fastSphereAt(u, v, half_u, half_v, own);
+  normal = own;
+  count = own_count;
+  if (!std::isfinite(own.normal_x)) {  // too few neighbours: noise (Sec. 3.2.1)
+    rho = std::numeric_limits<float>::quiet_NaN();
+    return Label::kNoise;
+  }
+  rho = normalConsistency(own, plane.normal);  // Eq. 13
+  const float kappa = own.curvature;
+  if (rho >= boundary_.rho_min && kappa <= boundary_.kappa_max &&  // Eqs. 14, 16
+      boundary_.raised.passes(rho, plane.signedDistance(p), kappa))
+    return Label::kGround;
+  return kappa > boundary_.kappa_noise ? Label::kNoise : Label::kObstacle;  // Eq. 20
+}
+
+template <typename PointT>
 typename LabelUpsampler<PointT>::Counts LabelUpsampler<PointT>::transfer(
     PointCloud& cloud, const std::vector<std::uint8_t>& valid, const BaseTest& base,
     const GreenSegResult& lattice, pcl::PointCloud<pcl::Normal>& normals, std::vector<float>& rho,
@@ -123,9 +161,9 @@ typename LabelUpsampler<PointT>::Counts LabelUpsampler<PointT>::transfer(
                                             : classifyBase(p, base.plane, base.h_ground,
                                                            base.robot_height, base.reference);
       std::int64_t k = -1;
+      const int i0 = u / S, i1 = u % S != 0 ? i0 + 1 : i0;
       if (label == Label::kGround) {
         ++counts.base_ground;
-        const int i0 = u / S, i1 = u % S != 0 ? i0 + 1 : i0;
         const std::size_t own = static_cast<std::size_t>(j0) * lattice_width_ + i0;
         k = i0 == i1 && j0 == j1 && sample_is_ground_[own] != 0
                 ? static_cast<std::int64_t>(own)  // the sample itself
@@ -147,14 +185,23 @@ typename LabelUpsampler<PointT>::Counts LabelUpsampler<PointT>::transfer(
         continue;
       }
       const auto sample = static_cast<std::size_t>(k);
+      pcl::Normal normal = (*lattice.normals)[sample];
+      float own_rho = lattice.rho[sample];
+      std::uint32_t count = lattice.neighbours[sample] * scale;
       point.label = samples[sample].label;
+      if (point.label == ground && boundary_.sphere != nullptr && (u % S != 0 || v % S != 0) &&
+          cellChanges(samples, i0, i0 + 1, j0, j0 + 1)) {
+        ++counts.boundary_tested;
+        point.label = toValue(boundaryVerdict(u, v, p, *base.plane, normal, own_rho, count));
+        if (point.label != ground) ++counts.boundary_rejected;
+      }
       if (point.label == ground)
         ++counts.verified;
       else
         obstacles.push_back(static_cast<pcl::index_t>(index));  // rejected ground
-      upsampler_detail::storeNormal(normals[index], (*lattice.normals)[sample]);
-      rho[index] = lattice.rho[sample];
-      neighbours[index] = lattice.neighbours[sample] * scale;
+      upsampler_detail::storeNormal(normals[index], normal);
+      rho[index] = own_rho;
+      neighbours[index] = count;
     }
   }
 #if defined(__SSE2__)
