@@ -141,10 +141,14 @@ Cloud tiltedGrid() {
   return cloud;
 }
 
-/// Every pixel's own sphere: a camera 10 cm above the grid, looking down, whose windows
-/// hold the whole 4 x 4 image.
+/// Every pixel's own sphere on `cloud` (r = 5 cm, at least `min_neighbours`): a camera 10 cm
+/// above the grid, looking down, whose windows hold the whole 4 x 4 image.
 LabelUpsampler<pcl::PointXYZL>::BoundaryTest boundaryTestOn(
-    FullResolutionSphereRefinement<pcl::PointXYZL>& sphere) {
+    FullResolutionSphereRefinement<pcl::PointXYZL>& sphere, const Cloud& cloud,
+    const std::vector<std::uint8_t>& valid, int min_neighbours = 3) {
+  sphere.setFullResolution(cloud, valid, 2);
+  sphere.setRadius(0.05F);
+  sphere.setMinNeighbours(min_neighbours);
   Eigen::Isometry3f down = Eigen::Isometry3f::Identity();
   down.linear() = Eigen::AngleAxisf(3.14159265F, Eigen::Vector3f::UnitX()).toRotationMatrix();
   down.translation() = Eigen::Vector3f(0.015F, 0.015F, 0.1F);
@@ -167,10 +171,7 @@ TEST(LabelUpsampler, APixelBesideASampleThatIsNotGroundDecidesOnItsOwnSphere) {
 
   Cloud cloud = tiltedGrid();
   FullResolutionSphereRefinement<pcl::PointXYZL> sphere;
-  sphere.setFullResolution(cloud, valid, 2);
-  sphere.setRadius(0.05F);
-  sphere.setMinNeighbours(3);
-  const auto test = boundaryTestOn(sphere);
+  const auto test = boundaryTestOn(sphere, cloud, valid);
   const Transferred out = transfer(cloud, lattice, valid, &test);
   // (1, 0) and (0, 1), (1, 1) see B among the samples from lattice pixel (0, 0): rejected
   // ground with a surface and kappa ~ 0, obstacles (Eq. 20).
@@ -194,20 +195,14 @@ TEST(LabelUpsampler, APixelBesideASampleThatIsNotGroundDecidesOnItsOwnSphere) {
   // Too few neighbours in its own sphere: noise (Sec. 3.2.1).
   Cloud sparse = tiltedGrid();
   FullResolutionSphereRefinement<pcl::PointXYZL> strict;
-  strict.setFullResolution(sparse, valid, 2);
-  strict.setRadius(0.05F);
-  strict.setMinNeighbours(17);
-  const auto strict_test = boundaryTestOn(strict);
+  const auto strict_test = boundaryTestOn(strict, sparse, valid, 17);
   transfer(sparse, lattice, valid, &strict_test);
   EXPECT_EQ(labelAt(sparse, 1, 0), Label::kNoise);
 
   // A flat grid passes its own spheres: the pixels stay ground.
   Cloud flat = gridCloud();
   FullResolutionSphereRefinement<pcl::PointXYZL> flat_sphere;
-  flat_sphere.setFullResolution(flat, valid, 2);
-  flat_sphere.setRadius(0.05F);
-  flat_sphere.setMinNeighbours(3);
-  const auto flat_test = boundaryTestOn(flat_sphere);
+  const auto flat_test = boundaryTestOn(flat_sphere, flat, valid);
   const Transferred flat_out = transfer(flat, lattice, valid, &flat_test);
   EXPECT_EQ(labelAt(flat, 1, 0), Label::kGround);
   EXPECT_EQ(flat_out.counts.boundary_tested, 3U);

@@ -74,6 +74,7 @@ TEST(FullResolutionSphereRefinement, SphereAtKeepsToPValidAndNeedsNNeighbours) {
   const std::uint32_t all = refinement.sphereAt(20, 20, 40, 40, normal);
   ASSERT_TRUE(std::isfinite(normal.normal_z));
   for (std::size_t i = 0; i < valid.size(); i += 2) valid[i] = 0;  // every other column
+  refinement.setFullResolution(cloud, valid, 2);                   // the copies are made anew
   const std::uint32_t half = refinement.sphereAt(20, 20, 40, 40, normal);
   EXPECT_LT(half, all);
   EXPECT_GT(half, all / 3);
@@ -143,10 +144,11 @@ TEST(FullResolutionSphereRefinement, RefinesOnlyTheThinDisks) {
   refinement.refine(projection, up, lattice, {far, near}, normals, counts, refined);
   EXPECT_EQ(refined, (pcl::Indices{far, near}));
   for (const pcl::index_t i : {far, near}) {
-    pcl::Normal expected;  // every pixel of the image tested
+    // The conservative window holds the sphere: the whole image gives the same answer.
+    pcl::Normal expected;
     const std::uint32_t count = refinement.sphereAt(2 * (i % 20), 2 * (i / 20), 40, 40, expected);
     EXPECT_EQ(counts[i], (count + 3) / 4) << i;  // the lattice's share, rounded up
-    EXPECT_NEAR(normals[i].normal_z, expected.normal_z, 1e-6F) << i;  // float sums, 8 lanes
+    EXPECT_NEAR(normals[i].normal_z, expected.normal_z, 1e-6F) << i;  // lanes in another order
     EXPECT_NEAR(normals[i].curvature, expected.curvature, 1e-6F) << i;
     EXPECT_NEAR(normals[i].normal_z, 1.0F, 1e-4F) << i;  // the floor's
   }

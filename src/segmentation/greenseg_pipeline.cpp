@@ -174,11 +174,8 @@ struct GreenSegPipeline::Workspace {
   GreenSegResult lattice_result;
   LabelUpsampler<Point> upsampler;
   std::vector<std::uint8_t> valid_mask;  ///< per pixel: in P_valid (Eq. 2)
-  /// On a lattice: the full-resolution cloud and P_valid (nullptr otherwise), the lattice's
+  /// On a lattice: the full-resolution cloud and P_valid (none otherwise), the lattice's
   /// thin spheres taken on it.
-  const pcl::PointCloud<Point>* full_cloud = nullptr;
-  const std::vector<std::uint8_t>* full_valid = nullptr;
-  int full_decimation = 1;
   FullResolutionSphereRefinement<Point> full_sphere;
 };
 
@@ -418,9 +415,6 @@ void GreenSegPipeline::runDecimated(GreenSegResult& result) const {
     ws.lattice->setParameters(latticeParameters(p));
   // The lattice is in base_link already; the camera is where Eq. 1 put it.
   ws.lattice->clearExtrinsics();
-  ws.lattice->workspace_->full_cloud = &cloud;
-  ws.lattice->workspace_->full_valid = &ws.valid_mask;
-  ws.lattice->workspace_->full_decimation = S;
   auto& refinement = ws.lattice->workspace_->full_sphere;
   refinement.setFullResolution(cloud, ws.valid_mask, S);
   refinement.setRadius(static_cast<float>(p.r_neighbors));
@@ -641,7 +635,9 @@ void GreenSegPipeline::verify(GreenSegResult& result, bool organized) const {
 
   if (organized) {  // Eqs. 17-19
     ws.organized_growing.setProjection(ws.projection);
-    ws.organized_growing.setFullResolution(ws.full_cloud, ws.full_valid, ws.full_decimation);
+    ws.organized_growing.setFullResolution(ws.full_sphere.getFullCloud(),
+                                           ws.full_sphere.getFullValid(),
+                                           ws.full_sphere.getDecimation());
     growRegion(ws.organized_growing, ws, p, result);
   } else if (p.search != SearchMethod::kKdTree) {
     // Voxels of r_g / 2.5 (2 cm at Table 2's r_g) for the joins: about twelve in a disk of

@@ -25,8 +25,7 @@ namespace pcl_greenseg {
 /// full-resolution P_valid — m_i, kappa_i (Eqs. 11-12, 15), |N_i| — every pixel of its
 /// conservative window (OrganizedProjection::window) tested against r. The window's rows are
 /// summed eight pixels at a time (SphereRowMoments) from structure-of-arrays copies of the
-/// cloud, made once a frame when a sample needs them; sphereAt is the same sphere in double,
-/// one pixel at a time, for checking.
+/// cloud, made once a frame when a sample needs them.
 ///
 /// Work buffers persist between calls: frames of one size allocate nothing.
 template <typename PointT>
@@ -35,7 +34,8 @@ class FullResolutionSphereRefinement {
   using PointCloud = pcl::PointCloud<PointT>;
 
   /// The full-resolution cloud (in the lattice's frame), its P_valid as a byte per pixel
-  /// and S. The cloud and mask must outlive the calls to refine.
+  /// and S. The cloud and mask must outlive the calls to refine; set them again when
+  /// either changes (the copies are made from them once).
   void setFullResolution(const PointCloud& cloud, const std::vector<std::uint8_t>& valid,
                          int decimation) {
     cloud_ = &cloud;
@@ -49,6 +49,10 @@ class FullResolutionSphereRefinement {
   /// A sample is refined when its disk spans fewer lattice rows than this (0 = never).
   void setMaxLatticeRows(int rows) { max_lattice_rows_ = rows; }
   int getMaxLatticeRows() const { return max_lattice_rows_; }
+  /// What setFullResolution set (nullptr before).
+  const PointCloud* getFullCloud() const { return cloud_; }
+  const std::vector<std::uint8_t>* getFullValid() const { return valid_; }
+  int getDecimation() const { return decimation_; }
   bool enabled() const { return cloud_ != nullptr && max_lattice_rows_ > 0 && decimation_ > 1; }
 
   /// For each of `points` (lattice indices) whose disk, on `projection` (the lattice's)
@@ -60,18 +64,15 @@ class FullResolutionSphereRefinement {
               pcl::PointCloud<pcl::Normal>& normals, std::vector<std::uint32_t>& counts,
               pcl::Indices& refined);
 
-  /// Eq. 10's sphere of full-resolution pixel (u, v) with window half widths (half_u,
-  /// half_v): the normal (NaN when |N_i| < n_neighbors or no unique normal) and |N_i|.
-  std::uint32_t sphereAt(int u, int v, int half_u, int half_v, pcl::Normal& normal) const;
+  /// Eq. 10's sphere of full-resolution pixel (u, v) over the window of half widths
+  /// (half_u, half_v), eight pixels at a time in float: the normal (NaN when |N_i| <
+  /// n_neighbors or no unique normal) and |N_i|.
+  std::uint32_t sphereAt(int u, int v, int half_u, int half_v, pcl::Normal& normal);
 
   /// The image rows [pixels of `projection`] spanned by the disk of radius r about p on the
   /// plane of normal `up` (first order: r times the v gradient's part in the plane).
   static float diskRows(const OrganizedProjection& projection, const Eigen::Vector3f& p,
                         const Eigen::Vector3f& up, float radius);
-
-  /// sphereAt from the structure-of-arrays copies, eight pixels at a time in float (the
-  /// copies made at the first call after setFullResolution).
-  std::uint32_t fastSphereAt(int u, int v, int half_u, int half_v, pcl::Normal& normal);
 
  private:
   /// soa_x_, soa_y_, soa_z_ from the valid pixels (SphereRowMoments::kFar elsewhere).

@@ -1,7 +1,6 @@
 #pragma once
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <limits>
 
@@ -9,42 +8,6 @@
 #include "pcl_greenseg/features/impl/surface_from_moments.hpp"
 
 namespace pcl_greenseg {
-
-template <typename PointT>
-std::uint32_t FullResolutionSphereRefinement<PointT>::sphereAt(int u, int v, int half_u, int half_v,
-                                                               pcl::Normal& normal) const {
-  const auto& cloud = *cloud_;
-  const auto& valid = *valid_;
-  const int width = static_cast<int>(cloud.width), height = static_cast<int>(cloud.height);
-  const Eigen::Vector3f centre = cloud[static_cast<std::size_t>(v) * width + u].getVector3fMap();
-  const float r2 = radius_ * radius_;
-  // Eq. 10 over P_valid; moments of the offsets from p_i (Eq. 11), in double.
-  std::array<double, 10> m{};
-  for (int y = std::max(0, v - half_v); y <= std::min(height - 1, v + half_v); ++y) {
-    const std::size_t row = static_cast<std::size_t>(y) * width;
-    for (int x = std::max(0, u - half_u); x <= std::min(width - 1, u + half_u); ++x) {
-      if (valid[row + x] == 0) continue;
-      const Eigen::Vector3f d = cloud[row + x].getVector3fMap() - centre;
-      if (!(d.squaredNorm() <= r2)) continue;
-      const double dx = d.x(), dy = d.y(), dz = d.z();
-      m[0] += 1.0;
-      m[1] += dx;
-      m[2] += dy;
-      m[3] += dz;
-      m[4] += dx * dx;
-      m[5] += dx * dy;
-      m[6] += dx * dz;
-      m[7] += dy * dy;
-      m[8] += dy * dz;
-      m[9] += dz * dz;
-    }
-  }
-  const auto count = static_cast<std::uint32_t>(m[0]);
-  if (static_cast<int>(count) < min_neighbours_ ||
-      !surface_detail::surfaceOfMoments(m.data(), normal))  // Eqs. 11-12, 15
-    normal = surface_detail::noNormal();
-  return count;
-}
 
 template <typename PointT>
 float FullResolutionSphereRefinement<PointT>::diskRows(const OrganizedProjection& projection,
@@ -76,9 +39,8 @@ void FullResolutionSphereRefinement<PointT>::buildCopies() {
 }
 
 template <typename PointT>
-std::uint32_t FullResolutionSphereRefinement<PointT>::fastSphereAt(int u, int v, int half_u,
-                                                                   int half_v,
-                                                                   pcl::Normal& normal) {
+std::uint32_t FullResolutionSphereRefinement<PointT>::sphereAt(int u, int v, int half_u, int half_v,
+                                                               pcl::Normal& normal) {
   if (!copied_) buildCopies();
   copied_ = true;
   const auto& cloud = *cloud_;
@@ -123,7 +85,7 @@ void FullResolutionSphereRefinement<PointT>::refine(
     if (!full.window(p, radius_, half_u, half_v)) continue;
     const int u = static_cast<int>(i % lattice_width) * S;
     const int v = static_cast<int>(i / lattice_width) * S;
-    const std::uint32_t count = fastSphereAt(u, v, half_u, half_v, normals[i]);
+    const std::uint32_t count = sphereAt(u, v, half_u, half_v, normals[i]);
     counts[i] = (count + share - 1) / share;
     refined.push_back(i);
   }

@@ -97,7 +97,7 @@ Label LabelUpsampler<PointT>::boundaryVerdict(int u, int v, const Eigen::Vector3
   int half_u = 0, half_v = 0;
   if (!boundary_.projection.window(p, boundary_.radius, half_u, half_v)) return Label::kGround;
   pcl::Normal own;
-  const std::uint32_t own_count = boundary_.sphere->fastSphereAt(u, v, half_u, half_v, own);
+  const std::uint32_t own_count = boundary_.sphere->sphereAt(u, v, half_u, half_v, own);
   normal = own;
   count = own_count;
   if (!std::isfinite(own.normal_x)) {  // too few neighbours: noise (Sec. 3.2.1)
