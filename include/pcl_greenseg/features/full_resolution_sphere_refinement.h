@@ -66,8 +66,11 @@ class FullResolutionSphereRefinement {
 
   /// Eq. 10's sphere of full-resolution pixel (u, v) over the window of half widths
   /// (half_u, half_v), eight pixels at a time in float: the normal (NaN when |N_i| <
-  /// n_neighbors or no unique normal) and |N_i|.
-  std::uint32_t sphereAt(int u, int v, int half_u, int half_v, pcl::Normal& normal);
+  /// n_neighbors or no unique normal) and |N_i|. row_step > 1 sums every row_step-th row
+  /// (the centre's among them) and counts each row_step times: a sampled sphere, for windows
+  /// many rows tall.
+  std::uint32_t sphereAt(int u, int v, int half_u, int half_v, pcl::Normal& normal,
+                         int row_step = 1);
 
   /// The image rows [pixels of `projection`] spanned by the disk of radius r about p on the
   /// plane of normal `up` (first order: r times the v gradient's part in the plane).

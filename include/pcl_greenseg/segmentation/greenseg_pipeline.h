@@ -111,6 +111,9 @@ class GreenSegPipeline {
   /// search = box: how far inside Eqs. 14 and 16's rejections a coarse sphere must lie to
   /// answer a point beyond the gate (BoxLocalSurfaceEstimation::setDecisiveRejection).
   static constexpr double kDecisiveRhoMargin = 0.2, kDecisiveKappaMargin = 0.03;
+  /// decimation_boundary: rows a pixel's own sphere sums from its centre to its window's
+  /// edge at most (LabelUpsampler::BoundaryTest::rows_per_half; the box path's 12).
+  static constexpr int kBoundaryRowsPerHalf = 12;
   /// Eqs. 10-19 on the organized path or the kd-tree reference.
   void verify(GreenSegResult& result, bool organized) const;
   void fuse(GreenSegResult& result) const;

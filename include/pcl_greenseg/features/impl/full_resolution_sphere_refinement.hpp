@@ -40,14 +40,17 @@ void FullResolutionSphereRefinement<PointT>::buildCopies() {
 
 template <typename PointT>
 std::uint32_t FullResolutionSphereRefinement<PointT>::sphereAt(int u, int v, int half_u, int half_v,
-                                                               pcl::Normal& normal) {
+                                                               pcl::Normal& normal,
+                                                               int row_step) {
   if (!copied_) buildCopies();
   copied_ = true;
   const auto& cloud = *cloud_;
   const int width = static_cast<int>(cloud.width), height = static_cast<int>(cloud.height);
   const int u0 = std::max(0, u - half_u), u1 = std::min(width - 1, u + half_u);
   runs_.clear();
-  for (int y = std::max(0, v - half_v); y <= std::min(height - 1, v + half_v); ++y)
+  row_step = std::max(1, row_step);
+  const int first = v - (std::min(half_v, v) / row_step) * row_step;
+  for (int y = first; y <= std::min(height - 1, v + half_v); y += row_step)
     runs_.push_back({static_cast<std::size_t>(y) * width + u0, u1 - u0 + 1});
   const auto& centre = cloud[static_cast<std::size_t>(v) * width + u];
   SphereRowMoments moments;
@@ -56,7 +59,7 @@ std::uint32_t FullResolutionSphereRefinement<PointT>::sphereAt(int u, int v, int
                   radius_ * radius_);  // Eq. 10
   double sums[SphereRowMoments::kChannels];
   moments.total(sums);
-  const auto count = static_cast<std::uint32_t>(sums[0]);
+  const auto count = static_cast<std::uint32_t>(sums[0]) * static_cast<std::uint32_t>(row_step);
   if (static_cast<int>(count) < min_neighbours_ ||
       !surface_detail::surfaceOfMoments(sums, normal))  // Eqs. 11-12, 15
     normal = surface_detail::noNormal();
