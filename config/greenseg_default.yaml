@@ -49,5 +49,4 @@ box_passes: 8                       # search = box: rounds of the box_boundary p
 decimation: 1                       # [pixels] organized clouds: Eqs. 3-21 on every S-th pixel (1, 2 and 6 on all), labels carried to the rest by the nearest sample; 1 = every pixel
 decimation_rows: 4                  # [lattice rows] decimation > 1: rejected base ground whose disk spans fewer lattice rows takes its sphere on every pixel (the far floor); 0 = off
 decimation_boundary: 0              # decimation > 1: 1 = a pixel beside a sample that is not ground decides on its own sphere (thin stems; fewer missed obstacles, slower); 0 = off
-decimation_reach: 0                 # decimation > 1: 1 = the region grows on at full resolution into the candidates the lattice's region did not reach (links the lattice's spacing breaks); 0 = off
 frame_threads: 1                    # threads for the organized neighbourhoods of one frame (0 = all; same labels)

@@ -251,86 +251,6 @@ TEST(LabelUpsampler, RefusesALatticeOfAnotherSize) {
   EXPECT_EQ(LabelUpsampler<pcl::PointXYZL>::latticeSize(480, 3), 160U);
 }
 
-/// An 8 x 4 floor at 1 cm a pixel and its 4 x 2 lattice: column 0 of samples in the region,
-/// column 1 rejected, columns 2 and 3 candidates the region did not reach (obstacle).
-struct SplitFloor {
-  Cloud cloud = Cloud(8, 4);
-  GreenSegResult lattice;
-  std::vector<std::uint8_t> unreached = {0, 0, 1, 1, 0, 0, 1, 1};
-  SplitFloor() {
-    for (int v = 0; v < 4; ++v)
-      for (int u = 0; u < 8; ++u) {
-        auto& p = cloud.at(u, v);
-        p.x = 0.01F * static_cast<float>(u);
-        p.y = 0.01F * static_cast<float>(v);
-        p.z = 0.0F;
-        p.label = 0;
-      }
-    lattice.cloud->resize(8);
-    lattice.cloud->width = 4;
-    lattice.cloud->height = 2;
-    lattice.normals->resize(8);
-    lattice.rho.assign(8, 1.0F);
-    lattice.neighbours.assign(8, 10);
-    for (std::size_t k = 0; k < 8; ++k) {
-      (*lattice.cloud)[k].label = toValue(k % 4 == 0 ? Label::kGround : Label::kObstacle);
-      (*lattice.normals)[k].normal_z = 1.0F;
-      (*lattice.normals)[k].curvature = 0.0F;
-    }
-  }
-  /// transfer, then reach with r_g and max_step; the pixels of columns 4-7 that became ground.
-  int reached(float r_g, float max_step = 0.0F) {
-    LabelUpsampler<pcl::PointXYZL> upsampler;
-    upsampler.setDecimation(2);
-    upsampler.setUnreachedSamples(&unreached);
-    LabelUpsampler<pcl::PointXYZL>::BaseTest base;
-    base.plane = &kFloor;
-    Transferred out;
-    out.counts = upsampler.transfer(cloud, std::vector<std::uint8_t>(32, 1), base, lattice,
-                                    out.normals, out.rho, out.neighbours, out.obstacles);
-    LabelUpsampler<pcl::PointXYZL>::Reach links;
-    links.r_g = r_g;
-    links.max_step = max_step;
-    // A camera 1 m above the floor looking down: 1 cm is a pixel.
-    Eigen::Isometry3f camera_to_cloud = Eigen::Isometry3f::Identity();
-    camera_to_cloud.linear() = Eigen::AngleAxisf(static_cast<float>(M_PI), Eigen::Vector3f::UnitX())
-                                   .toRotationMatrix();
-    camera_to_cloud.translation() = Eigen::Vector3f(0.0F, 0.0F, 1.0F);
-    links.projection.set(100.0F, 100.0F, 0.0F, 0.0F, camera_to_cloud, 0.0F);
-    upsampler.reach(cloud, kFloor, links, out.normals, out.rho, out.neighbours, out.obstacles,
-                    out.counts);
-    int ground = 0;
-    for (int v = 0; v < 4; ++v)
-      for (int u = 4; u < 8; ++u) ground += labelAt(cloud, u, v) == Label::kGround ? 1 : 0;
-    EXPECT_EQ(out.counts.reached, static_cast<std::size_t>(ground));
-    for (const auto i : out.obstacles)  // Eq. 21's cloud keeps only what is not ground
-      EXPECT_NE(labelFromValue(cloud[i].label), Label::kGround) << i;
-    EXPECT_EQ(labelAt(cloud, 2, 0), Label::kObstacle);  // the rejected strip stays
-    EXPECT_EQ(labelAt(cloud, 3, 3), Label::kObstacle);
-    return ground;
-  }
-};
-
-TEST(LabelUpsampler, TheRegionReachesAcrossAGapFromASampleAtFullResolution) {
-  // Pixels 2 and 3 of each row take the rejected samples; the region's last pixel (1) lies
-  // 3 cm from the first marked one, sample column 2 (pixel 4).
-  EXPECT_EQ(SplitFloor().reached(0.035F), 16);  // the whole unreached floor, every pixel
-  EXPECT_EQ(SplitFloor().reached(0.025F), 0);   // beyond r_g
-  SplitFloor near;
-  // Pixel (5, 1) moved to 1.5 cm from the region's pixel (1, 1): its candidacy is its
-  // sample's, not its own, so it links to nothing across the gap.
-  near.cloud.at(5, 1).x = 0.025F;
-  EXPECT_EQ(near.reached(0.025F), 0);
-  // The unreached floor 1 cm up: 3.2 cm from the region, within r_g; beyond a max_step of
-  // 5 mm, within one of 2 cm.
-  for (const auto& [max_step, expected] : {std::pair{0.005F, 0}, std::pair{0.02F, 16}}) {
-    SplitFloor step;
-    for (int v = 0; v < 4; ++v)
-      for (int u = 4; u < 8; ++u) step.cloud.at(u, v).z = 0.01F;
-    EXPECT_EQ(step.reached(0.035F, max_step), expected) << max_step;
-  }
-}
-
 GreenSegParameters decimated(SearchMethod search, int decimation) {
   GreenSegParameters parameters;
   parameters.search = search;
@@ -484,28 +404,6 @@ TEST(DecimatedPipeline, AnUnorganizedCloudIgnoresIt) {
   EXPECT_EQ(fast.search, "voxel");
   for (std::size_t i = 0; i < fast.cloud->size(); ++i)
     ASSERT_EQ((*fast.cloud)[i].label, (*plain.cloud)[i].label) << i;
-}
-
-TEST(DecimatedPipeline, TheReachOnlyTurnsRejectedGroundIntoGround) {
-  for (const float noise : {0.0F, 0.002F}) {
-    const Cloud camera = renderBoxes(noise);
-    const GreenSegResult exact = runPipeline(camera, SearchMethod::kOrganized);
-    GreenSegParameters parameters = decimated(SearchMethod::kBox, 2);
-    parameters.decimation_reach = 0;
-    const GreenSegResult lattice_only = runPipeline(camera, parameters);
-    parameters.decimation_reach = 1;
-    const GreenSegResult reached = runPipeline(camera, parameters);
-    for (std::size_t i = 0; i < reached.cloud->size(); ++i) {
-      const Label before = labelFromValue((*lattice_only.cloud)[i].label);
-      const Label after = labelFromValue((*reached.cloud)[i].label);
-      if (before == after) continue;
-      EXPECT_TRUE(before == Label::kObstacle || before == Label::kNoise) << i;
-      EXPECT_EQ(after, Label::kGround) << i;
-    }
-    EXPECT_GE(agreementOf(reached, exact).same, agreementOf(lattice_only, exact).same) << noise;
-    EXPECT_EQ(reached.region_points + reached.obstacle_indices.size(),
-              lattice_only.region_points + lattice_only.obstacle_indices.size());
-  }
 }
 
 }  // namespace

@@ -83,6 +83,33 @@ TEST(FullResolutionSphereRefinement, SphereAtKeepsToPValidAndNeedsNNeighbours) {
   EXPECT_TRUE(std::isnan(normal.normal_z));  // too few neighbours: no surface
 }
 
+TEST(FullResolutionSphereRefinement, ASampledSphereSumsEveryKthRowAndCountsItKTimes) {
+  const Cloud cloud = bumpyPatch();
+  const std::vector<std::uint8_t> valid(cloud.size(), 1);
+  Refinement refinement;
+  refinement.setFullResolution(cloud, valid, 2);
+  refinement.setRadius(0.05F);
+  refinement.setMinNeighbours(30);
+  pcl::Normal every, sampled;
+  const std::uint32_t all = refinement.sphereAt(20, 20, 40, 40, every);
+  const std::uint32_t rows = refinement.sphereAt(20, 20, 40, 40, sampled, 3);
+  // Rows 20 +- 3k of the disk of 10 pixels' radius, each counted 3 times: within 5 % of the
+  // full count, and not it.
+  EXPECT_EQ(rows % 3, 0U);
+  EXPECT_NEAR(static_cast<double>(rows), static_cast<double>(all), 0.05 * all);
+  EXPECT_NE(rows, all);  // not the full sum
+  EXPECT_GT(sampled.normal_z * every.normal_z, 0.0F);
+  const float cosine = sampled.normal_x * every.normal_x + sampled.normal_y * every.normal_y +
+                       sampled.normal_z * every.normal_z;
+  EXPECT_GT(std::abs(cosine), 0.999F);  // the same tilted plane, bumps aside
+  EXPECT_NEAR(sampled.curvature, every.curvature, 0.01F);
+  // Step 1 is the full sphere, bit for bit.
+  pcl::Normal one;
+  EXPECT_EQ(refinement.sphereAt(20, 20, 40, 40, one, 1), all);
+  EXPECT_EQ(one.normal_x, every.normal_x);
+  EXPECT_EQ(one.curvature, every.curvature);
+}
+
 TEST(FullResolutionSphereRefinement, DiskRowsFollowTheViewingAngle) {
   constexpr float kF = 300.0F, kR = 0.05F;
   const Eigen::Vector3f up = Eigen::Vector3f::UnitZ();

@@ -218,8 +218,6 @@ TEST(ParametersIo, TheDecimationIsOneToFour) {
                      {-1, 65});
   expectIntegerRange(&GreenSegParameters::decimation_boundary, "decimation_boundary", 0, {0, 1},
                      {-1, 2});
-  expectIntegerRange(&GreenSegParameters::decimation_reach, "decimation_reach", 0, {0, 1},
-                     {-1, 2});
 }
 
 TEST(ParametersIo, RejectsSyntaxErrorsAndNonMappings) {

@@ -86,8 +86,6 @@ std::string validate(const GreenSegParameters& p) {
     return describe("decimation_rows", p.decimation_rows, "in [0, 64] (0 = off)");
   if (p.decimation_boundary < 0 || p.decimation_boundary > 1)
     return describe("decimation_boundary", p.decimation_boundary, "0 (off) or 1");
-  if (p.decimation_reach < 0 || p.decimation_reach > 1)
-    return describe("decimation_reach", p.decimation_reach, "0 (off) or 1");
   if (p.frame_threads < 0 || p.frame_threads > 256)
     return describe("frame_threads", p.frame_threads, "in [0, 256] (0 = one per hardware thread)");
   return {};

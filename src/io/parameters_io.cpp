@@ -181,9 +181,6 @@ const Field kFields[] = {
     {"decimation_boundary", &P::decimation_boundary,
      "decimation > 1: 1 = a pixel beside a sample that is not ground decides on its own "
      "sphere (thin stems; fewer missed obstacles, slower); 0 = off"},
-    {"decimation_reach", &P::decimation_reach,
-     "decimation > 1: 1 = the region grows on at full resolution into the candidates the "
-     "lattice's region did not reach (links the lattice's spacing breaks); 0 = off"},
     {"frame_threads", &P::frame_threads,
      "threads for the organized neighbourhoods of one frame (0 = all; same labels)"},
 };

@@ -151,7 +151,6 @@ struct GreenSegPipeline::Workspace {
   pcl::Indices halo_rescued;
   pcl::PointIndices inliers;
   pcl::PointIndices region;
-  std::vector<std::uint8_t> unreached;  ///< decimation: per lattice pixel (LabelUpsampler)
   pcl::ModelCoefficients coefficients;
   OrganizedProjection projection;
   OrganizedLocalSurfaceEstimation<Point> organized_surface;
@@ -468,31 +467,13 @@ void GreenSegPipeline::runDecimated(GreenSegResult& result) const {
     boundary.kappa_noise = static_cast<float>(p.kappa_noise);
     boundary.raised = RaisedRule::of(p);
     // Every k-th row of a tall window, as the box path samples its spheres: on learn0 the
-    // transfer took 3.8 ms instead of 5.1, on the turn trials 0.03 % more missed obstacles.
+    // transfer took 3.8 ms instead of 5.1 (bench), on the turn trials 0.002 % more missed
+    // obstacles (11,883 of 1,764,399 points against 11,854).
     boundary.rows_per_half = kBoundaryRowsPerHalf;
   }
   ws.upsampler.setBoundaryTest(boundary);
-  // The candidates (Eqs. 14, 16 and 18's (i), (ii)) the lattice's region did not reach.
-  const bool reach = p.decimation_reach > 0 && result.plane_found && lattice_ws.projection.valid();
-  if (reach) {
-    ws.unreached.assign(lattice.size(), 0);
-    for (const auto i : *lattice_ws.kappa_candidates) ws.unreached[i] = 1;
-    for (const auto i : lattice_ws.region.indices) ws.unreached[i] = 0;
-  }
-  ws.upsampler.setUnreachedSamples(reach ? &ws.unreached : nullptr);
-  auto counts = ws.upsampler.transfer(cloud, ws.valid_mask, base, inner, *result.normals,
-                                      result.rho, result.neighbours, result.obstacle_indices);
-  if (reach) {
-    LabelUpsampler<Point>::Reach links;
-    links.r_g = static_cast<float>(p.r_growing);
-    links.max_step = static_cast<float>(p.max_step);
-    links.gap_height = static_cast<float>(p.gap_height);
-    const OrganizedProjection& model = lattice_ws.projection;  // scaled by S: every pixel's
-    links.projection.set(S * model.fx(), S * model.fy(), S * model.cx(), S * model.cy(),
-                         model.cloudToCamera().inverse(), S * model.residual());
-    ws.upsampler.reach(cloud, result.plane, links, *result.normals, result.rho,
-                       result.neighbours, result.obstacle_indices, counts);
-  }
+  const auto counts = ws.upsampler.transfer(cloud, ws.valid_mask, base, inner, *result.normals,
+                                            result.rho, result.neighbours, result.obstacle_indices);
   result.base_ground_points = counts.base_ground;
   result.region_points = counts.verified;
   clock.lap("upsampling");

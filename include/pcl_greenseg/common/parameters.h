@@ -151,15 +151,9 @@ struct GreenSegParameters {
   /// sample's label while one of the 2 x 2 samples around it is neither ground nor missing
   /// decides on its own Eq. 10 sphere on every pixel instead (LabelUpsampler::BoundaryTest):
   /// stems and edges one or two pixels wide, which no sample sees. Fewer missed obstacles on
-  /// the greenhouse, 2-3 ms more a 640x480 frame, 9-17 ms more a greenhouse one. 0 = off.
+  /// the greenhouse, 1.3-2.1 ms more a 640x480 frame, 8-10 ms more a greenhouse one (bench).
+  /// 0 = off.
   int decimation_boundary = 0;
-  /// decimation > 1: 1 = the verified region (Eqs. 17-19) grows on at full resolution from
-  /// the lattice's into the pixels of the candidates it did not reach: 8-neighbour links
-  /// within r_g, and from the samples links across gaps, as the exact path's region does
-  /// (LabelUpsampler::reach). The lattice's spacing breaks links that the exact path
-  /// makes: the far floor beyond a hose. Higher mean IoU, more missed obstacles: pair it
-  /// with decimation_boundary. 0 = the lattice's region alone. docs/decimation.md.
-  int decimation_reach = 0;
   /// Threads for the organized neighbourhood work of one frame (0 = one per hardware
   /// thread). The labels do not depend on it.
   int frame_threads = 1;

@@ -39,20 +39,6 @@ namespace pcl_greenseg {
 /// rejected ground, obstacle or noise as Eq. 20 makes it. (The cell alone is not enough: a
 /// pixel on a sample row has two samples in its cell, both on the floor, and the stem in
 /// the next sample row.)
-///
-/// The lattice's region (Eqs. 17-19) misses links that the exact path's makes: where a
-/// strip of rejected points (a hose, a rail) lies between two parts of the floor, the
-/// samples on either side of it lie up to S pixels farther apart than the pixels do, and
-/// beyond r_g. After transfer, `reach` grows the region on at full resolution, into the
-/// pixels that took a candidate sample (Eqs. 14 and 16 passed, Eq. 18's (i) and (ii)) that
-/// the lattice's region did not reach (setUnreachedSamples). Its links are Eq. 18's, within
-/// r_g (and max_step, gap_height): between 8-neighbour pixels, and across gaps from the
-/// samples among those pixels on their component's border to any region or marked pixel in
-/// their window. Only samples link across gaps because only a sample's candidacy is its
-/// own: a pixel between samples borrows its sample's, and linking from it would bridge
-/// strips that the exact path's own spheres reject. For the same reason a pixel that is not
-/// a sample and has a rejected sample among its 2 x 2 is not reached, unless setBoundaryTest
-/// is on: then such a pixel, reached, decides on its own sphere as in transfer.
 template <typename PointT>
 class LabelUpsampler {
  public:
@@ -80,14 +66,6 @@ class LabelUpsampler {
     int rows_per_half = 0;
   };
 
-  /// Eq. 18's links at full resolution (reach).
-  struct Reach {
-    float r_g = 0.05F;
-    float max_step = 0.0F;    ///< <= 0: no limit
-    float gap_height = 0.0F;  ///< a gap link may not cross a point this far above both ends
-    OrganizedProjection projection;  ///< the cloud's, for the gap links' windows
-  };
-
   /// What one transfer found.
   struct Counts {
     std::size_t base_ground = 0;        ///< |P_ground^(0)|
@@ -95,13 +73,9 @@ class LabelUpsampler {
     std::size_t orphans = 0;            ///< base ground with no base ground sample around it
     std::size_t boundary_tested = 0;    ///< pixels that took their own sphere
     std::size_t boundary_rejected = 0;  ///< of those, rejected ground
-    std::size_t reached = 0;            ///< pixels that reach made ground
   };
 
   void setBoundaryTest(const BoundaryTest& test) { boundary_ = test; }
-  /// Per lattice pixel, non-zero: a candidate of Eq. 18 outside the lattice's region
-  /// (nullptr: reach does nothing). transfer() marks the pixels that take such a sample.
-  void setUnreachedSamples(const std::vector<std::uint8_t>* unreached) { unreached_ = unreached; }
   const BoundaryTest& getBoundaryTest() const { return boundary_; }
 
   /// S >= 2.
@@ -124,14 +98,6 @@ class LabelUpsampler {
                   std::vector<float>& rho, std::vector<std::uint32_t>& neighbours,
                   pcl::Indices& obstacles);
 
-  /// After transfer on the same cloud: the marked pixels that Eq. 18's links at full
-  /// resolution join to a ground pixel become ground (and leave `obstacles`); the pixels the
-  /// boundary test rejects among them keep their label and take their own surface. Adds to
-  /// `counts`.
-  void reach(PointCloud& cloud, const GroundPlane& plane, const Reach& links,
-             pcl::PointCloud<pcl::Normal>& normals, std::vector<float>& rho,
-             std::vector<std::uint32_t>& neighbours, pcl::Indices& obstacles, Counts& counts);
-
  private:
   /// Lattice row j's flags: which samples are valid base ground.
   void readSampleRow(const PointCloud& cloud, const std::vector<std::uint8_t>& valid,
@@ -153,19 +119,6 @@ class LabelUpsampler {
   BoundaryTest boundary_;
   std::uint32_t lattice_width_ = 0, lattice_height_ = 0;
   std::vector<std::uint8_t> sample_is_ground_;  ///< per lattice pixel
-  const std::vector<std::uint8_t>* unreached_ = nullptr;
-  const pcl::PointCloud<pcl::PointXYZL>* samples_ = nullptr;  ///< the last transfer's
-  // reach: per pixel, kMarked pixels took an unreached candidate sample.
-  enum Mark : std::uint8_t { kUnmarked = 0, kMarked = 1, kReached = 2 };
-  std::vector<std::uint8_t> marked_;
-  std::vector<pcl::index_t> parent_;      ///< union-find over the marked pixels
-  std::vector<std::uint8_t> joined_;      ///< per root: joined to the region
-  std::vector<std::uint8_t> sample_now_;  ///< per lattice pixel: ground after reach
-  pcl::index_t find(pcl::index_t i);
-  void join(pcl::index_t a, pcl::index_t b);
-  /// The image line from i to j crosses a finite point more than gap_height above both.
-  bool crossesRaised(const PointCloud& cloud, const GroundPlane& plane, float gap_height,
-                     pcl::index_t i, pcl::index_t j) const;
 };
 
 }  // namespace pcl_greenseg

@@ -40,8 +40,7 @@ void FullResolutionSphereRefinement<PointT>::buildCopies() {
 
 template <typename PointT>
 std::uint32_t FullResolutionSphereRefinement<PointT>::sphereAt(int u, int v, int half_u, int half_v,
-                                                               pcl::Normal& normal,
-                                                               int row_step) {
+                                                               pcl::Normal& normal, int row_step) {
   if (!copied_) buildCopies();
   copied_ = true;
   const auto& cloud = *cloud_;

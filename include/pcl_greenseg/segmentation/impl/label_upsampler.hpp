@@ -148,8 +148,6 @@ typename LabelUpsampler<PointT>::Counts LabelUpsampler<PointT>::transfer(
   // The samples' Eq. 6, two lattice rows ahead of the row being transferred (the fallback's
   // square reaches that far), so that a sample row is classified while it is in cache.
   sample_is_ground_.resize(samples.size());
-  samples_ = &samples;
-  if (unreached_ != nullptr) marked_.assign(cloud.size(), kUnmarked);
   readSampleRow(cloud, valid, base, 0);
   readSampleRow(cloud, valid, base, 1);
   Counts counts;
@@ -199,12 +197,10 @@ typename LabelUpsampler<PointT>::Counts LabelUpsampler<PointT>::transfer(
         point.label = toValue(boundaryVerdict(u, v, p, *base.plane, normal, own_rho, count));
         if (point.label != ground) ++counts.boundary_rejected;
       }
-      if (point.label == ground) {
+      if (point.label == ground)
         ++counts.verified;
-      } else {
+      else
         obstacles.push_back(static_cast<pcl::index_t>(index));  // rejected ground
-        if (unreached_ != nullptr && (*unreached_)[sample] != 0) marked_[index] = kMarked;
-      }
       upsampler_detail::storeNormal(normals[index], normal);
       rho[index] = own_rho;
       neighbours[index] = count;
@@ -214,190 +210,6 @@ typename LabelUpsampler<PointT>::Counts LabelUpsampler<PointT>::transfer(
   _mm_sfence();  // the streamed normals are visible before the result is handed on
 #endif
   return counts;
-}
-
-template <typename PointT>
-pcl::index_t LabelUpsampler<PointT>::find(pcl::index_t i) {
-  while (parent_[i] != i) {
-    parent_[i] = parent_[parent_[i]];
-    i = parent_[i];
-  }
-  return i;
-}
-
-template <typename PointT>
-void LabelUpsampler<PointT>::join(pcl::index_t a, pcl::index_t b) {
-  a = find(a);
-  b = find(b);
-  if (a == b) return;
-  if (b < a) std::swap(a, b);  // the smaller index is the root: the same whatever the order
-  parent_[b] = a;
-  joined_[a] = static_cast<std::uint8_t>(joined_[a] | joined_[b]);
-}
-
-template <typename PointT>
-bool LabelUpsampler<PointT>::crossesRaised(const PointCloud& cloud, const GroundPlane& plane,
-                                           float gap_height, pcl::index_t i,
-                                           pcl::index_t j) const {
-  const int width = static_cast<int>(cloud.width);
-  const int u0 = i % width, v0 = i / width, u1 = j % width, v1 = j / width;
-  const float limit = std::max(plane.signedDistance(cloud[i].getVector3fMap()),
-                               plane.signedDistance(cloud[j].getVector3fMap())) +
-                      gap_height;
-  const int steps = std::max(std::abs(u1 - u0), std::abs(v1 - v0));
-  for (int k = 1; k < steps; ++k) {  // the pixels strictly between, one per step
-    const int u = u0 + static_cast<int>(std::lround(double(u1 - u0) * k / steps));
-    const int v = v0 + static_cast<int>(std::lround(double(v1 - v0) * k / steps));
-    const Eigen::Vector3f q = cloud[static_cast<std::size_t>(v) * width + u].getVector3fMap();
-    if (q.allFinite() && plane.signedDistance(q) > limit) return true;
-  }
-  return false;
-}
-
-template <typename PointT>
-void LabelUpsampler<PointT>::reach(PointCloud& cloud, const GroundPlane& plane,
-                                   const Reach& links, pcl::PointCloud<pcl::Normal>& normals,
-                                   std::vector<float>& rho, std::vector<std::uint32_t>& neighbours,
-                                   pcl::Indices& obstacles, Counts& counts) {
-  if (unreached_ == nullptr || samples_ == nullptr || marked_.size() != cloud.size()) return;
-  const int width = static_cast<int>(cloud.width), height = static_cast<int>(cloud.height);
-  const int S = decimation_;
-  const auto ground = toValue(Label::kGround);
-  const float r2 = links.r_g * links.r_g;
-  const auto linked = [&](std::size_t a, std::size_t b) {  // Eq. 18 between two points
-    const Eigen::Vector3f pa = cloud[a].getVector3fMap(), pb = cloud[b].getVector3fMap();
-    if ((pa - pb).squaredNorm() > r2) return false;
-    return links.max_step <= 0.0F ||
-           std::abs(plane.signedDistance(pa) - plane.signedDistance(pb)) <= links.max_step;
-  };
-  const auto inRegion = [&](std::size_t j) {
-    return marked_[j] == kUnmarked && cloud[j].label == ground;
-  };
-  parent_.resize(cloud.size());
-  joined_.resize(cloud.size());
-  // Without the boundary test, a pixel beside a rejected sample (a stem's, a leaf's) stays
-  // rejected: it is the pixel whose own sphere would most likely reject it too.
-  if (boundary_.sphere == nullptr) {
-    const auto unknown = toValue(Label::kUnknown);
-    for (std::size_t i = 0; i < cloud.size(); ++i) {
-      if (marked_[i] != kMarked) continue;
-      const int u = static_cast<int>(i % width), v = static_cast<int>(i / width);
-      if (u % S == 0 && v % S == 0) continue;
-      const int i0 = u / S, j0 = v / S;
-      const int i1 = std::min(i0 + 1, static_cast<int>(lattice_width_) - 1);
-      const int j1 = std::min(j0 + 1, static_cast<int>(lattice_height_) - 1);
-      bool rejected = false;
-      for (int j = j0; j <= j1 && !rejected; ++j)
-        for (int k = i0; k <= i1 && !rejected; ++k) {
-          const std::size_t s = static_cast<std::size_t>(j) * lattice_width_ + k;
-          const auto label = (*samples_)[s].label;
-          rejected = label != ground && label != unknown && (*unreached_)[s] == 0;
-        }
-      if (rejected) marked_[i] = kUnmarked;
-    }
-  }
-  // The grid: each marked pixel with its 8 neighbours (the earlier four for the marked ones,
-  // all eight for the region's pixels).
-  bool any = false;
-  for (int v = 0; v < height; ++v)
-    for (int u = 0; u < width; ++u) {
-      const auto i = static_cast<pcl::index_t>(v * width + u);
-      if (marked_[i] != kMarked) continue;
-      any = true;
-      parent_[i] = i;
-      joined_[i] = 0;
-      for (int dv = -1; dv <= 1; ++dv)
-        for (int du = -1; du <= 1; ++du) {
-          const int uu = u + du, vv = v + dv;
-          if ((du == 0 && dv == 0) || uu < 0 || vv < 0 || uu >= width || vv >= height) continue;
-          const auto j = static_cast<pcl::index_t>(vv * width + uu);
-          const bool earlier = dv < 0 || (dv == 0 && du < 0);
-          if (earlier && marked_[j] == kMarked) {
-            if (linked(i, j)) join(i, j);
-          } else if (inRegion(j) && linked(i, j)) {
-            joined_[find(i)] = 1;
-          }
-        }
-    }
-  if (!any) return;
-  // Across gaps, from the samples on a component's border.
-  for (int v = 0; v < height; v += S)
-    for (int u = 0; u < width; u += S) {
-      const auto i = static_cast<pcl::index_t>(v * width + u);
-      if (marked_[i] != kMarked) continue;
-      bool border = false;
-      for (int dv = -1; dv <= 1 && !border; ++dv)
-        for (int du = -1; du <= 1 && !border; ++du) {
-          const int uu = u + du, vv = v + dv;
-          border = uu >= 0 && vv >= 0 && uu < width && vv < height &&
-                   marked_[static_cast<std::size_t>(vv) * width + uu] != kMarked;
-        }
-      int half_u = 0, half_v = 0;
-      if (!border || !links.projection.window(cloud[i].getVector3fMap(), links.r_g, half_u, half_v))
-        continue;
-      for (int vv = std::max(0, v - half_v); vv <= std::min(height - 1, v + half_v); ++vv)
-        for (int uu = std::max(0, u - half_u); uu <= std::min(width - 1, u + half_u); ++uu) {
-          const auto j = static_cast<pcl::index_t>(vv * width + uu);
-          const bool marked = marked_[j] == kMarked;
-          if (j == i || !(marked || inRegion(j))) continue;
-          if (marked && find(i) == find(j)) continue;
-          if (!linked(i, j) ||
-              (links.gap_height > 0.0F && crossesRaised(cloud, plane, links.gap_height, i, j)))
-            continue;
-          if (marked)
-            join(i, j);
-          else
-            joined_[find(i)] = 1;
-        }
-    }
-  std::size_t reached = 0;
-  for (std::size_t i = 0; i < cloud.size(); ++i)
-    if (marked_[i] == kMarked && joined_[find(static_cast<pcl::index_t>(i))] != 0) {
-      marked_[i] = kReached;
-      cloud[i].label = ground;
-      ++reached;
-    }
-  // The boundary test on the reached pixels, against the samples as reach left them.
-  if (boundary_.sphere != nullptr && reached > 0) {
-    const auto& samples = *samples_;
-    sample_now_.resize(samples.size());
-    for (std::size_t k = 0; k < samples.size(); ++k) {
-      const int u = static_cast<int>(k % lattice_width_) * S;
-      const int v = static_cast<int>(k / lattice_width_) * S;
-      sample_now_[k] = samples[k].label == ground ||
-                               marked_[static_cast<std::size_t>(v) * width + u] == kReached ||
-                               samples[k].label == toValue(Label::kUnknown)
-                           ? 1
-                           : 0;
-    }
-    for (std::size_t i = 0; i < cloud.size(); ++i) {
-      if (marked_[i] != kReached) continue;
-      const int u = static_cast<int>(i % width), v = static_cast<int>(i / width);
-      if (u % S == 0 && v % S == 0) continue;
-      const int i0 = u / S, j0 = v / S;
-      const int i1 = std::min(i0 + 1, static_cast<int>(lattice_width_) - 1);
-      const int j1 = std::min(j0 + 1, static_cast<int>(lattice_height_) - 1);
-      bool changes = false;
-      for (int j = j0; j <= j1 && !changes; ++j)
-        for (int k = i0; k <= i1 && !changes; ++k)
-          changes = sample_now_[static_cast<std::size_t>(j) * lattice_width_ + k] == 0;
-      if (!changes) continue;
-      ++counts.boundary_tested;
-      const Label verdict = boundaryVerdict(u, v, cloud[i].getVector3fMap(), plane, normals[i],
-                                            rho[i], neighbours[i]);
-      if (verdict == Label::kGround) continue;
-      ++counts.boundary_rejected;
-      cloud[i].label = toValue(verdict);
-      marked_[i] = kMarked;
-      --reached;
-    }
-  }
-  counts.reached += reached;
-  counts.verified += reached;
-  if (reached > 0)
-    obstacles.erase(std::remove_if(obstacles.begin(), obstacles.end(),
-                                   [&](pcl::index_t i) { return marked_[i] == kReached; }),
-                    obstacles.end());
 }
 
 }  // namespace pcl_greenseg
