@@ -36,13 +36,19 @@ Cloud bumpyPatch() {
   return cloud;
 }
 
+/// Spheres of r = 5 cm with at least 30 neighbours on `cloud` (S = 2); the cloud and mask
+/// must outlive the refinement's calls.
+void onPatch(Refinement& refinement, const Cloud& cloud, const std::vector<std::uint8_t>& valid) {
+  refinement.setFullResolution(cloud, valid, 2);
+  refinement.setRadius(0.05F);
+  refinement.setMinNeighbours(30);
+}
+
 TEST(FullResolutionSphereRefinement, SphereAtIsTheKdTreeSphere) {
   const Cloud cloud = bumpyPatch();
   const std::vector<std::uint8_t> valid(cloud.size(), 1);
   Refinement refinement;
-  refinement.setFullResolution(cloud, valid, 2);
-  refinement.setRadius(0.05F);
-  refinement.setMinNeighbours(30);
+  onPatch(refinement, cloud, valid);
 
   LocalSurfaceEstimation<pcl::PointXYZL> reference;
   reference.setInputCloud(pcl::make_shared<Cloud>(cloud));
@@ -67,9 +73,7 @@ TEST(FullResolutionSphereRefinement, SphereAtKeepsToPValidAndNeedsNNeighbours) {
   const Cloud cloud = bumpyPatch();
   std::vector<std::uint8_t> valid(cloud.size(), 1);
   Refinement refinement;
-  refinement.setFullResolution(cloud, valid, 2);
-  refinement.setRadius(0.05F);
-  refinement.setMinNeighbours(30);
+  onPatch(refinement, cloud, valid);
   pcl::Normal normal;
   const std::uint32_t all = refinement.sphereAt(20, 20, 40, 40, normal);
   ASSERT_TRUE(std::isfinite(normal.normal_z));
@@ -87,9 +91,7 @@ TEST(FullResolutionSphereRefinement, ASampledSphereSumsEveryKthRowAndCountsItKTi
   const Cloud cloud = bumpyPatch();
   const std::vector<std::uint8_t> valid(cloud.size(), 1);
   Refinement refinement;
-  refinement.setFullResolution(cloud, valid, 2);
-  refinement.setRadius(0.05F);
-  refinement.setMinNeighbours(30);
+  onPatch(refinement, cloud, valid);
   pcl::Normal every, sampled;
   const std::uint32_t all = refinement.sphereAt(20, 20, 40, 40, every);
   const std::uint32_t rows = refinement.sphereAt(20, 20, 40, 40, sampled, 3);

@@ -467,7 +467,7 @@ void GreenSegPipeline::runDecimated(GreenSegResult& result) const {
     boundary.kappa_noise = static_cast<float>(p.kappa_noise);
     boundary.raised = RaisedRule::of(p);
     // Every k-th row of a tall window, as the box path samples its spheres: on learn0 the
-    // transfer took 3.8 ms instead of 5.1 (bench), on the turn trials 0.002 % more missed
+    // transfer took 3.8 ms instead of 4.9 (bench), on the turn trials 0.002 % more missed
     // obstacles (11,883 of 1,764,399 points against 11,854).
     boundary.rows_per_half = kBoundaryRowsPerHalf;
   }

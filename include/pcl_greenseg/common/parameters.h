@@ -151,7 +151,7 @@ struct GreenSegParameters {
   /// sample's label while one of the 2 x 2 samples around it is neither ground nor missing
   /// decides on its own Eq. 10 sphere on every pixel instead (LabelUpsampler::BoundaryTest):
   /// stems and edges one or two pixels wide, which no sample sees. Fewer missed obstacles on
-  /// the greenhouse, 1.3-2.1 ms more a 640x480 frame, 8-10 ms more a greenhouse one (bench).
+  /// the greenhouse, 1.0-2.1 ms more a 640x480 frame, 6-10 ms more a greenhouse one (bench).
   /// 0 = off.
   int decimation_boundary = 0;
   /// Threads for the organized neighbourhood work of one frame (0 = one per hardware
