@@ -10,7 +10,9 @@
 #include <random>
 #include <sstream>
 #include <string>
+#include <vector>
 
+#include <pcl/common/io.h>
 #include <pcl/conversions.h>
 #include <pcl/io/pcd_io.h>
 #include <pcl/point_types.h>
@@ -74,6 +76,27 @@ void expectSameValues(const pcl::PCLPointCloud2& blob,
   }
 }
 
+/// A labelled cloud with random coordinates and colours, every `nan_every`-th point NaN, and
+/// struct padding (PointXYZRGBL's "_" bytes are not fields).
+pcl::PointCloud<pcl::PointXYZRGBL> labelledCloud(std::uint32_t width, std::uint32_t height,
+                                                 unsigned seed, std::size_t nan_every) {
+  pcl::PointCloud<pcl::PointXYZRGBL> cloud(width, height);
+  std::mt19937 random(seed);
+  std::uniform_real_distribution<float> coordinate(-2.0F, 2.0F);
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    cloud[i].x = coordinate(random);
+    cloud[i].y = coordinate(random);
+    cloud[i].z = i % nan_every == 0 ? std::numeric_limits<float>::quiet_NaN() : coordinate(random);
+    cloud[i].rgba = static_cast<std::uint32_t>(random());
+    cloud[i].label = static_cast<std::uint32_t>(i % 5);
+  }
+  return cloud;
+}
+
+/// The VIEWPOINT the written-bytes tests use.
+const Eigen::Vector4f kOrigin(0.4F, 0.0F, 0.5F, 0.0F);
+const Eigen::Quaternionf kOrientation(0.92388F, 0.0F, 0.382683F, 0.0F);
+
 TEST_F(PcdIo, RoundTripsAnOrganizedCloud) {
   const pcl::PointCloud<pcl::PointXYZL> original = organizedCloud();
   pcl::PCLPointCloud2 blob;
@@ -112,30 +135,104 @@ TEST_F(PcdIo, RoundTripsAnOrganizedCloud) {
 }
 
 TEST_F(PcdIo, WritesTheBytesOfPclsCompressedWriter) {
-  // A labelled 64 x 48 cloud with GreenSeg's output fields, some NaN, and struct padding
-  // (PointXYZRGBL's "_" bytes are not fields): the file is PCL's writeBinaryCompressed's.
-  pcl::PointCloud<pcl::PointXYZRGBL> cloud(64, 48);
-  std::mt19937 random(7);
-  std::uniform_real_distribution<float> coordinate(-2.0F, 2.0F);
-  for (std::size_t i = 0; i < cloud.size(); ++i) {
-    cloud[i].x = coordinate(random);
-    cloud[i].y = coordinate(random);
-    cloud[i].z = i % 11 == 0 ? std::numeric_limits<float>::quiet_NaN() : coordinate(random);
-    cloud[i].rgba = static_cast<std::uint32_t>(random());
-    cloud[i].label = static_cast<std::uint32_t>(i % 5);
-  }
+  // GreenSeg's output fields, some NaN, and struct padding: the file is PCL's
+  // writeBinaryCompressed's.
+  const pcl::PointCloud<pcl::PointXYZRGBL> cloud = labelledCloud(64, 48, 7, 11);
   pcl::PCLPointCloud2 blob;
   pcl::toPCLPointCloud2(cloud, blob);
-  const Eigen::Vector4f origin(0.4F, 0.0F, 0.5F, 0.0F);
-  const Eigen::Quaternionf orientation(0.92388F, 0.0F, 0.382683F, 0.0F);
   std::ostringstream pcl_bytes;
-  ASSERT_EQ(pcl::PCDWriter().writeBinaryCompressed(pcl_bytes, blob, origin, orientation), 0);
+  ASSERT_EQ(pcl::PCDWriter().writeBinaryCompressed(pcl_bytes, blob, kOrigin, kOrientation), 0);
   const std::string path = (dir_ / "compressed.pcd").string();
   std::string error, ours;
-  ASSERT_TRUE(savePCDAtomic(path, blob, origin, orientation, error)) << error;
+  ASSERT_TRUE(savePCDAtomic(path, blob, kOrigin, kOrientation, error)) << error;
   ASSERT_TRUE(readTextFile(path, ours, error)) << error;
   EXPECT_EQ(ours.size(), pcl_bytes.str().size());
   EXPECT_TRUE(ours == pcl_bytes.str());
+}
+
+TEST_F(PcdIo, BinaryFilesHoldTheFieldsWithoutPadding) {
+  // PointXYZRGBL has 16 bytes of struct padding ("_" in PCL's writeBinary), which a point
+  // type need not initialize: the file holds the fields packed, whatever those bytes hold,
+  // and PCL reads the values back.
+  const pcl::PointCloud<pcl::PointXYZRGBL> cloud = labelledCloud(32, 24, 11, 7);
+  pcl::PCLPointCloud2 blob;
+  pcl::toPCLPointCloud2(cloud, blob);
+  ASSERT_EQ(blob.point_step, 32U);
+  const std::string path = (dir_ / "a.pcd").string(), garbage_path = (dir_ / "b.pcd").string();
+  std::string error, bytes, garbage_bytes;
+  ASSERT_TRUE(
+      savePCDAtomic(path, blob, kOrigin, kOrientation, error, pcl_greenseg::PCDEncoding::kBinary))
+      << error;
+  pcl::PCLPointCloud2 garbage = blob;
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    std::memset(&garbage.data[i * 32 + 12], 0xA5, 4);  // after x y z
+    std::memset(&garbage.data[i * 32 + 24], 0x5A, 8);  // after rgba and label
+  }
+  ASSERT_TRUE(savePCDAtomic(garbage_path, garbage, kOrigin, kOrientation, error,
+                            pcl_greenseg::PCDEncoding::kBinary))
+      << error;
+  ASSERT_TRUE(readTextFile(path, bytes, error)) << error;
+  ASSERT_TRUE(readTextFile(garbage_path, garbage_bytes, error)) << error;
+  EXPECT_TRUE(bytes == garbage_bytes);
+  const std::size_t data = bytes.find("\nDATA binary\n");
+  ASSERT_NE(data, std::string::npos);
+  EXPECT_NE(bytes.find("\nFIELDS x y z rgba label\n"), std::string::npos) << bytes.substr(0, data);
+  EXPECT_EQ(bytes.size(), data + 13 + cloud.size() * 20);
+
+  pcl::PointCloud<pcl::PointXYZRGBL> back;
+  ASSERT_EQ(pcl::io::loadPCDFile(path, back), 0);
+  ASSERT_EQ(back.width, 32U);
+  ASSERT_EQ(back.height, 24U);
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    EXPECT_EQ(std::memcmp(back[i].data, cloud[i].data, 3 * sizeof(float)), 0) << i;
+    EXPECT_EQ(back[i].rgba, cloud[i].rgba) << i;
+    EXPECT_EQ(back[i].label, cloud[i].label) << i;
+  }
+  PCDCloud ours;
+  ASSERT_TRUE(loadPCD(path, ours, error)) << error;
+  EXPECT_TRUE(ours.sensor_origin.isApprox(kOrigin));
+}
+
+TEST_F(PcdIo, BinaryFilesWithoutPaddingAreTheCloudsBytes) {
+  pcl::PointCloud<pcl::PointXYZ> cloud;
+  const pcl::PointCloud<pcl::PointXYZL> source = organizedCloud();
+  pcl::copyPointCloud(source, cloud);
+  pcl::PCLPointCloud2 blob;
+  pcl::toPCLPointCloud2(cloud, blob);
+  blob.fields.resize(3);  // x y z at 0 4 8 ...
+  blob.point_step = 12;   // ... and nothing else: nothing to pack
+  blob.row_step = 12 * blob.width;
+  std::vector<std::uint8_t> data;
+  for (const auto& p : cloud)
+    for (const float v : {p.x, p.y, p.z}) {
+      const auto* b = reinterpret_cast<const std::uint8_t*>(&v);
+      data.insert(data.end(), b, b + 4);
+    }
+  blob.data = data;
+  const std::string path = (dir_ / "xyz.pcd").string();
+  std::string error, bytes;
+  ASSERT_TRUE(savePCDAtomic(path, blob, Eigen::Vector4f::Zero(), Eigen::Quaternionf::Identity(),
+                            error, pcl_greenseg::PCDEncoding::kBinary))
+      << error;
+  ASSERT_TRUE(readTextFile(path, bytes, error)) << error;
+  const std::size_t body = bytes.find("\nDATA binary\n") + 13;
+  ASSERT_EQ(bytes.size() - body, data.size());
+  EXPECT_EQ(std::memcmp(bytes.data() + body, data.data(), data.size()), 0);
+}
+
+TEST_F(PcdIo, EncodingNamesAreThoseOfTheDataLine) {
+  using pcl_greenseg::PCDEncoding;
+  for (const PCDEncoding encoding : {PCDEncoding::kBinaryCompressed, PCDEncoding::kBinary}) {
+    PCDEncoding parsed =
+        encoding == PCDEncoding::kBinary ? PCDEncoding::kBinaryCompressed : PCDEncoding::kBinary;
+    ASSERT_TRUE(pcl_greenseg::parseEncoding(pcl_greenseg::encodingName(encoding), parsed));
+    EXPECT_EQ(parsed, encoding);
+  }
+  EXPECT_STREQ(pcl_greenseg::encodingName(PCDEncoding::kBinary), "binary");
+  PCDEncoding untouched = PCDEncoding::kBinary;
+  for (const char* bad : {"ascii", "Binary", "binary_compressed ", ""})
+    EXPECT_FALSE(pcl_greenseg::parseEncoding(bad, untouched)) << bad;
+  EXPECT_EQ(untouched, PCDEncoding::kBinary);
 }
 
 TEST_F(PcdIo, SaveReplacesAnExistingFile) {

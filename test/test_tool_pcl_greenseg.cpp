@@ -2,6 +2,7 @@
 // the hard-but-valid clouds, -json, determinism, organization, label schemes, batch mode.
 
 #include <algorithm>
+#include <array>
 #include <cstdint>
 #include <limits>
 #include <random>
@@ -180,6 +181,36 @@ TEST_F(PclGreenSegTool, TwoRunsWriteIdenticalFiles) {
   }
   EXPECT_EQ(fileBytes(path("out/a.pcd")), fileBytes(path("out/b.pcd")));
   EXPECT_EQ(fileBytes(path("obs_a.pcd")), fileBytes(path("obs_b.pcd")));
+}
+
+TEST_F(PclGreenSegTool, BinaryOutputHoldsTheSameCloudUncompressed) {
+  const std::string compressed = path("out/compressed.pcd"), binary = path("out/binary.pcd");
+  ASSERT_EQ(greenseg({kFixture, compressed, "-transform", kLearn0Transform}).status, 0);
+  const ToolRun r = greenseg({kFixture, binary, "-transform", kLearn0Transform, "-obstacles",
+                              path("obstacles.pcd"), "-output_format", "binary"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  for (const std::string& file : {binary, path("obstacles.pcd")})
+    EXPECT_NE(fileBytes(file).find("\nDATA binary\n"), std::string::npos) << file;
+  EXPECT_NE(fileBytes(compressed).find("\nDATA binary_compressed\n"), std::string::npos);
+  const auto a = readGreenSegCloud(compressed), b = readGreenSegCloud(binary);
+  ASSERT_EQ(a.size(), b.size());
+  EXPECT_EQ(b.width, 160U);
+  EXPECT_EQ(b.height, 120U);
+  // Every field bit for bit (NaN included); the struct's padding is no field.
+  const auto fields = [](const PointGreenSeg& p) {
+    return std::array<float, 10>{p.x,        p.y,        p.z,   p.rgb,   p.normal_x,
+                                 p.normal_y, p.normal_z, p.rho, p.kappa, 0.0F};
+  };
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    ASSERT_EQ(a[i].label, b[i].label) << i;
+    ASSERT_EQ(a[i].neighbours, b[i].neighbours) << i;
+    const auto fa = fields(a[i]), fb = fields(b[i]);
+    ASSERT_EQ(std::memcmp(fa.data(), fb.data(), sizeof(fa)), 0) << i;
+  }
+  const ToolRun bad = greenseg({kFixture, path("bad.pcd"), "-output_format", "ascii"});
+  EXPECT_TRUE(failedWithOneErrorLine(bad));
+  EXPECT_NE(bad.err.find("-output_format 'ascii' is not one of"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(path("bad.pcd")));
 }
 
 TEST_F(PclGreenSegTool, OrganizedInputStaysOrganizedAndSchemesRenumber) {

@@ -55,6 +55,7 @@ std::vector<tools::OptionSpec> options() {
        "preview F.png); sequences: pcl_greenseg_costmap",
        ""},
       tools::labelSchemeOption(),
+      tools::outputFormatOption(),
   };
   list = tools::join(list, tools::gridOptions(false));
   // -rgb only matters to pcl_greenseg_depth2pcd: labelled clouds carry the label colours.
@@ -69,6 +70,7 @@ struct Settings {
   gs::Method method = gs::Method::kGreenSeg;
   std::optional<gs::ColumnScanParameters> column_scan;  ///< unset: Table 2 (fromTable2)
   gs::LabelScheme scheme = gs::LabelScheme::kGreenSeg;
+  gs::PCDEncoding encoding = gs::PCDEncoding::kBinaryCompressed;
   tools::ExtrinsicsSource extrinsics;
   bool json = false;
   int threads = 1;        ///< -input_dir frames segmented at once
@@ -118,13 +120,13 @@ Outcome segmentAndWrite(const Settings& settings, const gs::GreenSegPipeline& pi
     error = name + ": " + e.what();
     return Outcome::kBadFrame;
   }
-  if (!tools::saveCloud(output, result.toGreenSegCloud(settings.scheme), error))
+  if (!tools::saveCloud(output, result.toGreenSegCloud(settings.scheme), error, settings.encoding))
     return Outcome::kNotWritten;
   if (!obstacles.empty()) {
     auto obstacle_cloud = result.obstacleCloud();
     for (auto& point : obstacle_cloud)
       point.label = gs::encodeLabel(gs::labelFromValue(point.label), settings.scheme);
-    if (!tools::saveCloud(obstacles, obstacle_cloud, error)) {
+    if (!tools::saveCloud(obstacles, obstacle_cloud, error, settings.encoding)) {
       std::remove(output.c_str());  // a frame is written whole or not at all
       return Outcome::kNotWritten;
     }
@@ -401,6 +403,7 @@ int run(int argc, char** argv) {
   if (settings.threads > 1 && !arguments.has("-input_dir"))
     return tools::fail(kTool, "-threads goes with -input_dir");
   if (!tools::parseLabelScheme(arguments, settings.scheme, error) ||
+      !tools::parseOutputFormat(arguments, settings.encoding, error) ||
       !tools::parseParameterOptions(arguments, settings.parameters, error) ||
       !tools::parseExtrinsicsOptions(arguments, settings.extrinsics, error))
     return tools::fail(kTool, error);

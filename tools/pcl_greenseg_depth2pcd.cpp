@@ -15,17 +15,19 @@ namespace {
 
 constexpr const char* kTool = "pcl_greenseg_depth2pcd";
 
-bool write(const std::string& path, const tools::DepthCloud& frame, std::string& error) {
-  if (frame.has_color) return tools::saveCloud(path, *frame.cloud, error);
+bool write(const std::string& path, const tools::DepthCloud& frame, gs::PCDEncoding encoding,
+           std::string& error) {
+  if (frame.has_color) return tools::saveCloud(path, *frame.cloud, error, encoding);
   pcl::PointCloud<pcl::PointXYZ> xyz;  // no colour given: no rgb field to mislead a viewer
   pcl::copyPointCloud(*frame.cloud, xyz);
-  return tools::saveCloud(path, xyz, error);
+  return tools::saveCloud(path, xyz, error, encoding);
 }
 
 int run(int argc, char** argv) {
   std::vector<tools::OptionSpec> options = {
       {"-h", "", "print this help", ""},
       {"-output_dir", "D", "with -bag: one frame_NNNNNN.pcd per depth frame, in frame order", ""},
+      tools::outputFormatOption(),
   };
   options = tools::join(options, tools::depthInputOptions());
   options = tools::join(options, tools::extrinsicsOptions());
@@ -43,7 +45,9 @@ int run(int argc, char** argv) {
   std::string error;
   const tools::Arguments arguments(argc, argv);
   tools::ExtrinsicsSource extrinsics;
-  if (!tools::parseExtrinsicsOptions(arguments, extrinsics, error))
+  gs::PCDEncoding encoding = gs::PCDEncoding::kBinaryCompressed;
+  if (!tools::parseExtrinsicsOptions(arguments, extrinsics, error) ||
+      !tools::parseOutputFormat(arguments, encoding, error))
     return tools::fail(kTool, error);
   if (extrinsics.use_table) return tools::fail(kTool, "-extrinsics_table goes with .pcd files");
 
@@ -62,7 +66,7 @@ int run(int argc, char** argv) {
   while (source.next(frame, error)) {
     const std::string output =
         output_dir ? tools::joinPath(*output_dir, frame.name) : positional[0];
-    if (!write(output, frame, error)) return tools::fail(kTool, error);
+    if (!write(output, frame, encoding, error)) return tools::fail(kTool, error);
     std::printf("%s: %ux%u, %s\n", output.c_str(), frame.cloud->width, frame.cloud->height,
                 extrinsics.fixed ? "base_link" : "optical frame");
     ++frames;

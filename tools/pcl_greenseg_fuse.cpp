@@ -20,6 +20,7 @@ tools::ToolSpec spec() {
       {"-h", "", "print this help", ""},
       {"-obstacles", "F.pcd", "also write the obstacle cloud P_obs^RG (Eq. 21)", ""},
       tools::labelSchemeOption(),
+      tools::outputFormatOption(),
   };
   options = tools::join(options, tools::stageParameterOptions({"kappa_noise"}));
   return {kTool, "base.pcd region.pcd output.pcd [options]",
@@ -60,11 +61,13 @@ int run(int argc, char** argv) {
   const tools::Arguments arguments(argc, argv);
   gs::GreenSegParameters parameters;
   gs::LabelScheme scheme = gs::LabelScheme::kGreenSeg;
+  gs::PCDEncoding encoding = gs::PCDEncoding::kBinaryCompressed;
   gs::GreenSegResult base, region;
   pcl::PointIndices verified;
   std::string error;
   if (!tools::parseParameterOptions(arguments, parameters, error) ||
       !tools::parseLabelScheme(arguments, scheme, error) ||
+      !tools::parseOutputFormat(arguments, encoding, error) ||
       !tools::loadStageCloud(files[0], {"normal_x", "normal_y", "normal_z", "kappa"}, base,
                              error) ||
       !tools::loadStageCloud(files[1], {}, region, error) ||
@@ -80,13 +83,13 @@ int run(int argc, char** argv) {
   fuser.filter(*base.cloud);
   base.obstacle_indices = fuser.getObstacleIndices();
 
-  if (!tools::saveCloud(files[2], base.toGreenSegCloud(scheme), error))
+  if (!tools::saveCloud(files[2], base.toGreenSegCloud(scheme), error, encoding))
     return tools::fail(kTool, error);
   if (const auto obstacles = arguments.value("-obstacles")) {
     auto obstacle_cloud = base.obstacleCloud();
     for (auto& point : obstacle_cloud)
       point.label = gs::encodeLabel(gs::labelFromValue(point.label), scheme);
-    if (!tools::saveCloud(*obstacles, obstacle_cloud, error)) {
+    if (!tools::saveCloud(*obstacles, obstacle_cloud, error, encoding)) {
       std::filesystem::remove(files[2]);  // no half of the output left behind
       return tools::fail(kTool, error);
     }

@@ -17,6 +17,7 @@ tools::ToolSpec spec() {
   std::vector<tools::OptionSpec> options = {
       {"-h", "", "print this help", ""},
       {"-json", "", "print the summary as one JSON object on stdout", ""},
+      tools::outputFormatOption(),
   };
   options = tools::join(options, tools::extrinsicsOptions());
   options = tools::join(
@@ -44,8 +45,10 @@ int run(int argc, char** argv) {
   tools::ExtrinsicsSource source;
   tools::Frame frame;
   std::optional<gs::Extrinsics> extrinsics;
+  gs::PCDEncoding encoding = gs::PCDEncoding::kBinaryCompressed;
   std::string error;
   if (!tools::parseParameterOptions(arguments, parameters, error) ||
+      !tools::parseOutputFormat(arguments, encoding, error) ||
       !tools::parseExtrinsicsOptions(arguments, source, error) ||
       !tools::loadFrame(files[0], frame, error) || !source.lookup(files[0], extrinsics, error))
     return tools::fail(kTool, error);
@@ -54,7 +57,7 @@ int run(int argc, char** argv) {
   tools::setFramePose(pipeline, frame, extrinsics);
   gs::GreenSegResult result;
   pipeline.compute(*frame.cloud, result);
-  if (!tools::saveCloud(files[1], result.toGreenSegCloud(), error))
+  if (!tools::saveCloud(files[1], result.toGreenSegCloud(), error, encoding))
     return tools::fail(kTool, error);
 
   if (result.plane_found) {

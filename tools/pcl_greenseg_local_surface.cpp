@@ -19,6 +19,7 @@ tools::ToolSpec spec() {
   std::vector<tools::OptionSpec> options = {
       {"-h", "", "print this help", ""},
       tools::planeOption("Eq. 7 on the label-1 points"),
+      tools::outputFormatOption(),
   };
   options = tools::join(options, tools::stageParameterOptions({"r_neighbors", "n_neighbors"}));
   return {kTool, "input.pcd output.pcd [options]",
@@ -40,7 +41,7 @@ int run(int argc, char** argv) {
   const std::string name = tools::baseName(input.files[0]);
   std::string error;
   if (input.ground->empty()) {
-    if (!tools::saveCloud(input.files[1], stage.toGreenSegCloud(), error))
+    if (!tools::saveCloud(input.files[1], stage.toGreenSegCloud(), error, input.encoding))
       return tools::fail(kTool, error);
     std::cout << name << ": no label-1 points (no plane, no base ground): wrote the cloud unchanged"
               << std::endl;
@@ -60,7 +61,7 @@ int run(int argc, char** argv) {
     for (const auto i : *input.ground)
       stage.rho[i] = gs::normalConsistency((*stage.normals)[i], input.plane->normal);  // Eq. 13
   }
-  if (!tools::saveCloud(input.files[1], stage.toGreenSegCloud(), error))
+  if (!tools::saveCloud(input.files[1], stage.toGreenSegCloud(), error, input.encoding))
     return tools::fail(kTool, error);
   std::cout << name << ": " << input.ground->size() << " base ground points, "
             << tools::countWithSurface(stage, *input.ground)

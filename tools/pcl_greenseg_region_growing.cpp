@@ -51,7 +51,8 @@ int run(int argc, char** argv) {
                                           tools::complementOf(*input.ground, region.indices),
                                           input.arguments.has("-keep_organized"));
   std::string error;
-  if (!tools::saveCloud(input.files[1], output, error)) return tools::fail(kTool, error);
+  if (!tools::saveCloud(input.files[1], output, error, input.encoding))
+    return tools::fail(kTool, error);
 
   std::cout << tools::baseName(input.files[0]) << ": region " << region.indices.size() << " of "
             << input.ground->size() << " candidates";

@@ -190,6 +190,7 @@ std::vector<OptionSpec> filterOutputOptions(bool with_negative) {
                      "write every point in its slot, removed ones with NaN x y z and their other "
                      "fields kept; untested points stay unchanged (else only kept points)",
                      ""});
+  options.push_back(outputFormatOption());
   return options;
 }
 
@@ -248,6 +249,7 @@ std::optional<int> readStageInput(const ToolSpec& spec, int argc, char** argv,
   input.arguments = Arguments(argc, argv);
   std::string error;
   if (!parseParameterOptions(input.arguments, input.parameters, error) ||
+      !parseOutputFormat(input.arguments, input.encoding, error) ||
       !loadStageCloud(input.files[0], required, input.stage, error))
     return fail(spec.name, error);
   input.ground = finitePointsWithLabel(*input.stage.cloud, Label::kGround);
@@ -278,7 +280,7 @@ int runFilterTool(const ToolSpec& spec, int argc, char** argv, PlaneUse plane_us
   const auto output = filterOutput(input.stage.toGreenSegCloud(), kept, removed,
                                    input.arguments.has("-keep_organized"));
   std::string error;
-  if (!saveCloud(input.files[1], output, error)) return fail(spec.name, error);
+  if (!saveCloud(input.files[1], output, error, input.encoding)) return fail(spec.name, error);
   if (input.plane) std::cout << "plane: -plane " << formatPlane(*input.plane) << std::endl;
   std::cout << baseName(input.files[0]) << ": " << input.ground->size() << " tested (label 1), "
             << kept.size() << (negative ? " failed" : " passed") << ", " << removed.size()

@@ -48,7 +48,8 @@ bool resolvePlane(const Arguments& arguments, const pcl::PointCloud<pcl::PointXY
 /// "a,b,c,d" with every float exactly (9 significant digits): reads back through -plane.
 std::string formatPlane(const GroundPlane& plane);
 
-/// -negative and -keep_organized, documented with pcl::FilterIndices' semantics.
+/// -negative, -keep_organized (documented with pcl::FilterIndices' semantics) and
+/// -output_format.
 /// filterModesHelp() is the paragraph of the verification tools' -h that explains them.
 std::vector<OptionSpec> filterOutputOptions(bool with_negative);
 std::string filterModesHelp();
@@ -83,9 +84,11 @@ struct StageInput {
   GreenSegResult stage;
   pcl::IndicesPtr ground = pcl::make_shared<pcl::Indices>();
   std::optional<GroundPlane> plane;
+  PCDEncoding encoding = PCDEncoding::kBinaryCompressed;  ///< -output_format
 };
 
-/// parseCommandLine, parseParameterOptions, loadStageCloud(files[0], required), the ground
+/// parseCommandLine, parseParameterOptions, -output_format (when the tool takes it),
+/// loadStageCloud(files[0], required), the ground
 /// indices and the plane as `plane_use` asks. Returns the exit status when the tool must
 /// stop (help printed, or an error line written), else std::nullopt.
 std::optional<int> readStageInput(const ToolSpec& spec, int argc, char** argv,

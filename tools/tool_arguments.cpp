@@ -254,6 +254,20 @@ bool parseLabelScheme(const Arguments& arguments, LabelScheme& scheme, std::stri
   return true;
 }
 
+OptionSpec outputFormatOption() {
+  return {"-output_format", "binary_compressed|binary",
+          "DATA of the PCD files written: LZF-compressed (about 40 % of the size), or as the "
+          "points lie in memory (a 848x480 labelled frame is written 5x faster)",
+          encodingName(PCDEncoding::kBinaryCompressed)};
+}
+
+bool parseOutputFormat(const Arguments& arguments, PCDEncoding& encoding, std::string& error) {
+  const auto text = arguments.value("-output_format");
+  if (!text || parseEncoding(*text, encoding)) return true;
+  error = "-output_format '" + *text + "' is not one of binary_compressed, binary";
+  return false;
+}
+
 std::optional<int> parseCommandLine(const ToolSpec& spec, int argc, char** argv,
                                     std::vector<std::string>& files) {
   const bool too_few = argc - 1 < spec.min_arguments;

@@ -12,6 +12,7 @@
 #include "pcl_greenseg/common/labels.h"
 #include "pcl_greenseg/common/parameters.h"
 #include "pcl_greenseg/io/extrinsics.h"
+#include "pcl_greenseg/io/pcd_io.h"
 
 namespace pcl_greenseg::tools {
 
@@ -81,6 +82,11 @@ bool parseCount(const Arguments& arguments, const std::string& name, int min, in
 /// -label_scheme greenseg|reference|groundfloor (default greenseg).
 OptionSpec labelSchemeOption();
 bool parseLabelScheme(const Arguments& arguments, LabelScheme& scheme, std::string& error);
+
+/// -output_format binary_compressed|binary: the DATA kind of the PCD files a tool writes.
+OptionSpec outputFormatOption();
+/// `encoding` keeps its value when the option is absent.
+bool parseOutputFormat(const Arguments& arguments, PCDEncoding& encoding, std::string& error);
 
 /// A tool's command line, for parseCommandLine.
 struct ToolSpec {

@@ -11,20 +11,23 @@
 namespace pcl_greenseg::tools {
 
 template <typename PointT>
-bool saveCloud(const std::string& path, const pcl::PointCloud<PointT>& cloud, std::string& error) {
+bool saveCloud(const std::string& path, const pcl::PointCloud<PointT>& cloud, std::string& error,
+               PCDEncoding encoding) {
   pcl::PCLPointCloud2 blob;
   pcl::toPCLPointCloud2(cloud, blob);
-  return savePCDAtomic(path, blob, cloud.sensor_origin_, cloud.sensor_orientation_, error);
+  return savePCDAtomic(path, blob, cloud.sensor_origin_, cloud.sensor_orientation_, error,
+                       encoding);
 }
 
 template bool saveCloud<PointGreenSeg>(const std::string&, const pcl::PointCloud<PointGreenSeg>&,
-                                       std::string&);
+                                       std::string&, PCDEncoding);
 template bool saveCloud<pcl::PointXYZ>(const std::string&, const pcl::PointCloud<pcl::PointXYZ>&,
-                                       std::string&);
+                                       std::string&, PCDEncoding);
 template bool saveCloud<pcl::PointXYZRGB>(const std::string&,
-                                          const pcl::PointCloud<pcl::PointXYZRGB>&, std::string&);
+                                          const pcl::PointCloud<pcl::PointXYZRGB>&, std::string&,
+                                          PCDEncoding);
 template bool saveCloud<pcl::PointXYZL>(const std::string&, const pcl::PointCloud<pcl::PointXYZL>&,
-                                        std::string&);
+                                        std::string&, PCDEncoding);
 
 std::string baseName(const std::string& path) {
   return std::filesystem::path(path).filename().string();

@@ -6,11 +6,15 @@
 
 #include <pcl/point_cloud.h>
 
+#include "pcl_greenseg/io/pcd_io.h"
+
 namespace pcl_greenseg::tools {
 
-/// Writes any registered point type as binary-compressed PCD, through a temporary file.
+/// Writes any registered point type as PCD (binary-compressed unless told otherwise),
+/// through a temporary file.
 template <typename PointT>
-bool saveCloud(const std::string& path, const pcl::PointCloud<PointT>& cloud, std::string& error);
+bool saveCloud(const std::string& path, const pcl::PointCloud<PointT>& cloud, std::string& error,
+               PCDEncoding encoding = PCDEncoding::kBinaryCompressed);
 
 /// The file name without its folder.
 std::string baseName(const std::string& path);

@@ -4,6 +4,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cerrno>
 #include <charconv>
@@ -13,6 +14,7 @@
 #include <cstring>
 #include <exception>
 #include <fstream>
+#include <initializer_list>
 #include <limits>
 #include <locale>
 #include <set>
@@ -454,20 +456,32 @@ bool readWithPcl(std::ifstream& file, const PcdHeader& header, std::uint64_t dat
   return true;
 }
 
-bool writeFileAtomic(const std::string& path, const std::string& bytes, std::string& error) {
+/// A run of bytes of a file being written.
+struct Piece {
+  const void* data;
+  std::size_t size;
+};
+
+/// Writes the pieces one after another: a binary PCD's points go to the file from the cloud
+/// itself, not through a copy after the header.
+bool writeFileAtomic(const std::string& path, std::initializer_list<Piece> pieces,
+                     std::string& error) {
   if (path.empty()) return fail(error, path, "no file name given");
   const std::string temp = path + ".tmp." + std::to_string(::getpid());
   const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
   if (fd < 0) return fail(error, path, "cannot create " + temp + ": " + errnoText(errno));
   std::string problem;
-  for (std::size_t written = 0; written < bytes.size();) {
-    const ssize_t n = ::write(fd, bytes.data() + written, bytes.size() - written);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) {
-      problem = "cannot write " + temp + ": " + errnoText(n < 0 ? errno : EIO);
-      break;
+  for (const Piece& piece : pieces) {
+    const char* bytes = static_cast<const char*>(piece.data);
+    for (std::size_t written = 0; written < piece.size && problem.empty();) {
+      const ssize_t n = ::write(fd, bytes + written, piece.size - written);
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) {
+        problem = "cannot write " + temp + ": " + errnoText(n < 0 ? errno : EIO);
+        break;
+      }
+      written += static_cast<std::size_t>(n);
     }
-    written += static_cast<std::size_t>(n);
   }
   // Without fsync a crash soon after the rename can leave an empty file under `path`.
   if (problem.empty() && ::fsync(fd) != 0)
@@ -576,6 +590,53 @@ bool toXYZL(const pcl::PCLPointCloud2& blob, pcl::PointCloud<pcl::PointXYZL>& cl
 
 namespace {
 
+/// `blob` with its fields one after another in each point, in offset order, when it has
+/// padding (false: it has none, write it as it is). PCL's writeBinary would write the padding
+/// as "_" fields, and a point type need not initialize it (pcl::PointXYZRGB leaves 12 bytes):
+/// the file would not be the same bit for bit from run to run.
+bool packFields(const pcl::PCLPointCloud2& blob, pcl::PCLPointCloud2& packed) {
+  std::vector<pcl::PCLPointField> fields;
+  for (const pcl::PCLPointField& field : blob.fields)
+    if (field.name != "_") fields.push_back(field);
+  std::sort(fields.begin(), fields.end(),
+            [](const auto& a, const auto& b) { return a.offset < b.offset; });
+  // Runs of fields that lie next to each other are copied whole: x y z, then the rest.
+  struct Run {
+    std::uint32_t from, size;
+  };
+  std::vector<Run> runs;
+  std::uint32_t step = 0;
+  for (pcl::PCLPointField& field : fields) {
+    const auto size = field.count * static_cast<std::uint32_t>(pcl::getFieldSize(field.datatype));
+    if (!runs.empty() && runs.back().from + runs.back().size == field.offset)
+      runs.back().size += size;
+    else
+      runs.push_back({field.offset, size});
+    field.offset = step;
+    step += size;
+  }
+  if (runs.size() == 1 && runs[0].from == 0 && step == blob.point_step) return false;
+  packed.header = blob.header;
+  packed.width = blob.width;
+  packed.height = blob.height;
+  packed.fields = fields;
+  packed.is_bigendian = blob.is_bigendian;
+  packed.point_step = step;
+  packed.row_step = step * blob.width;
+  packed.is_dense = blob.is_dense;
+  const std::size_t points = std::size_t{blob.width} * blob.height;
+  packed.data.resize(points * step);
+  std::uint8_t* to = packed.data.data();
+  for (std::size_t i = 0; i < points; ++i) {
+    const std::uint8_t* point = blob.data.data() + i * blob.point_step;
+    for (const Run& run : runs) {
+      std::memcpy(to, point + run.from, run.size);
+      to += run.size;
+    }
+  }
+  return true;
+}
+
 /// The file PCDWriter::writeBinaryCompressed writes, byte for byte, built in memory: PCL's
 /// stream version hands its body to the stream one character at a time (ostream_iterator),
 /// a third of a single-file pcl_greenseg run. Body: the fields one after another (all the
@@ -622,9 +683,23 @@ bool encodeBinaryCompressed(const pcl::PCLPointCloud2& blob, const Eigen::Vector
 
 }  // namespace
 
+const char* encodingName(PCDEncoding encoding) {
+  return encoding == PCDEncoding::kBinary ? "binary" : "binary_compressed";
+}
+
+bool parseEncoding(const std::string& name, PCDEncoding& encoding) {
+  for (const PCDEncoding candidate : {PCDEncoding::kBinaryCompressed, PCDEncoding::kBinary}) {
+    if (name != encodingName(candidate)) continue;
+    encoding = candidate;
+    return true;
+  }
+  return false;
+}
+
 bool savePCDAtomic(const std::string& path, const pcl::PCLPointCloud2& blob,
                    const Eigen::Vector4f& sensor_origin,
-                   const Eigen::Quaternionf& sensor_orientation, std::string& error) {
+                   const Eigen::Quaternionf& sensor_orientation, std::string& error,
+                   PCDEncoding encoding) {
   try {
     // PCL's writer trusts the layout and would read past the data on an inconsistent cloud.
     if (blob.fields.empty()) return fail(error, path, "cannot write a cloud without fields");
@@ -645,22 +720,28 @@ bool savePCDAtomic(const std::string& path, const pcl::PCLPointCloud2& blob,
                       " points of " + std::to_string(blob.point_step) + " bytes");
 
     QuietPcl quiet;
-    std::string bytes;
-    if (points == 0) {
-      // PCL refuses to compress nothing; an empty binary body is still a valid PCD file.
-      bytes = pcl::PCDWriter().generateHeaderBinary(blob, sensor_origin, sensor_orientation) +
-              "DATA binary\n";
-    } else if (!encodeBinaryCompressed(blob, sensor_origin, sensor_orientation, bytes)) {
-      return fail(error, path, "PCL could not encode the cloud");
+    // PCL refuses to compress nothing; an empty binary body is still a valid PCD file.
+    if (encoding == PCDEncoding::kBinary || points == 0) {
+      pcl::PCLPointCloud2 packed;
+      const pcl::PCLPointCloud2& body = packFields(blob, packed) ? packed : blob;
+      const std::string header =
+          pcl::PCDWriter().generateHeaderBinary(body, sensor_origin, sensor_orientation) +
+          "DATA binary\n";
+      return writeFileAtomic(
+          path, {Piece{header.data(), header.size()}, Piece{body.data.data(), body.data.size()}},
+          error);
     }
-    return writeFileAtomic(path, bytes, error);
+    std::string bytes;
+    if (!encodeBinaryCompressed(blob, sensor_origin, sensor_orientation, bytes))
+      return fail(error, path, "PCL could not encode the cloud");
+    return writeFileAtomic(path, {Piece{bytes.data(), bytes.size()}}, error);
   } catch (const std::exception& e) {
     return fail(error, path, std::string("cannot write: ") + e.what());
   }
 }
 
 bool writeTextFileAtomic(const std::string& path, const std::string& text, std::string& error) {
-  return writeFileAtomic(path, text, error);
+  return writeFileAtomic(path, {Piece{text.data(), text.size()}}, error);
 }
 
 bool readTextFile(const std::string& path, std::string& text, std::string& error) {

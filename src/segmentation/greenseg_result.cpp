@@ -2,6 +2,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <array>
 #include <iomanip>
 #include <limits>
 #include <sstream>
@@ -34,15 +35,23 @@ pcl::PointCloud<PointGreenSeg> GreenSegResult::toGreenSegCloud(LabelScheme schem
   const bool has_rho = rho.size() == cloud->size();
   const bool has_counts = neighbours.size() == cloud->size();
   constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+  // Looked up, not switched on: labels change from point to point, and the branches of
+  // labelColor and encodeLabel were 4 % of a decimated frame's stream time.
+  std::array<float, kNumLabels> colours{};
+  std::array<std::uint32_t, kNumLabels> codes{};
+  for (std::size_t l = 0; l < kNumLabels; ++l) {
+    colours[l] = packedLabelColor(static_cast<Label>(l));
+    codes[l] = encodeLabel(static_cast<Label>(l), scheme);
+  }
   for (std::size_t i = 0; i < cloud->size(); ++i) {
     const auto& in = (*cloud)[i];
     auto& o = out[i];
     o.x = in.x;
     o.y = in.y;
     o.z = in.z;
-    const Label label = labelFromValue(in.label);
-    o.rgb = packedLabelColor(label);
-    o.label = encodeLabel(label, scheme);
+    const auto label = static_cast<std::size_t>(labelFromValue(in.label));
+    o.rgb = colours[label];
+    o.label = codes[label];
     const pcl::Normal* m = has_surface ? &(*normals)[i] : nullptr;
     o.normal_x = m ? m->normal_x : kNaN;
     o.normal_y = m ? m->normal_y : kNaN;

@@ -28,11 +28,27 @@ bool loadPCD(const std::string& path, PCDCloud& cloud, std::string& error);
 bool toXYZL(const pcl::PCLPointCloud2& blob, pcl::PointCloud<pcl::PointXYZL>& cloud,
             std::string& error);
 
-/// Writes `blob` as binary-compressed PCD through a temporary file in the same folder,
-/// then renames it over `path`: a failed or interrupted write never leaves a partial file.
+/// The DATA kind of a written PCD file.
+enum class PCDEncoding {
+  /// PCL's LZF-compressed columns: about 40 % of the raw size on labelled frames, but the
+  /// compression costs more than GreenSeg itself on a decimated frame.
+  kBinaryCompressed,
+  /// The points as they lie in memory: written at the speed of a copy.
+  kBinary,
+};
+
+/// "binary_compressed" or "binary", as in a PCD header's DATA line.
+const char* encodingName(PCDEncoding encoding);
+/// The inverse of encodingName; false for any other text.
+bool parseEncoding(const std::string& name, PCDEncoding& encoding);
+
+/// Writes `blob` as PCD (binary-compressed unless told otherwise) through a temporary file in
+/// the same folder, then renames it over `path`: a failed or interrupted write never leaves
+/// a partial file.
 bool savePCDAtomic(const std::string& path, const pcl::PCLPointCloud2& blob,
                    const Eigen::Vector4f& sensor_origin,
-                   const Eigen::Quaternionf& sensor_orientation, std::string& error);
+                   const Eigen::Quaternionf& sensor_orientation, std::string& error,
+                   PCDEncoding encoding = PCDEncoding::kBinaryCompressed);
 
 /// Writes `text` to `path` through a temporary file and rename.
 bool writeTextFileAtomic(const std::string& path, const std::string& text, std::string& error);
