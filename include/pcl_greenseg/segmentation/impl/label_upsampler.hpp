@@ -155,7 +155,13 @@ typename LabelUpsampler<PointT>::Counts LabelUpsampler<PointT>::transfer(
     const int j0 = v / S, j1 = v % S != 0 ? j0 + 1 : j0;
     if (v % S == 0) readSampleRow(cloud, valid, base, j0 + 2);
     const std::size_t row = static_cast<std::size_t>(v) * cloud.width;
-    for (int u = 0; u < static_cast<int>(cloud.width); ++u) {
+    // u / S and u % S kept by counting, not divided out at every pixel.
+    int i0 = 0, phase = 0;
+    for (int u = 0; u < static_cast<int>(cloud.width); ++u, ++phase) {
+      if (phase == S) {
+        phase = 0;
+        ++i0;
+      }
       const std::size_t index = row + static_cast<std::size_t>(u);
       auto& point = cloud[index];
       const Eigen::Vector3f p = point.getVector3fMap();
@@ -163,7 +169,7 @@ typename LabelUpsampler<PointT>::Counts LabelUpsampler<PointT>::transfer(
                                             : classifyBase(p, base.plane, base.h_ground,
                                                            base.robot_height, base.reference);
       std::int64_t k = -1;
-      const int i0 = u / S, i1 = u % S != 0 ? i0 + 1 : i0;
+      const int i1 = phase != 0 ? i0 + 1 : i0;
       if (label == Label::kGround) {
         ++counts.base_ground;
         const std::size_t own = static_cast<std::size_t>(j0) * lattice_width_ + i0;
@@ -187,21 +193,25 @@ typename LabelUpsampler<PointT>::Counts LabelUpsampler<PointT>::transfer(
         continue;
       }
       const auto sample = static_cast<std::size_t>(k);
-      pcl::Normal normal = (*lattice.normals)[sample];
+      // The sample's normal goes straight to the output unless the pixel decides on its own.
+      const pcl::Normal* normal = &(*lattice.normals)[sample];
+      pcl::Normal own;
       float own_rho = lattice.rho[sample];
       std::uint32_t count = lattice.neighbours[sample] * scale;
       point.label = samples[sample].label;
-      if (point.label == ground && boundary_.sphere != nullptr && (u % S != 0 || v % S != 0) &&
+      if (point.label == ground && boundary_.sphere != nullptr && (phase != 0 || v % S != 0) &&
           cellChanges(samples, i0, i0 + 1, j0, j0 + 1)) {
         ++counts.boundary_tested;
-        point.label = toValue(boundaryVerdict(u, v, p, *base.plane, normal, own_rho, count));
+        own = *normal;
+        point.label = toValue(boundaryVerdict(u, v, p, *base.plane, own, own_rho, count));
+        normal = &own;
         if (point.label != ground) ++counts.boundary_rejected;
       }
       if (point.label == ground)
         ++counts.verified;
       else
         obstacles.push_back(static_cast<pcl::index_t>(index));  // rejected ground
-      upsampler_detail::storeNormal(normals[index], normal);
+      upsampler_detail::storeNormal(normals[index], *normal);
       rho[index] = own_rho;
       neighbours[index] = count;
     }
