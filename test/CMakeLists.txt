@@ -93,8 +93,10 @@ greenseg_add_test(test_box_path test_box_path.cpp)
 greenseg_add_test(test_decimation test_decimation.cpp)
 greenseg_add_test(test_full_resolution test_full_resolution.cpp)
 greenseg_add_test(test_sphere_row_moments test_sphere_row_moments.cpp)
-# The voxel path (-search voxel) against the kd-tree reference (issue 18).
+# The voxel path (-search voxel) against the kd-tree reference (issue 18), and its
+# fixed-radius search against brute force and FLANN.
 greenseg_add_test(test_voxel_path test_voxel_path.cpp)
+greenseg_add_test(test_centroid_grid test_centroid_grid.cpp)
 # The field profile's additions (halo, plane components) on built scenes (issue 19).
 greenseg_add_test(test_field_profile test_field_profile.cpp)
 # The bounds that settle a label from a bracket of the sphere (issue 4).

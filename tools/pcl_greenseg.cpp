@@ -141,8 +141,8 @@ Outcome segmentAndWrite(const Settings& settings, const gs::GreenSegPipeline& pi
     static std::atomic<bool> told{false};
     if (!told.exchange(true))
       std::cerr << "pcl_greenseg: note: " << name << ": no pixel grid, so the voxel path "
-                << "(about 1.5x the organized path's time at 640x480; -search kdtree for the "
-                << "exact reference, 50-100x): " << result.search_note << std::endl;
+                << "(at 640x480 about 0.7x the exact organized path's time; -search kdtree for "
+                << "the exact reference, 170-220x slower): " << result.search_note << std::endl;
   }
   const std::string line = settings.json ? result.summaryJson() : name + ": " + result.summary();
   const std::lock_guard<std::mutex> lock(outputMutex());

@@ -4,17 +4,18 @@
 #include <vector>
 
 #include <pcl/features/feature.h>
-#include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/point_types.h>
+
+#include "pcl_greenseg/features/centroid_grid.h"
 
 namespace pcl_greenseg {
 
 /// The fast path of LocalSurfaceEstimation (Eqs. 10-12, 15) for clouds without a pixel
 /// grid: P_valid is binned into voxels (default 1 cm) that keep their points' count and
 /// moments, and each base ground voxel's sphere of radius r is the voxels whose centroids
-/// lie within r (a kd-tree over the centroids). |N_i| is the points those voxels hold and
-/// the covariance their pooled moments, so a dense sphere costs its voxels, not its points;
-/// every base ground point takes its voxel's answer. Like the lattice path its contract is
+/// lie within r (CentroidGrid: the centroids in cubes of side r). |N_i| is the points those voxels
+/// hold and the covariance their pooled moments, so a dense sphere costs its voxels, not its
+/// points; every base ground point takes its voxel's answer. Like the lattice path its contract is
 /// measured agreement with the kd-tree reference (docs/lattice.md), not bit-exactness.
 ///
 /// Work buffers persist between calls.
@@ -67,12 +68,10 @@ class VoxelLocalSurfaceEstimation : public pcl::Feature<PointT, pcl::Normal> {
   std::vector<double> moments_;  ///< per voxel, about origin_: kChannels sums
   pcl::PointCloud<pcl::PointXYZ>::Ptr centroids_ =
       pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
-  pcl::KdTreeFLANN<pcl::PointXYZ> tree_;
+  CentroidGrid grid_;
   std::vector<pcl::Normal> voxel_normal_;
   std::vector<std::uint32_t> voxel_count_of_;
   std::vector<std::uint8_t> voxel_done_;
-  pcl::Indices found_;
-  std::vector<float> distances_;
   std::vector<std::uint32_t> counts_;
   Eigen::Vector3d origin_ = Eigen::Vector3d::Zero();
 };

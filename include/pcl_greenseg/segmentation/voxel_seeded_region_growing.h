@@ -5,11 +5,11 @@
 #include <vector>
 
 #include <pcl/PointIndices.h>
-#include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/pcl_base.h>
 #include <pcl/point_types.h>
 
 #include "pcl_greenseg/common/parameters.h"
+#include "pcl_greenseg/features/centroid_grid.h"
 #include "pcl_greenseg/segmentation/ground_plane.h"
 #include "pcl_greenseg/segmentation/plane_components.h"
 
@@ -17,8 +17,8 @@ namespace pcl_greenseg {
 
 /// The fast path of SeededRegionGrowing (Eqs. 17-19) for clouds without a pixel grid: the
 /// candidates that pass (i) and (ii) of Eq. 18 are binned into voxels (default 1 cm), and
-/// voxels whose centroids lie within r_g are joined (a union-find over a kd-tree of the
-/// centroids; the step limit on the voxels' mean delta). The seed rules are
+/// voxels whose centroids lie within r_g are joined (a union-find over the centroids'
+/// CentroidGrid; the step limit on the voxels' mean delta). The seed rules are
 /// SeededRegionGrowing's, on points: the candidate closest to the robot (Eq. 17), or the
 /// component with most candidates within seed_band of it. The region is every candidate
 /// of the seed's component. Its contract is measured agreement with the reference.
@@ -63,9 +63,8 @@ class VoxelSeededRegionGrowing : public pcl::PCLBase<PointT> {
   std::vector<std::uint32_t> in_band_;                         ///< per voxel root
   pcl::PointCloud<pcl::PointXYZ>::Ptr centroids_ =
       pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
-  pcl::KdTreeFLANN<pcl::PointXYZ> tree_;
-  pcl::Indices found_;
-  std::vector<float> distances_;
+  CentroidGrid grid_;
+  pcl::Indices members_;  ///< the candidates, for the seed (Eq. 17)
 };
 
 }  // namespace pcl_greenseg

@@ -88,10 +88,7 @@ void VoxelLocalSurfaceEstimation<PointT>::buildVoxels() {
     k = end;
   }
   voxel_count_ = centroids_->size();
-  if (!centroids_->empty()) {
-    tree_.setSortedResults(false);  // FLANN's order is fixed for a given tree: same sums
-    tree_.setInputCloud(centroids_);
-  }
+  grid_.build(*centroids_, this->search_radius_);
 }
 
 template <typename PointT>
@@ -99,13 +96,13 @@ void VoxelLocalSurfaceEstimation<PointT>::estimateVoxel(std::size_t v, pcl::Norm
                                                         std::uint32_t& count) {
   out = surface_detail::noNormal();
   count = 0;
-  // Voxels whose centroid lies within r of this one's: Eq. 10 on the voxel lattice.
-  tree_.radiusSearch((*centroids_)[v], this->search_radius_, found_, distances_);
+  // Voxels whose centroid lies within r of this one's: Eq. 10 on the voxel lattice, summed
+  // in the grid's fixed order.
   double m[kChannels] = {};
-  for (const auto j : found_) {
+  grid_.forEachWithin((*centroids_)[v].getVector3fMap(), [&](std::uint32_t j, float) {
     const double* s = &moments_[static_cast<std::size_t>(j) * kChannels];
     for (int c = 0; c < kChannels; ++c) m[c] += s[c];
-  }
+  });
   count = static_cast<std::uint32_t>(m[0]);
   if (count < static_cast<std::uint32_t>(std::max(0, n_neighbors_))) return;
   surface_detail::surfaceOfMoments(m, out);

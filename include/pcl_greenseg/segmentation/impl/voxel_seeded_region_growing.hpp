@@ -106,16 +106,15 @@ void VoxelSeededRegionGrowing<PointT>::segment(pcl::PointIndices& region) {
   // Eq. 18 (iii) between voxels: centroids within r_g (and the step limit).
   parent_.resize(centroids_->size());
   for (std::size_t v = 0; v < parent_.size(); ++v) parent_[v] = static_cast<int>(v);
-  tree_.setSortedResults(false);
-  tree_.setInputCloud(centroids_);
+  grid_.build(*centroids_, r_g_);
   for (std::size_t v = 0; v < centroids_->size(); ++v) {
-    tree_.radiusSearch((*centroids_)[v], r_g_, found_, distances_);
-    for (const auto j : found_) {
-      if (static_cast<std::size_t>(j) <= v) continue;
-      if (max_step_ > 0.0F && std::abs(mean_delta_[v] - mean_delta_[j]) > max_step_) continue;
-      const int a = find(static_cast<int>(v)), b = find(j);
+    grid_.forEachWithin((*centroids_)[v].getVector3fMap(), [&](std::uint32_t other, float) {
+      const auto j = static_cast<std::size_t>(other);
+      if (j <= v) return;
+      if (max_step_ > 0.0F && std::abs(mean_delta_[v] - mean_delta_[j]) > max_step_) return;
+      const int a = find(static_cast<int>(v)), b = find(static_cast<int>(j));
       if (a != b) parent_[std::max(a, b)] = std::min(a, b);
-    }
+    });
   }
   if (components_.enabled()) {
     components_.reset(parent_.size());
@@ -134,10 +133,9 @@ void VoxelSeededRegionGrowing<PointT>::segment(pcl::PointIndices& region) {
     }
   }
   float closest_distance = 0.0F;
-  pcl::Indices members;
-  members.reserve(keyed_.size());
-  for (const auto& entry : keyed_) members.push_back(entry.second);
-  const pcl::index_t closest = closestToRobot(cloud, members, &closest_distance);  // Eq. 17
+  members_.clear();
+  for (const auto& entry : keyed_) members_.push_back(entry.second);
+  const pcl::index_t closest = closestToRobot(cloud, members_, &closest_distance);  // Eq. 17
   const int root = chooseRoot(closest, closest_distance);
   for (std::size_t k = 0; k < keyed_.size(); ++k)
     if (find(voxel_of_[k]) == root) region.indices.push_back(keyed_[k].second);
