@@ -94,8 +94,11 @@ class Pipeline {
     if (extrinsics) pipeline_.setExtrinsics(gs::python::toExtrinsics(*extrinsics));
   }
 
-  std::unique_ptr<gs::python::SegmentationResult> segment(const py::array& points) {
+  std::unique_ptr<gs::python::SegmentationResult> segment(
+      const py::array& points, const std::optional<py::array>& extrinsics) {
+    // Checked before anything changes: a bad matrix leaves the pipeline's mount as it was.
     const auto cloud = gs::python::toCloud(points);
+    if (extrinsics) pipeline_.setExtrinsics(gs::python::toExtrinsics(*extrinsics));
     return run(cloud, points.ndim() == 3);
   }
 
@@ -303,9 +306,10 @@ PYBIND11_MODULE(pcl_greenseg, m) {
                     const std::optional<std::string>&, const py::kwargs&>(),
            py::arg("profile") = "paper", py::arg("method") = "greenseg",
            py::arg("extrinsics") = py::none(), py::arg("config") = py::none())
-      .def("segment", &Pipeline::segment, py::arg("points"),
+      .def("segment", &Pipeline::segment, py::arg("points"), py::arg("extrinsics") = py::none(),
            "Segments an (H, W, 3) or (N, 3) float array (camera frame with extrinsics, else "
-           "base_link).")
+           "base_link). extrinsics: a new camera -> base_link mount for this frame and the "
+           "next ones (a camera that moves), buffers kept.")
       .def("segment_depth", &Pipeline::segmentDepth, py::arg("depth"), py::arg("intrinsics"),
            "Segments a 16-bit depth image through the RealSense adapter.")
       .def_property_readonly("parameters",
@@ -316,7 +320,8 @@ PYBIND11_MODULE(pcl_greenseg, m) {
       [](const py::array& points, const std::optional<py::array>& extrinsics,
          const std::string& profile, const std::string& method_name,
          const std::optional<std::string>& config, const py::kwargs& keywords) {
-        return Pipeline(profile, method_name, extrinsics, config, keywords).segment(points);
+        return Pipeline(profile, method_name, extrinsics, config, keywords)
+            .segment(points, std::nullopt);
       },
       py::arg("points"), py::arg("extrinsics") = py::none(), py::kw_only(),
       py::arg("profile") = "paper", py::arg("method") = "greenseg", py::arg("config") = py::none(),

@@ -82,6 +82,27 @@ def test_a_pipeline_gives_the_same_labels_every_frame(learn0):
         assert np.array_equal(pipeline.segment(points).labels, first)
 
 
+def test_a_mount_given_with_a_frame_holds_for_the_next_ones(learn0):
+    points, _, transform = learn0
+    # The points in base_link and the labels, as a pipeline built with that mount gives them.
+    def outcome(result):
+        return result.points.copy(), result.labels.copy()
+
+    def same(a, b):
+        return np.array_equal(a[0], b[0], equal_nan=True) and np.array_equal(a[1], b[1])
+
+    alone = outcome(gs.Pipeline(extrinsics=transform).segment(points))
+    root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+    nominal = gs.load_extrinsics(os.path.join(root, "config", "extrinsics_mosd_nominal.yaml"))
+    pipeline = gs.Pipeline(extrinsics=nominal)
+    assert not same(outcome(pipeline.segment(points)), alone)  # the mounts differ
+    assert same(outcome(pipeline.segment(points, extrinsics=transform)), alone)
+    assert same(outcome(pipeline.segment(points)), alone)
+    with pytest.raises(gs.Error, match="finite"):
+        pipeline.segment(points, extrinsics=np.full((4, 4), np.nan))
+    assert same(outcome(pipeline.segment(points)), alone)  # the bad mount not taken
+
+
 def test_unorganized_float64_input(learn0):
     points, _, transform = learn0
     flat = points.reshape(-1, 3).astype(np.float64)
