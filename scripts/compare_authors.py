@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """pcl_greenseg against the authors' Python ros2_greenseg on the same frames, in one process
-and one run, on one core: per-frame time of a stream (the frames after each one's first) and
+and one run, on one core (each implementation streams all frames, one after the other): per-frame time of a stream (the frames after each one's first) and
 of the first frame, and the labels of both against the frames' own (mOSD: 1-9 the support
 plane = ground, >= 20 objects = obstacle; or the simulator's exact labels).
 
@@ -148,11 +148,14 @@ def main():
         times = {name: [] for name in sides}
         inside = {name: [] for name in sides}  # pcl_greenseg: the pipeline without the binding
         confusion = {name: np.zeros((5, 5), dtype=np.int64) for name in sides}
-        for name, points, truth, mount in frames:
-            points = np.ascontiguousarray(points[::step, ::step])
-            truth = np.ascontiguousarray(truth[::step, ::step])
-            fx = focal_length(points)
-            for side, pipeline in sides.items():
+        inputs = [(np.ascontiguousarray(points[::step, ::step]),
+                   np.ascontiguousarray(truth[::step, ::step]), mount)
+                  for _, points, truth, mount in frames]
+        # Each implementation streams the frames in turn, as it would on a robot: interleaved
+        # frame by frame, each would start from caches the other two had just filled.
+        for side, pipeline in sides.items():
+            for points, truth, mount in inputs:
+                fx = focal_length(points)
                 if pipeline is None:
                     ms, labels = run_theirs(core, prm, points, mount, fx)
                 else:
