@@ -148,14 +148,15 @@ def main():
         times = {name: [] for name in sides}
         inside = {name: [] for name in sides}  # pcl_greenseg: the pipeline without the binding
         confusion = {name: np.zeros((5, 5), dtype=np.int64) for name in sides}
-        inputs = [(np.ascontiguousarray(points[::step, ::step]),
-                   np.ascontiguousarray(truth[::step, ::step]), mount)
-                  for _, points, truth, mount in frames]
+        inputs = []
+        for _, points, truth, mount in frames:
+            points = np.ascontiguousarray(points[::step, ::step])
+            inputs.append((points, np.ascontiguousarray(truth[::step, ::step]), mount,
+                           focal_length(points)))
         # Each implementation streams the frames in turn, as it would on a robot: interleaved
         # frame by frame, each would start from caches the other two had just filled.
         for side, pipeline in sides.items():
-            for points, truth, mount in inputs:
-                fx = focal_length(points)
+            for points, truth, mount, fx in inputs:
                 if pipeline is None:
                     ms, labels = run_theirs(core, prm, points, mount, fx)
                 else:

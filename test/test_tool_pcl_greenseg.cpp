@@ -198,8 +198,8 @@ TEST_F(PclGreenSegTool, BinaryOutputHoldsTheSameCloudUncompressed) {
   EXPECT_EQ(b.height, 120U);
   // Every field bit for bit (NaN included); the struct's padding is no field.
   const auto fields = [](const PointGreenSeg& p) {
-    return std::array<float, 10>{p.x,        p.y,        p.z,   p.rgb,   p.normal_x,
-                                 p.normal_y, p.normal_z, p.rho, p.kappa, 0.0F};
+    return std::array<float, 9>{p.x,        p.y,        p.z,   p.rgb,  p.normal_x,
+                                p.normal_y, p.normal_z, p.rho, p.kappa};
   };
   for (std::size_t i = 0; i < a.size(); ++i) {
     ASSERT_EQ(a[i].label, b[i].label) << i;

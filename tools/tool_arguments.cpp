@@ -256,8 +256,8 @@ bool parseLabelScheme(const Arguments& arguments, LabelScheme& scheme, std::stri
 
 OptionSpec outputFormatOption() {
   return {"-output_format", "binary_compressed|binary",
-          "DATA of the PCD files written: LZF-compressed (about 40 % of the size), or as the "
-          "points lie in memory (a 848x480 labelled frame is written 5x faster)",
+          "DATA of the PCD files written: LZF-compressed, or as the points lie in memory "
+          "(2.4-3.9x larger files, a streamed frame 1.2-1.6x faster from file to file)",
           encodingName(PCDEncoding::kBinaryCompressed)};
 }
 

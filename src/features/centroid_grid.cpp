@@ -1,23 +1,15 @@
 #include "pcl_greenseg/features/centroid_grid.h"
 
 #include <algorithm>
-#include <cmath>
 
 namespace pcl_greenseg {
-
-std::int64_t CentroidGrid::cube(float x) const {
-  const float scaled = std::floor(x * inverse_side_);
-  if (!(scaled > -static_cast<float>(kOffset))) return 0;  // NaN too: the outermost cube
-  if (!(scaled < static_cast<float>(kOffset))) return kMaxCube;
-  return static_cast<std::int64_t>(scaled) + kOffset;
-}
 
 void CentroidGrid::build(const pcl::PointCloud<pcl::PointXYZ>& points, double radius) {
   // PCL's KdTreeFLANN hands FLANN the squared radius as float.
   r2_ = static_cast<float>(radius * radius);
   // Cubes a thousandth wider than r: two points closer than r then never lie two cubes apart
-  // however x / side rounds (float's error at 10 m and r = 1 cm is 1e-5 of a cube).
-  inverse_side_ = static_cast<float>(1.0 / (radius * 1.001));
+  // however x / side rounds (float's error at 10 m and r = 1 cm is 6e-5 of a cube).
+  side_ = static_cast<float>(radius * 1.001);
   keyed_.clear();
   for (std::size_t i = 0; i < points.size(); ++i) {
     const auto& p = points[i];

@@ -35,8 +35,8 @@ pcl::PointCloud<PointGreenSeg> GreenSegResult::toGreenSegCloud(LabelScheme schem
   const bool has_rho = rho.size() == cloud->size();
   const bool has_counts = neighbours.size() == cloud->size();
   constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
-  // Looked up, not switched on: labels change from point to point, and the branches of
-  // labelColor and encodeLabel were 4 % of a decimated frame's stream time.
+  // Looked up, not switched on: labels change from point to point, and labelColor's branches
+  // were 4 % of the samples of a decimated learn-frame stream (perf).
   std::array<float, kNumLabels> colours{};
   std::array<std::uint32_t, kNumLabels> codes{};
   for (std::size_t l = 0; l < kNumLabels; ++l) {

@@ -9,6 +9,8 @@
 #include <pcl/point_types.h>
 #include <Eigen/Core>
 
+#include "pcl_greenseg/features/voxel_key.h"
+
 namespace pcl_greenseg {
 
 /// Every point within a fixed radius of a query, among a set of points such as the voxel
@@ -37,17 +39,16 @@ class CentroidGrid {
   std::size_t size() const { return index_.size(); }
 
  private:
-  /// 21 bits a cube coordinate, offset by 2^20: +-10 km at 1 cm; points beyond share the
-  /// outermost cubes (their distances are still computed exactly).
-  static constexpr std::int64_t kOffset = 1 << 20;
-  static constexpr std::int64_t kMaxCube = (1 << 21) - 1;
-  std::int64_t cube(float x) const;
+  /// The cube of x along one axis (voxel_key.h; points beyond +-10 km share the outermost
+  /// cubes, their distances still computed exactly).
+  std::int64_t cube(float x) const { return static_cast<std::int64_t>(voxelBin(x, side_)); }
   static std::uint64_t key(std::int64_t x, std::int64_t y, std::int64_t z) {
-    return (static_cast<std::uint64_t>(x) << 42) | (static_cast<std::uint64_t>(y) << 21) |
-           static_cast<std::uint64_t>(z);
+    return voxelKey(static_cast<std::uint64_t>(x), static_cast<std::uint64_t>(y),
+                    static_cast<std::uint64_t>(z));
   }
+  static constexpr auto kMaxCube = static_cast<std::int64_t>(kVoxelMaxBin);
 
-  float r2_ = 0.0F, inverse_side_ = 0.0F;
+  float r2_ = 0.0F, side_ = 1.0F;
   std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed_;  ///< (cube key, point)
   std::vector<std::uint64_t> cubes_;                            ///< occupied keys, ascending
   std::vector<std::uint32_t> cube_begin_;  ///< per cube: where its points start; one more

@@ -30,7 +30,7 @@ bool toXYZL(const pcl::PCLPointCloud2& blob, pcl::PointCloud<pcl::PointXYZL>& cl
 
 /// The DATA kind of a written PCD file.
 enum class PCDEncoding {
-  /// PCL's LZF-compressed columns: about 40 % of the raw size on labelled frames, but the
+  /// PCL's LZF-compressed columns: 26-44 % of the raw size on labelled frames, but the
   /// compression costs more than GreenSeg itself on a decimated frame.
   kBinaryCompressed,
   /// The points as they lie in memory: written at the speed of a copy.

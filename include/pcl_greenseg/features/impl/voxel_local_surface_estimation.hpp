@@ -5,6 +5,7 @@
 
 #include "pcl_greenseg/features/impl/surface_from_moments.hpp"
 #include "pcl_greenseg/features/impl/surface_input.hpp"
+#include "pcl_greenseg/features/voxel_key.h"
 #include "pcl_greenseg/features/voxel_local_surface_estimation.h"
 
 namespace pcl_greenseg {
@@ -41,12 +42,9 @@ void VoxelLocalSurfaceEstimation<PointT>::buildVoxels() {
   const auto take = [&](pcl::index_t i) {
     const Eigen::Vector3f p = cloud[i].getVector3fMap();
     if (!p.allFinite()) return;
-    // 21 bits a coordinate: +-10 km at 1 cm; farther points share the outermost voxels.
-    const auto bin = [this](float x) {
-      const float scaled = std::floor(x / voxel_size_) + 1048576.0F;
-      return static_cast<std::uint64_t>(std::min(2097151.0F, std::max(0.0F, scaled)));
-    };
-    keyed_.emplace_back((bin(p.x()) << 42) | (bin(p.y()) << 21) | bin(p.z()), i);
+    keyed_.emplace_back(voxelKey(voxelBin(p.x(), voxel_size_), voxelBin(p.y(), voxel_size_),
+                                 voxelBin(p.z(), voxel_size_)),
+                        i);
   };
   if (surface_indices_) {
     for (const auto i : *surface_indices_)

@@ -151,6 +151,7 @@ typename LabelUpsampler<PointT>::Counts LabelUpsampler<PointT>::transfer(
   readSampleRow(cloud, valid, base, 0);
   readSampleRow(cloud, valid, base, 1);
   Counts counts;
+  pcl::Normal own;  // a pixel's own surface, when it decides on its own sphere
   for (int v = 0; v < static_cast<int>(cloud.height); ++v) {
     const int j0 = v / S, j1 = v % S != 0 ? j0 + 1 : j0;
     if (v % S == 0) readSampleRow(cloud, valid, base, j0 + 2);
@@ -195,7 +196,6 @@ typename LabelUpsampler<PointT>::Counts LabelUpsampler<PointT>::transfer(
       const auto sample = static_cast<std::size_t>(k);
       // The sample's normal goes straight to the output unless the pixel decides on its own.
       const pcl::Normal* normal = &(*lattice.normals)[sample];
-      pcl::Normal own;
       float own_rho = lattice.rho[sample];
       std::uint32_t count = lattice.neighbours[sample] * scale;
       point.label = samples[sample].label;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "pcl_greenseg/features/voxel_key.h"
 #include "pcl_greenseg/filters/normal_consistency_filter.h"
 #include "pcl_greenseg/segmentation/seeded_region_growing.h"
 #include "pcl_greenseg/segmentation/voxel_seeded_region_growing.h"
@@ -67,15 +68,14 @@ void VoxelSeededRegionGrowing<PointT>::segment(pcl::PointIndices& region) {
   }
   // Conditions (i) and (ii) of Eq. 18, as SeededRegionGrowing tests them, then voxels.
   keyed_.clear();
-  const auto bin = [this](float x) {
-    const float scaled = std::floor(x / voxel_size_) + 1048576.0F;
-    return static_cast<std::uint64_t>(std::min(2097151.0F, std::max(0.0F, scaled)));
-  };
+
   for (const auto i : *indices_) {
     const Eigen::Vector3f p = cloud[i].getVector3fMap();
     if (!p.allFinite() || std::abs(plane_.signedDistance(p)) > h_ground_) continue;
     if (normals_ && !(normalConsistency((*normals_)[i], plane_.normal) >= rho_min_)) continue;
-    keyed_.emplace_back((bin(p.x()) << 42) | (bin(p.y()) << 21) | bin(p.z()), i);
+    keyed_.emplace_back(voxelKey(voxelBin(p.x(), voxel_size_), voxelBin(p.y(), voxel_size_),
+                                 voxelBin(p.z(), voxel_size_)),
+                        i);
   }
   std::sort(keyed_.begin(), keyed_.end());
   keyed_.erase(std::unique(keyed_.begin(), keyed_.end()), keyed_.end());
