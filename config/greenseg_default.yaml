@@ -21,7 +21,8 @@ radial_min_distance: 0.3            # d_min [m] on sqrt(x^2 + y^2) in base_link
 distance_reference: camera_depth    # camera_depth | range: distance measured by min/max_distance_filtered
 plane_method: ransac                # ransac | gpf: how the global ground plane is found
 height_reference: plane             # plane | base_link: Eq. 6's z: distance to the plane, or base_link z
-ransac_iterations: 500              # RANSAC hypotheses
+ransac_iterations: 500              # RANSAC hypotheses at most
+ransac_confidence: 0.999            # stop once an all-ground sample is this likely (1 = every hypothesis)
 ransac_seed: 0x9e3779b9             # fixed RANSAC seed: same input, same labels
 plane_refinement_iterations: 10     # most Eq. 7 refits while the inlier set still changes
 gpf_iterations: 3                   # GPF: refits of the seed plane on its inliers

@@ -163,6 +163,53 @@ TEST(GroundPlaneFitter, RansacIgnoresGhostsThatCaptureGpf) {
   EXPECT_LT(inliers.indices.size(), floor_points / 10);  // GPF settles among the ghosts
 }
 
+// The adaptive stop (ransac_confidence): a floor alone ends the search within a few
+// hypotheses; a floor of 40 % of the points needs log(1 - p) / log(1 - 0.4^3) = 105 of them
+// at least, and the refined plane and ground set are those of all 500.
+TEST(GroundPlaneFitter, RansacStopsOnceAnAllGroundSampleIsLikely) {
+  const auto fit = [](const Cloud::Ptr& cloud, double confidence, pcl::PointIndices& inliers,
+                      int& hypotheses) {
+    GreenSegParameters p = parametersFor(PlaneMethod::kRansac);
+    p.ransac_confidence = confidence;
+    GroundPlaneFitter<pcl::PointXYZL> fitter;
+    fitter.setParameters(p);
+    fitter.setInputCloud(cloud);
+    pcl::ModelCoefficients coefficients;
+    EXPECT_TRUE(fitter.segment(inliers, coefficients));
+    hypotheses = fitter.getRansacHypotheses();
+    return fitter.getPlane();
+  };
+  auto floor_only = pcl::make_shared<Cloud>();
+  addFloor(*floor_only, 0.5F, 2.0F, -0.5F, 0.5F, kStep);
+  finishUnorganized(*floor_only);
+  pcl::PointIndices inliers;
+  int hypotheses = 0;
+  fit(floor_only, 0.999, inliers, hypotheses);
+  EXPECT_GE(hypotheses, 1);
+  EXPECT_LE(hypotheses, 3);
+  EXPECT_EQ(inliers.indices.size(), floor_only->size());
+
+  auto cluttered = pcl::make_shared<Cloud>();
+  addFloor(*cluttered, 0.5F, 2.0F, -0.5F, 0.5F, kStep);
+  const std::size_t floor_points = cluttered->size();
+  const int clutter = static_cast<int>(floor_points * 3 / 2);  // the floor is 40 %
+  addScatter(*cluttered, clutter, 0.6F, 1.9F, -0.4F, 0.4F, 0.3F, 1.2F, 7U);
+  finishUnorganized(*cluttered);
+  const double w = static_cast<double>(floor_points) / static_cast<double>(cluttered->size());
+  const double fewest = std::log(1.0 - 0.999) / std::log(1.0 - w * w * w);
+  pcl::PointIndices adaptive_inliers, fixed_inliers;
+  int adaptive = 0, fixed = 0;
+  const GroundPlane adaptive_plane = fit(cluttered, 0.999, adaptive_inliers, adaptive);
+  const GroundPlane fixed_plane = fit(cluttered, 1.0, fixed_inliers, fixed);
+  EXPECT_EQ(fixed, 500);
+  EXPECT_GE(adaptive, static_cast<int>(std::floor(fewest)));
+  EXPECT_LT(adaptive, 500);
+  EXPECT_EQ(adaptive_inliers.indices.size(), floor_points);
+  EXPECT_EQ(adaptive_inliers.indices, fixed_inliers.indices);
+  EXPECT_NEAR(adaptive_plane.d, fixed_plane.d, 1e-6);
+  EXPECT_NEAR(adaptive_plane.normal.z(), fixed_plane.normal.z(), 1e-6);
+}
+
 // RANSAC's early stop must not change the winner: the count is exact whenever it beats the
 // bar, and never above the bar otherwise, wherever the inliers sit in the arrays.
 TEST(CountInliersAbove, ExactWhenItBeatsTheBarAndNeverOverItOtherwise) {

@@ -44,8 +44,8 @@ std::vector<tools::OptionSpec> options() {
       list, tools::stageParameterOptions(
                 {"max_surface_height", "max_incline", "max_distance_filtered",
                  "min_distance_filtered", "distance_reference", "plane_method", "ransac_iterations",
-                 "ransac_seed", "plane_refinement_iterations", "gpf_lpr_fraction",
-                 "gpf_seed_threshold", "gpf_iterations", "plane_max_samples"}));
+                 "ransac_confidence", "ransac_seed", "plane_refinement_iterations",
+                 "gpf_lpr_fraction", "gpf_seed_threshold", "gpf_iterations", "plane_max_samples"}));
 }
 
 /// `-name value` as a finite number, or `fallback` when absent.

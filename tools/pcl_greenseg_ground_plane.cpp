@@ -21,12 +21,12 @@ tools::ToolSpec spec() {
   };
   options = tools::join(options, tools::extrinsicsOptions());
   options = tools::join(
-      options,
-      tools::stageParameterOptions(
-          {"max_surface_height", "max_incline", "robot_height", "max_distance_filtered",
-           "min_distance_filtered", "radial_min_distance", "distance_reference", "plane_method",
-           "height_reference", "ransac_iterations", "ransac_seed", "plane_refinement_iterations",
-           "gpf_iterations", "gpf_lpr_fraction", "gpf_seed_threshold", "plane_max_samples"}));
+      options, tools::stageParameterOptions(
+                   {"max_surface_height", "max_incline", "robot_height", "max_distance_filtered",
+                    "min_distance_filtered", "radial_min_distance", "distance_reference",
+                    "plane_method", "height_reference", "ransac_iterations", "ransac_confidence",
+                    "ransac_seed", "plane_refinement_iterations", "gpf_iterations",
+                    "gpf_lpr_fraction", "gpf_seed_threshold", "plane_max_samples"}));
   return {kTool, "input.pcd output.pcd [options]",
           "Stage 1 of GreenSeg: Eq. 1 transform into base_link, range filters (Eq. 2), the\n"
           "global ground plane (Eqs. 3-5, refined by Eq. 7) and the base labels of Eq. 6:\n"

@@ -40,6 +40,9 @@ std::string validate(const GreenSegParameters& p) {
   if (!(std::isfinite(p.radial_min_distance) && p.radial_min_distance >= 0.0))
     return describe("radial_min_distance", p.radial_min_distance, ">= 0");
   if (p.ransac_iterations < 1) return describe("ransac_iterations", p.ransac_iterations, ">= 1");
+  if (!(std::isfinite(p.ransac_confidence) && p.ransac_confidence > 0.0 &&
+        p.ransac_confidence <= 1.0))
+    return describe("ransac_confidence", p.ransac_confidence, "in (0, 1]");
   if (p.plane_refinement_iterations < 1)
     return describe("plane_refinement_iterations", p.plane_refinement_iterations, ">= 1");
   if (!(std::isfinite(p.gpf_lpr_fraction) && p.gpf_lpr_fraction > 0.0 && p.gpf_lpr_fraction <= 1.0))

@@ -70,7 +70,11 @@ struct GreenSegParameters {
   DistanceReference distance_reference = DistanceReference::kCameraDepth;
   PlaneMethod plane_method = PlaneMethod::kRansac;
   HeightReference height_reference = HeightReference::kPlane;
-  int ransac_iterations = 500;              ///< RANSAC hypotheses
+  int ransac_iterations = 500;  ///< RANSAC hypotheses at most
+  /// Stop once a hypothesis of only ground points has been drawn with this probability,
+  /// judged from the best inlier share so far (the standard adaptive count); 1 = always
+  /// ransac_iterations. The paper fixes no count.
+  double ransac_confidence = 0.999;
   std::uint32_t ransac_seed = 0x9e3779b9U;  ///< fixed seed: same input, same labels
   int plane_refinement_iterations = 10;     ///< most Eq. 7 refits while the inliers still change
   double gpf_lpr_fraction = 0.05;           ///< GPF: share of lowest points averaged as the LPR

@@ -59,6 +59,8 @@ class GroundPlaneFitter : public pcl::PCLBase<PointT> {
   void setMethod(PlaneMethod method) { parameters_.plane_method = method; }
   void setHeightReference(HeightReference reference) { parameters_.height_reference = reference; }
   void setRansacSeed(std::uint32_t seed) { parameters_.ransac_seed = seed; }
+  /// The adaptive stop's p (1 = every one of ransac_iterations hypotheses).
+  void setRansacConfidence(double p) { parameters_.ransac_confidence = p; }
   /// Eq. 7 iterated on the subsample of the initial fit, then refitted once on all points
   /// (the real-time path): two passes over the frame instead of two per refit. Off by
   /// default: then the refits run on all points to their fixed point.
@@ -79,6 +81,9 @@ class GroundPlaneFitter : public pcl::PCLBase<PointT> {
   void applyLabels(PointCloud& cloud) const;
 
   bool planeFound() const { return plane_found_; }
+  /// Hypotheses the last RANSAC search drew (0 for GPF): at most ransac_iterations, fewer
+  /// when the adaptive stop was reached.
+  int getRansacHypotheses() const { return ransac_hypotheses_; }
   const GroundPlane& getPlane() const { return plane_; }
 
  protected:
@@ -95,6 +100,7 @@ class GroundPlaneFitter : public pcl::PCLBase<PointT> {
   GroundPlane plane_;
   bool plane_found_ = false;
   bool refine_on_sample_ = false;
+  int ransac_hypotheses_ = 0;
   std::vector<float> sample_x_, sample_y_, sample_z_;  ///< RANSAC scratch, kept between frames
   pcl::Indices finite_, sample_, previous_;            ///< segment() scratch, likewise
 };

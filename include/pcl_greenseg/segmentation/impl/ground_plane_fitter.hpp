@@ -1,6 +1,8 @@
 #pragma once
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <random>
 
 #include "pcl_greenseg/segmentation/ground_plane_fitter.h"
@@ -16,6 +18,7 @@ bool GroundPlaneFitter<PointT>::withinIncline(const GroundPlane& plane) const {
 template <typename PointT>
 bool GroundPlaneFitter<PointT>::fitRansac(const pcl::Indices& sample, GroundPlane& plane) {
   const std::size_t n = sample.size();
+  ransac_hypotheses_ = 0;
   if (n < 3) return false;
   // mt19937's output sequence is fixed by the standard (unlike the distributions), so the
   // same seed gives the same planes on every platform.
@@ -33,7 +36,17 @@ bool GroundPlaneFitter<PointT>::fitRansac(const pcl::Indices& sample, GroundPlan
   }
   std::size_t best_count = 0;
   bool found = false;
-  for (int iteration = 0; iteration < parameters_.ransac_iterations; ++iteration) {
+  // The adaptive count: after a best share w of inliers, k hypotheses draw at least one
+  // sample of three inliers with probability 1 - (1 - w^3)^k, so the search may stop at
+  // k = log(1 - p) / log(1 - w^3). w only grows, so k only shrinks; the seeded draws keep
+  // the stop, like the winner, the same on every run.
+  const double log_miss = parameters_.ransac_confidence < 1.0
+                              ? std::log(1.0 - parameters_.ransac_confidence)
+                              : -std::numeric_limits<double>::infinity();
+  double needed = static_cast<double>(parameters_.ransac_iterations);
+  int& iteration = ransac_hypotheses_;
+  for (iteration = 0; iteration < parameters_.ransac_iterations && iteration < needed;
+       ++iteration) {
     const std::size_t a = rng() % n, b = rng() % n, c = rng() % n;
     if (a == b || b == c || a == c) continue;
     const Eigen::Vector3f pa = (*input_)[sample[a]].getVector3fMap();
@@ -53,6 +66,10 @@ bool GroundPlaneFitter<PointT>::fitRansac(const pcl::Indices& sample, GroundPlan
       best_count = count;
       plane = hypothesis;
       found = true;
+      const double w = static_cast<double>(count) / static_cast<double>(n);
+      const double all_inliers = w * w * w;
+      if (std::isfinite(log_miss) && all_inliers > 0.0)
+        needed = all_inliers >= 1.0 ? 0.0 : log_miss / std::log1p(-all_inliers);
     }
   }
   return found;
@@ -95,6 +112,7 @@ bool GroundPlaneFitter<PointT>::segment(pcl::PointIndices& inliers,
   inliers.indices.clear();
   coefficients.values.clear();
   plane_found_ = false;
+  ransac_hypotheses_ = 0;
   if (!this->initCompute()) return false;
   inliers.header = coefficients.header = input_->header;
 
