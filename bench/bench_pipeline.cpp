@@ -27,6 +27,7 @@
 
 #include "pcl_greenseg/common/labels.h"
 #include "pcl_greenseg/common/parameters.h"
+#include "pcl_greenseg/filters/range_filter.h"
 #include "pcl_greenseg/io/extrinsics.h"
 #include "pcl_greenseg/io/pcd_io.h"
 #include "pcl_greenseg/segmentation/greenseg_pipeline.h"
@@ -231,6 +232,28 @@ void BM_NaivePclComposition(benchmark::State& state) {
   state.counters["largest_cluster"] = static_cast<double>(largest);
 }
 
+/// Eq. 2 and the depth limits alone (RangeFilter into indices) on the frame in base_link:
+/// the pass every path starts with.
+void BM_RangeFilter(benchmark::State& state) {
+  const Cloud::Ptr camera =
+      resampled(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  const Eigen::Isometry3f mount = realFrame().mount;
+  auto cloud = pcl::make_shared<Cloud>(*camera);
+  for (auto& q : *cloud) q.getVector3fMap() = mount * q.getVector3fMap();
+  pcl_greenseg::RangeFilter<pcl::PointXYZL> filter;
+  filter.setParameters(pcl_greenseg::GreenSegParameters());
+  filter.setCameraPose(mount);
+  filter.setInputCloud(cloud);
+  pcl::Indices kept;
+  filter.filter(kept);  // the indices' room, as a stream keeps it
+  for (auto _ : state) {
+    filter.filter(kept);
+    benchmark::DoNotOptimize(kept.data());
+  }
+  setPoints(state, *cloud);
+  state.counters["kept"] = static_cast<double>(kept.size());
+}
+
 void sensorResolutions(benchmark::internal::Benchmark* b) {
   b->ArgNames({"w", "h"});
   b->Args({424, 240});
@@ -258,6 +281,7 @@ BENCHMARK(BM_GreenSegOrganizedFrameThreads)
     ->ArgsProduct({{848}, {480}, {1, 2}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
+BENCHMARK(BM_RangeFilter)->Apply(sensorResolutions)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Base)->Apply(sensorResolutions)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_IntegralNormalsCovariance)
     ->Apply(sensorResolutions)

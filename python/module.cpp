@@ -9,6 +9,7 @@
 #include <pybind11/stl.h>
 
 #include "numpy_input.h"
+#include "pcl_greenseg/common/process_heap.h"
 #include "pcl_greenseg/evaluation/evaluation.h"
 #include "pcl_greenseg/io/depth_image_io.h"
 #include "pcl_greenseg/io/extrinsics.h"
@@ -346,6 +347,12 @@ PYBIND11_MODULE(pcl_greenseg, m) {
       .def("__iter__", [](py::object self) { return self; })
       .def("__next__", &BagReader::next);
 
+  m.def("prepare_heap", &gs::prepareProcessHeap,
+        "Prepares this process's heap for frames as every pcl_greenseg tool does (freed "
+        "buffers stay for the next frame; the heap grows once by 256 MiB of address space "
+        "advised for transparent huge pages). Call once, early: a first 640x480 frame then "
+        "costs about what a streamed one does instead of several times it. True when the "
+        "huge-page advice was taken. Changes the whole process's malloc settings.");
   m.def("read_pcd", &readPcd, py::arg("path"), py::arg("field") = "label",
         "(points float32 (H, W, 3) or (N, 3), labels uint32 or None) of a PCD file.");
   m.def("load_depth_image", &loadDepth, py::arg("path"),

@@ -26,6 +26,10 @@ What each side is given and timed, from the same float32 points of a frame:
   `search="box", decimation=2` (the real-time path); the Python call is timed, binding
   included (a new result's arrays every frame), and the C++ pipeline's own time
   (result.timings["total"], what pcl_greenseg -json reports) is printed beside it.
+The process keeps Python's own heap, as the authors' node runs; --prepare_heap gives it,
+before the frames are read, the heap every pcl_greenseg tool prepares (gs.prepare_heap():
+freed buffers stay for the next frame), which serves both sides: their numpy temporaries
+then stop paying fresh pages every frame too.
 """
 import argparse
 import os
@@ -112,7 +116,11 @@ def main():
                         "(pcl_greenseg_eval -truth_map: mosd, greenseg for the simulator's)")
     parser.add_argument("--frames", type=int, default=10)
     parser.add_argument("--sizes", default="640x480,320x240")
+    parser.add_argument("--prepare_heap", action="store_true",
+                        help="gs.prepare_heap() first: the tools' heap, for both sides")
     args = parser.parse_args()
+    if args.prepare_heap:
+        gs.prepare_heap()
     sys.path.insert(0, os.path.abspath(args.authors))
     from greenseg import core  # the authors' module, from their checkout
 
@@ -130,7 +138,8 @@ def main():
     frames = [(n, *gs.read_pcd(os.path.join(args.data, n)), mounts[n]) for n in names]
 
     print(f"{len(frames)} frames of {args.data} ({names[0]} ...), one process, "
-          f"os.sched_getaffinity = {sorted(os.sched_getaffinity(0))}")
+          f"os.sched_getaffinity = {sorted(os.sched_getaffinity(0))}, "
+          f"heap: {'prepared (gs.prepare_heap())' if args.prepare_heap else 'Python default'}")
     print("| size | implementation | stream ms (median; range) | first frame ms | x the authors "
           "| pipeline alone, ms (x the authors) | mean IoU (ground, obstacle) | missed obstacles |")
     print("|---|---|---|---|---|---|---|---|")

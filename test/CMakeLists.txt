@@ -50,10 +50,7 @@ greenseg_add_test(test_tool_pcl_greenseg test_tool_pcl_greenseg.cpp)
 if(TARGET tool_pcl_greenseg)
   add_dependencies(test_tool_pcl_greenseg tool_pcl_greenseg)
 endif()
-if(TARGET pcl_greenseg_tool_common)
-  greenseg_add_test(test_process_heap test_process_heap.cpp)
-  target_link_libraries(test_process_heap PRIVATE pcl_greenseg_tool_common)
-endif()
+greenseg_add_test(test_process_heap test_process_heap.cpp)
 greenseg_add_test(test_stage_tools test_stage_tools.cpp)
 foreach(tool pcl_greenseg pcl_greenseg_ground_plane pcl_greenseg_local_surface
         pcl_greenseg_normal_consistency pcl_greenseg_curvature pcl_greenseg_region_growing

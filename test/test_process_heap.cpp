@@ -1,5 +1,6 @@
-// The tools' heap preparation (tools/process_heap.h): frames' buffers come from a heap
-// advised for transparent huge pages, and freed memory stays for the next frame.
+// The heap preparation every tool makes (pcl_greenseg/common/process_heap.h): frames'
+// buffers come from a heap advised for transparent huge pages, and freed memory stays for
+// the next frame.
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -10,7 +11,7 @@
 #include <sstream>
 #include <string>
 
-#include "process_heap.h"
+#include "pcl_greenseg/common/process_heap.h"
 
 #if defined(__SANITIZE_ADDRESS__)
 #define PCL_GREENSEG_OWN_ALLOCATOR 1
@@ -58,7 +59,7 @@ bool transparentHugePagesOffered() {
 
 TEST(ProcessHeap, PlainHeapWhenAskedFor) {
   ASSERT_EQ(setenv("PCL_GREENSEG_PLAIN_HEAP", "1", 1), 0);
-  EXPECT_FALSE(pcl_greenseg::tools::prepareProcessHeap());
+  EXPECT_FALSE(pcl_greenseg::prepareProcessHeap());
   ASSERT_EQ(unsetenv("PCL_GREENSEG_PLAIN_HEAP"), 0);
 }
 
@@ -67,7 +68,7 @@ TEST(ProcessHeap, AFramesBufferLiesOnTheAdvisedHeap) {
   GTEST_SKIP() << "the sanitizer's allocator does not use glibc's heap";
 #endif
   if (!transparentHugePagesOffered()) GTEST_SKIP() << "no transparent huge pages here";
-  ASSERT_TRUE(pcl_greenseg::tools::prepareProcessHeap());
+  ASSERT_TRUE(pcl_greenseg::prepareProcessHeap());
   // 8 MiB: above glibc's default mmap threshold (128 KiB), below the tools' 32 MiB, so it
   // comes from the main heap's advised range and not from a fresh mapping of its own.
   constexpr std::size_t kBytes = 8U << 20;

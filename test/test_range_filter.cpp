@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "pcl_greenseg/filters/range_filter.h"
 #include "synthetic_scenes.h"
 
@@ -73,6 +75,51 @@ TEST(RangeFilter, KeepOrganizedKeepsShapeAndLabels) {
   EXPECT_TRUE(std::isnan(out[0].x));
   EXPECT_FLOAT_EQ(out[1].x, 0.5F);
   EXPECT_EQ(out[0].label, 7U);
+}
+
+// Collecting the removed indices changes nothing of what is kept: the same points in order,
+// kept and removed together the caller's index subset, in both polarities, with NaN and
+// infinite points among them.
+TEST(RangeFilter, KeptAndRemovedPartitionTheIndicesInBothPolarities) {
+  auto cloud = pcl::make_shared<Cloud>();
+  std::uint32_t state = 2024U;
+  const auto next = [&state]() {
+    state = state * 1664525U + 1013904223U;
+    return static_cast<float>(state >> 8) / static_cast<float>(1U << 24);
+  };
+  for (int k = 0; k < 5000; ++k) {
+    if (k % 17 == 0) {
+      cloud->push_back(nanPoint());
+      continue;
+    }
+    auto p = point(4.0F * next() - 0.5F, 2.0F * next() - 1.0F, 2.0F * next() - 1.0F);
+    if (k % 101 == 0) p.y = std::numeric_limits<float>::infinity();
+    cloud->push_back(p);
+  }
+  finishUnorganized(*cloud);
+  auto subset = pcl::make_shared<pcl::Indices>();
+  for (int k = 3; k < 5000; k += 2) subset->push_back(k);
+  Eigen::Isometry3f pose = Eigen::Isometry3f::Identity();
+  pose.linear() << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+  pose.translation() = Eigen::Vector3f(0, 0, 0.5F);
+  for (const bool negative : {false, true}) {
+    RangeFilter<pcl::PointXYZL> plain, collecting(true);
+    for (auto* filter : {&plain, &collecting}) {
+      filter->setInputCloud(cloud);
+      filter->setIndices(subset);
+      filter->setCameraPose(pose);
+      filter->setDistanceLimits(0.3F, 3.0F);
+      filter->setRadialMinDistance(0.3F);
+      filter->setNegative(negative);
+    }
+    pcl::Indices fast = {42}, reference;  // a stale index must not survive
+    plain.filter(fast);
+    collecting.filter(reference);
+    EXPECT_EQ(fast, reference);
+    EXPECT_GT(reference.size(), 300U);
+    EXPECT_EQ(reference.size() + collecting.getRemovedIndices()->size(), subset->size());
+    for (const auto i : fast) EXPECT_TRUE((*cloud)[i].getVector3fMap().allFinite());
+  }
 }
 
 }  // namespace

@@ -1,7 +1,7 @@
 # Shared parsing and I/O for the thin command-line tools.
 add_library(pcl_greenseg_tool_common STATIC tool_arguments.cpp tool_inputs.cpp tool_outputs.cpp
   tool_batches.cpp stage_tool.cpp depth_source.cpp pose_source.cpp
-  grid_options.cpp process_heap.cpp)
+  grid_options.cpp)
 target_link_libraries(pcl_greenseg_tool_common PUBLIC pcl_greenseg)
 target_compile_options(pcl_greenseg_tool_common PRIVATE ${PCL_GREENSEG_WARNINGS})
 target_include_directories(pcl_greenseg_tool_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

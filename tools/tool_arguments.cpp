@@ -14,8 +14,8 @@
 
 #include <pcl/console/print.h>
 
+#include "pcl_greenseg/common/process_heap.h"
 #include "pcl_greenseg/io/parameters_io.h"
-#include "process_heap.h"
 #include "tool_outputs.h"
 
 namespace pcl_greenseg::tools {
@@ -289,7 +289,7 @@ int runTool(const std::string& tool, int argc, char** argv, int (*run)(int, char
   // Past a file-size limit (ulimit -f) write() then fails with EFBIG and the error path
   // removes the temporary, instead of SIGXFSZ killing the tool mid-write.
   std::signal(SIGXFSZ, SIG_IGN);
-  prepareProcessHeap();
+  pcl_greenseg::prepareProcessHeap();
   try {
     return run(argc, argv);
   } catch (const std::exception& e) {

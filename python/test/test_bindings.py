@@ -4,6 +4,7 @@ the build's python/ folder and PCL_GREENSEG_DATA_DIR / PCL_GREENSEG_TOOLS_DIR se
 import json
 import os
 import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -80,6 +81,33 @@ def test_a_pipeline_gives_the_same_labels_every_frame(learn0):
     first = pipeline.segment(points).labels.copy()
     for _ in range(2):
         assert np.array_equal(pipeline.segment(points).labels, first)
+
+
+def test_prepare_heap_changes_no_label_and_can_be_turned_off(tmp_path, learn0):
+    # In a process of its own: the heap settings are the whole process's.
+    points, _, transform = learn0
+    np.save(tmp_path / "points.npy", points)
+    np.save(tmp_path / "transform.npy", transform)
+    script = (
+        "import sys, numpy as np, pcl_greenseg as gs\n"
+        "advised = gs.prepare_heap()\n"
+        "assert isinstance(advised, bool)\n"
+        "p = np.load(sys.argv[1]); t = np.load(sys.argv[2])\n"
+        "np.save(sys.argv[3], gs.Pipeline(extrinsics=t).segment(p).labels)\n"
+        "print(advised)\n")
+    outputs = {}
+    for plain in ("0", "1"):
+        out = tmp_path / f"labels_{plain}.npy"
+        env = dict(os.environ, PCL_GREENSEG_PLAIN_HEAP=plain)
+        run = subprocess.run([sys.executable, "-c", script, str(tmp_path / "points.npy"),
+                              str(tmp_path / "transform.npy"), str(out)],
+                             capture_output=True, text=True, env=env)
+        assert run.returncode == 0, run.stderr
+        outputs[plain] = run.stdout.strip()
+    assert outputs["1"] == "False"  # PCL_GREENSEG_PLAIN_HEAP=1: nothing is changed
+    expected = gs.Pipeline(extrinsics=transform).segment(points).labels
+    for plain in ("0", "1"):
+        assert np.array_equal(np.load(tmp_path / f"labels_{plain}.npy"), expected)
 
 
 def test_a_mount_given_with_a_frame_holds_for_the_next_ones(learn0):

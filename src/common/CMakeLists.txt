@@ -3,5 +3,6 @@
 target_sources(pcl_greenseg PRIVATE
   labels.cpp
   parameters.cpp
+  process_heap.cpp
   thread_team.cpp
 )

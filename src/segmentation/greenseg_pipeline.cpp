@@ -269,7 +269,9 @@ void GreenSegPipeline::run(GreenSegResult& result, double transform_ms) const {
   result.search.clear();
   result.search_note.clear();
   result.method = toString(method_);
-  result.rho.assign(n, kNaN);
+  const bool decimated = method_ == Method::kGreenSeg && p.decimation > 1 && cloud->height > 1 &&
+                         p.search != SearchMethod::kKdTree && p.search != SearchMethod::kVoxel;
+  if (!decimated) result.rho.assign(n, kNaN);  // the upsampler writes every pixel's itself
   // No local surface for a point the verification stage does not reach; when it runs, its
   // estimator writes every point's (one pass over the frame instead of two).
   const auto noSurface = [&result, &cloud, n]() {
@@ -326,8 +328,7 @@ void GreenSegPipeline::run(GreenSegResult& result, double transform_ms) const {
     return;
   }
 
-  if (method_ == Method::kGreenSeg && p.decimation > 1 && cloud->height > 1 &&
-      p.search != SearchMethod::kKdTree && p.search != SearchMethod::kVoxel) {
+  if (decimated) {
     runDecimated(result);
     countLabels();
     return;

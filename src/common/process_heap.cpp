@@ -1,4 +1,4 @@
-#include "process_heap.h"
+#include "pcl_greenseg/common/process_heap.h"
 
 #include <cstdint>
 #include <cstdlib>
@@ -9,7 +9,7 @@
 #include <unistd.h>
 #endif
 
-namespace pcl_greenseg::tools {
+namespace pcl_greenseg {
 
 bool prepareProcessHeap() {
 #if defined(__linux__) && defined(__GLIBC__)
@@ -38,4 +38,4 @@ bool prepareProcessHeap() {
 #endif
 }
 
-}  // namespace pcl_greenseg::tools
+}  // namespace pcl_greenseg

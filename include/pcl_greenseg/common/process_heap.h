@@ -1,8 +1,10 @@
 #pragma once
 
-namespace pcl_greenseg::tools {
+namespace pcl_greenseg {
 
-/// Prepares the heap of a tool's process for frames (Linux with glibc; elsewhere nothing):
+/// Prepares the heap of a process for frames (Linux with glibc; elsewhere nothing). Every
+/// pcl_greenseg tool calls it first; a program of one's own (or Python, through
+/// pcl_greenseg.prepare_heap()) may call it once at its start, before its large buffers:
 /// - buffers up to 32 MiB come from the heap and freed memory stays there, so that a stream
 ///   reuses its frames' memory instead of mapping fresh pages for each (M_MMAP_THRESHOLD,
 ///   M_TRIM_THRESHOLD);
@@ -14,4 +16,4 @@ namespace pcl_greenseg::tools {
 /// Returns true when the huge-page advice was taken.
 bool prepareProcessHeap();
 
-}  // namespace pcl_greenseg::tools
+}  // namespace pcl_greenseg
