@@ -350,9 +350,10 @@ PYBIND11_MODULE(pcl_greenseg, m) {
   m.def("prepare_heap", &gs::prepareProcessHeap,
         "Prepares this process's heap for frames as every pcl_greenseg tool does (freed "
         "buffers stay for the next frame; the heap grows once by 256 MiB of address space "
-        "advised for transparent huge pages). Call once, early: a first 640x480 frame then "
-        "costs about what a streamed one does instead of several times it. True when the "
-        "huge-page advice was taken. Changes the whole process's malloc settings.");
+        "advised for transparent huge pages). Call once, before the frames are read: the first "
+        "frames then pay fewer page faults (docs/speed.md: 12-56 ms instead of 72 for a "
+        "first 640x480 decimated frame). True when the huge-page advice was taken. Changes "
+        "the whole process's malloc settings; PCL_GREENSEG_PLAIN_HEAP=1 makes it a no-op.");
   m.def("read_pcd", &readPcd, py::arg("path"), py::arg("field") = "label",
         "(points float32 (H, W, 3) or (N, 3), labels uint32 or None) of a PCD file.");
   m.def("load_depth_image", &loadDepth, py::arg("path"),
