@@ -44,9 +44,8 @@ bool GroundPlaneFitter<PointT>::fitRansac(const pcl::Indices& sample, GroundPlan
                               ? std::log(1.0 - parameters_.ransac_confidence)
                               : -std::numeric_limits<double>::infinity();
   double needed = static_cast<double>(parameters_.ransac_iterations);
-  int& iteration = ransac_hypotheses_;
-  for (iteration = 0; iteration < parameters_.ransac_iterations && iteration < needed;
-       ++iteration) {
+  int iteration = 0;
+  for (; iteration < parameters_.ransac_iterations && iteration < needed; ++iteration) {
     const std::size_t a = rng() % n, b = rng() % n, c = rng() % n;
     if (a == b || b == c || a == c) continue;
     const Eigen::Vector3f pa = (*input_)[sample[a]].getVector3fMap();
@@ -72,6 +71,7 @@ bool GroundPlaneFitter<PointT>::fitRansac(const pcl::Indices& sample, GroundPlan
         needed = all_inliers >= 1.0 ? 0.0 : log_miss / std::log1p(-all_inliers);
     }
   }
+  ransac_hypotheses_ = iteration;
   return found;
 }
 
