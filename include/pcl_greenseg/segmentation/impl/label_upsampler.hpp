@@ -152,6 +152,16 @@ typename LabelUpsampler<PointT>::Counts LabelUpsampler<PointT>::transfer(
   readSampleRow(cloud, valid, base, 1);
   Counts counts;
   pcl::Normal own;  // a pixel's own surface, when it decides on its own sphere
+  // The arrays as plain pointers, held across the loop: through the result's shared
+  // pointers and vectors the compiler reloaded them at every pixel (obstacles.push_back may
+  // write anywhere, for all it knows).
+  const pcl::Normal* const sample_normals = lattice.normals->data();
+  const float* const sample_rho = lattice.rho.data();
+  const std::uint32_t* const sample_neighbours = lattice.neighbours.data();
+  const pcl::PointXYZL* const sample_points = samples.data();
+  pcl::Normal* const normals_out = normals.data();
+  float* const rho_out = rho.data();
+  std::uint32_t* const neighbours_out = neighbours.data();
   for (int v = 0; v < static_cast<int>(cloud.height); ++v) {
     const int j0 = v / S, j1 = v % S != 0 ? j0 + 1 : j0;
     if (v % S == 0) readSampleRow(cloud, valid, base, j0 + 2);
@@ -188,17 +198,17 @@ typename LabelUpsampler<PointT>::Counts LabelUpsampler<PointT>::transfer(
           point.label = obstacle;
           obstacles.push_back(static_cast<pcl::index_t>(index));
         }
-        upsampler_detail::storeNormal(normals[index], none);
-        rho[index] = kNaN;
-        neighbours[index] = 0;
+        upsampler_detail::storeNormal(normals_out[index], none);
+        rho_out[index] = kNaN;
+        neighbours_out[index] = 0;
         continue;
       }
       const auto sample = static_cast<std::size_t>(k);
       // The sample's normal goes straight to the output unless the pixel decides on its own.
-      const pcl::Normal* normal = &(*lattice.normals)[sample];
-      float own_rho = lattice.rho[sample];
-      std::uint32_t count = lattice.neighbours[sample] * scale;
-      point.label = samples[sample].label;
+      const pcl::Normal* normal = sample_normals + sample;
+      float own_rho = sample_rho[sample];
+      std::uint32_t count = sample_neighbours[sample] * scale;
+      point.label = sample_points[sample].label;
       if (point.label == ground && boundary_.sphere != nullptr && (phase != 0 || v % S != 0) &&
           cellChanges(samples, i0, i0 + 1, j0, j0 + 1)) {
         ++counts.boundary_tested;
@@ -211,9 +221,9 @@ typename LabelUpsampler<PointT>::Counts LabelUpsampler<PointT>::transfer(
         ++counts.verified;
       else
         obstacles.push_back(static_cast<pcl::index_t>(index));  // rejected ground
-      upsampler_detail::storeNormal(normals[index], *normal);
-      rho[index] = own_rho;
-      neighbours[index] = count;
+      upsampler_detail::storeNormal(normals_out[index], *normal);
+      rho_out[index] = own_rho;
+      neighbours_out[index] = count;
     }
   }
 #if defined(__SSE2__)
