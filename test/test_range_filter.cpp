@@ -112,13 +112,13 @@ TEST(RangeFilter, KeptAndRemovedPartitionTheIndicesInBothPolarities) {
       filter->setRadialMinDistance(0.3F);
       filter->setNegative(negative);
     }
-    pcl::Indices fast = {42}, reference;  // a stale index must not survive
-    plain.filter(fast);
+    pcl::Indices kept = {42}, reference;  // a stale index must not survive
+    plain.filter(kept);
     collecting.filter(reference);
-    EXPECT_EQ(fast, reference);
+    EXPECT_EQ(kept, reference);
     EXPECT_GT(reference.size(), 300U);
     EXPECT_EQ(reference.size() + collecting.getRemovedIndices()->size(), subset->size());
-    for (const auto i : fast) EXPECT_TRUE((*cloud)[i].getVector3fMap().allFinite());
+    for (const auto i : kept) EXPECT_TRUE((*cloud)[i].getVector3fMap().allFinite());
   }
 }
 
