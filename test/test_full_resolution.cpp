@@ -112,6 +112,31 @@ TEST(FullResolutionSphereRefinement, ASampledSphereSumsEveryKthRowAndCountsItKTi
   EXPECT_EQ(one.curvature, every.curvature);
 }
 
+TEST(FullResolutionSphereRefinement, EverySecondColumnSumsTheCentresParityAndCountsItTwice) {
+  const Cloud cloud = bumpyPatch();
+  std::vector<std::uint8_t> valid(cloud.size(), 1);
+  Refinement refinement;
+  onPatch(refinement, cloud, valid);
+  pcl::Normal every, sampled;
+  const std::uint32_t all = refinement.sphereAt(21, 20, 40, 40, every);
+  const std::uint32_t columns = refinement.sphereAt(21, 20, 40, 40, sampled, 1, 2);
+  EXPECT_EQ(columns % 2, 0U);
+  EXPECT_NEAR(static_cast<double>(columns), static_cast<double>(all), 0.05 * all);
+  const float cosine = sampled.normal_x * every.normal_x + sampled.normal_y * every.normal_y +
+                       sampled.normal_z * every.normal_z;
+  EXPECT_GT(std::abs(cosine), 0.999F);
+  EXPECT_NEAR(sampled.curvature, every.curvature, 0.01F);
+  // Only the centre's parity counts: with the odd columns (the centre's) out of P_valid,
+  // the sphere of an odd centre holds nothing, that of an even one every sample it had.
+  for (std::size_t i = 1; i < valid.size(); i += 2) valid[i] = 0;
+  refinement.setFullResolution(cloud, valid, 2);
+  pcl::Normal none, even;
+  EXPECT_EQ(refinement.sphereAt(21, 20, 40, 40, none, 1, 2), 0U);
+  EXPECT_TRUE(std::isnan(none.normal_z));
+  EXPECT_EQ(refinement.sphereAt(20, 20, 40, 40, even, 1, 2),
+            2 * refinement.sphereAt(20, 20, 40, 40, even, 1, 1));
+}
+
 TEST(FullResolutionSphereRefinement, DiskRowsFollowTheViewingAngle) {
   constexpr float kF = 300.0F, kR = 0.05F;
   const Eigen::Vector3f up = Eigen::Vector3f::UnitZ();

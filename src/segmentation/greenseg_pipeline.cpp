@@ -471,6 +471,7 @@ void GreenSegPipeline::runDecimated(GreenSegResult& result) const {
     // transfer took 3.8 ms instead of 4.9 (bench), on the turn trials 0.002 % more missed
     // obstacles (11,883 of 1,764,399 points against 11,854).
     boundary.rows_per_half = kBoundaryRowsPerHalf;
+    boundary.column_step = kBoundaryColumnStep;
   }
   ws.upsampler.setBoundaryTest(boundary);
   const auto counts = ws.upsampler.transfer(cloud, ws.valid_mask, base, inner, *result.normals,

@@ -68,9 +68,11 @@ class FullResolutionSphereRefinement {
   /// (half_u, half_v), eight pixels at a time in float: the normal (NaN when |N_i| <
   /// n_neighbors or no unique normal) and |N_i|. row_step > 1 sums every row_step-th row
   /// (the centre's among them) and counts each row_step times: a sampled sphere, for windows
-  /// many rows tall.
+  /// many rows tall. column_step 2 sums the columns of the centre's parity alone and counts
+  /// each twice (the copies hold each row's even columns, then its odd ones, so that either
+  /// parity is contiguous).
   std::uint32_t sphereAt(int u, int v, int half_u, int half_v, pcl::Normal& normal,
-                         int row_step = 1);
+                         int row_step = 1, int column_step = 1);
 
   /// The image rows [pixels of `projection`] spanned by the disk of radius r about p on the
   /// plane of normal `up` (first order: r times the v gradient's part in the plane).
@@ -78,7 +80,8 @@ class FullResolutionSphereRefinement {
                         const Eigen::Vector3f& up, float radius);
 
  private:
-  /// soa_x_, soa_y_, soa_z_ from the valid pixels (SphereRowMoments::kFar elsewhere).
+  /// soa_x_, soa_y_, soa_z_ from the valid pixels (SphereRowMoments::kFar elsewhere): per
+  /// row its even columns, then its odd ones.
   void buildCopies();
 
   const PointCloud* cloud_ = nullptr;

@@ -114,6 +114,11 @@ class GreenSegPipeline {
   /// decimation_boundary: rows a pixel's own sphere sums from its centre to its window's
   /// edge at most (LabelUpsampler::BoundaryTest::rows_per_half; the box path's 12).
   static constexpr int kBoundaryRowsPerHalf = 12;
+  /// decimation_boundary: every second column of those rows, as the box path's sampled
+  /// spheres (LabelUpsampler::BoundaryTest::column_step): the greenhouse transfer took
+  /// 8.8-11.0 ms instead of 11.2-14.1 (bench), the turn trials missed 11,398 of 1,764,399
+  /// obstacle points against 11,366 (box_passes 2).
+  static constexpr int kBoundaryColumnStep = 2;
   /// Eqs. 10-19 on the organized path or the kd-tree reference.
   void verify(GreenSegResult& result, bool organized) const;
   void fuse(GreenSegResult& result) const;

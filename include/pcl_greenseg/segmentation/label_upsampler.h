@@ -64,6 +64,8 @@ class LabelUpsampler {
     /// A sphere sums at most about this many rows from its centre to its window's edge
     /// (every k-th row, the count times k; 0 = every row).
     int rows_per_half = 0;
+    /// 2: every second column of a row, the centre's parity, the count times 2 (1 = every).
+    int column_step = 1;
   };
 
   /// What one transfer found.

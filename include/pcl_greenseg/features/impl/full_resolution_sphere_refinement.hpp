@@ -26,31 +26,51 @@ template <typename PointT>
 void FullResolutionSphereRefinement<PointT>::buildCopies() {
   const auto& cloud = *cloud_;
   const auto& valid = *valid_;
-  const std::size_t size = cloud.size() + SphereRowMoments::kLanes;  // padded
+  const std::size_t width = cloud.width, half_width = (width + 1) / 2;
+  const std::size_t size = 2 * half_width * cloud.height + SphereRowMoments::kLanes;  // padded
   soa_x_.assign(size, SphereRowMoments::kFar);
   soa_y_.assign(size, SphereRowMoments::kFar);
   soa_z_.assign(size, SphereRowMoments::kFar);
-  for (std::size_t i = 0; i < cloud.size(); ++i) {
-    if (valid[i] == 0) continue;
-    soa_x_[i] = cloud[i].x;
-    soa_y_[i] = cloud[i].y;
-    soa_z_[i] = cloud[i].z;
+  for (std::size_t v = 0; v < cloud.height; ++v) {
+    const std::size_t row = v * width, copy_row = v * 2 * half_width;
+    for (std::size_t u = 0; u < width; ++u) {
+      if (valid[row + u] == 0) continue;
+      const std::size_t at = copy_row + (u & 1) * half_width + (u >> 1);
+      soa_x_[at] = cloud[row + u].x;
+      soa_y_[at] = cloud[row + u].y;
+      soa_z_[at] = cloud[row + u].z;
+    }
   }
 }
 
 template <typename PointT>
 std::uint32_t FullResolutionSphereRefinement<PointT>::sphereAt(int u, int v, int half_u, int half_v,
-                                                               pcl::Normal& normal, int row_step) {
+                                                               pcl::Normal& normal, int row_step,
+                                                               int column_step) {
   if (!copied_) buildCopies();
   copied_ = true;
   const auto& cloud = *cloud_;
   const int width = static_cast<int>(cloud.width), height = static_cast<int>(cloud.height);
-  const int u0 = std::max(0, u - half_u), u1 = std::min(width - 1, u + half_u);
-  runs_.clear();
+  const std::size_t half_width = (static_cast<std::size_t>(width) + 1) / 2;
   row_step = std::max(1, row_step);
+  column_step = std::clamp(column_step, 1, 2);
+  // The columns of the window of one parity as a run of its row's copy.
+  const int u1 = std::min(width - 1, u + half_u);
+  const auto addRun = [&](std::size_t copy_row, int first) {
+    if (first > u1) return;
+    const int last = u1 - ((u1 - first) & 1);
+    runs_.push_back({copy_row + (first & 1) * half_width + static_cast<std::size_t>(first >> 1),
+                     (last - first) / 2 + 1});
+  };
+  // Every column, or those of the centre's parity (the centre among them).
+  const int u_first = column_step == 1 ? std::max(0, u - half_u) : u - std::min(half_u, u) / 2 * 2;
+  runs_.clear();
   const int first = v - (std::min(half_v, v) / row_step) * row_step;
-  for (int y = first; y <= std::min(height - 1, v + half_v); y += row_step)
-    runs_.push_back({static_cast<std::size_t>(y) * width + u0, u1 - u0 + 1});
+  for (int y = first; y <= std::min(height - 1, v + half_v); y += row_step) {
+    const std::size_t copy_row = static_cast<std::size_t>(y) * 2 * half_width;
+    addRun(copy_row, u_first);
+    if (column_step == 1) addRun(copy_row, u_first + 1);
+  }
   const auto& centre = cloud[static_cast<std::size_t>(v) * width + u];
   SphereRowMoments moments;
   moments.addRuns(soa_x_.data(), soa_y_.data(), soa_z_.data(), runs_.data(),
@@ -58,7 +78,8 @@ std::uint32_t FullResolutionSphereRefinement<PointT>::sphereAt(int u, int v, int
                   radius_ * radius_);  // Eq. 10
   double sums[SphereRowMoments::kChannels];
   moments.total(sums);
-  const auto count = static_cast<std::uint32_t>(sums[0]) * static_cast<std::uint32_t>(row_step);
+  const auto count =
+      static_cast<std::uint32_t>(sums[0]) * static_cast<std::uint32_t>(row_step * column_step);
   if (static_cast<int>(count) < min_neighbours_ ||
       !surface_detail::surfaceOfMoments(sums, normal))  // Eqs. 11-12, 15
     normal = surface_detail::noNormal();

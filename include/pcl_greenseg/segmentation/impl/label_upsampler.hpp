@@ -99,7 +99,8 @@ Label LabelUpsampler<PointT>::boundaryVerdict(int u, int v, const Eigen::Vector3
   pcl::Normal own;
   const int per_half = boundary_.rows_per_half;
   const int row_step = per_half > 0 ? std::max(1, (half_v + per_half - 1) / per_half) : 1;
-  const std::uint32_t own_count = boundary_.sphere->sphereAt(u, v, half_u, half_v, own, row_step);
+  const std::uint32_t own_count =
+      boundary_.sphere->sphereAt(u, v, half_u, half_v, own, row_step, boundary_.column_step);
   normal = own;
   count = own_count;
   if (!std::isfinite(own.normal_x)) {  // too few neighbours: noise (Sec. 3.2.1)
