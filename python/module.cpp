@@ -42,7 +42,8 @@ std::string yamlValue(const py::handle& value) {
         py::repr(py::type::of(value)).cast<std::string>());
 }
 
-/// profile, then the YAML file `config`, then the keyword parameters (YAML names).
+/// profile (and realtime=True), then the YAML file `config`, then the keyword parameters
+/// (YAML names).
 gs::GreenSegParameters parameters(const std::string& profile,
                                   const std::optional<std::string>& config,
                                   const py::kwargs& keywords) {
@@ -50,11 +51,16 @@ gs::GreenSegParameters parameters(const std::string& profile,
   if (!gs::fromString(profile, named))
     raise("profile '" + profile + "' is not one of paper, field");
   gs::GreenSegParameters out = gs::profileParameters(named);
+  // realtime=True: the tools' -realtime, on top of the profile and under the rest.
+  if (keywords.contains("realtime") && keywords["realtime"].cast<bool>())
+    out = gs::realTimeParameters(out);
   std::string error;
   if (config && !gs::loadParameters(*config, out, error)) raise(error);
   std::string yaml;
-  for (const auto& [key, value] : keywords)
+  for (const auto& [key, value] : keywords) {
+    if (key.cast<std::string>() == "realtime") continue;
     yaml += key.cast<std::string>() + ": " + yamlValue(value) + "\n";
+  }
   if (!yaml.empty() && !gs::parseParameters(yaml, out, error)) raise(error);
   return out;
 }
@@ -300,9 +306,11 @@ PYBIND11_MODULE(pcl_greenseg, m) {
       },
       py::arg("path"), "Intrinsics from a JSON / YAML file (the tools' -intrinsics).");
 
-  py::class_<Pipeline>(m, "Pipeline",
-                       "A pipeline kept from frame to frame (buffers reused: use it for streams).\n"
-                       "Keywords: the parameter names of config/greenseg_default.yaml.")
+  py::class_<Pipeline>(
+      m, "Pipeline",
+      "A pipeline kept from frame to frame (buffers reused: use it for streams).\n"
+      "Keywords: the parameter names of config/greenseg_default.yaml; realtime=True\n"
+      "starts from the real-time path (the tools' -realtime).")
       .def(py::init<const std::string&, const std::string&, const std::optional<py::array>&,
                     const std::optional<std::string>&, const py::kwargs&>(),
            py::arg("profile") = "paper", py::arg("method") = "greenseg",

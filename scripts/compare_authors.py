@@ -22,8 +22,9 @@ What each side is given and timed, from the same float32 points of a frame:
   transform_points (Eq. 1), and fx of the image; the filter, the transform and the call are
   timed;
 - pcl_greenseg's Pipeline.segment on the camera-frame points with the same mount (Eqs. 1-21,
-  both range filters, the result's arrays): the exact organized path (the default) and
-  `search="box", decimation=2` (the real-time path); the Python call is timed, binding
+  both range filters, the result's arrays): the exact organized path (the default),
+  `search="box", decimation=2`, and `realtime=True` (the tools' -realtime: that with the
+  boundary test and two box passes); the Python call is timed, binding
   included (a new result's arrays every frame), and the C++ pipeline's own time
   (result.timings["total"], what pcl_greenseg -json reports) is printed beside it.
 The process keeps Python's own heap, as the authors' node runs; --prepare_heap gives it,
@@ -153,6 +154,7 @@ def main():
             "ros2_greenseg, organized variant": None,
             "pcl_greenseg, exact organized path (default)": gs.Pipeline(),
             "pcl_greenseg, -search box -decimation 2": gs.Pipeline(search="box", decimation=2),
+            "pcl_greenseg, -realtime": gs.Pipeline(realtime=True),
         }
         times = {name: [] for name in sides}
         inside = {name: [] for name in sides}  # pcl_greenseg: the pipeline without the binding

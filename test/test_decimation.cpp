@@ -11,6 +11,7 @@
 
 #include <pcl/common/transforms.h>
 
+#include "pcl_greenseg/common/parameters.h"
 #include "pcl_greenseg/features/full_resolution_sphere_refinement.h"
 #include "pcl_greenseg/segmentation/label_upsampler.h"
 #include "two_box_scene.h"
@@ -299,6 +300,36 @@ TEST(DecimatedPipeline, TheBoundaryTestOnlyRejectsGroundAndComesCloserToTheExact
     }
     EXPECT_GT(turned, 0U) << "noise " << noise;  // the boxes' feet
     EXPECT_GE(agreementOf(tested, exact).same, agreementOf(plain, exact).same) << noise;
+  }
+}
+
+TEST(RealTimeParameters, SetTheRealTimePathAndKeepTheProfile) {
+  const GreenSegParameters field = profileParameters(Profile::kField);
+  const GreenSegParameters p = realTimeParameters(field);
+  EXPECT_EQ(p.search, SearchMethod::kBox);
+  EXPECT_EQ(p.decimation, 2);
+  EXPECT_EQ(p.decimation_boundary, 1);
+  EXPECT_EQ(p.box_passes, 2);
+  EXPECT_EQ(p.max_step, field.max_step);  // the profile's own choices stay
+  EXPECT_EQ(p.halo_tolerance, field.halo_tolerance);
+  EXPECT_EQ(p.min_component_points, field.min_component_points);
+  EXPECT_EQ(p.r_neighbors, field.r_neighbors);
+  EXPECT_EQ(validate(p), "");
+}
+
+TEST(DecimatedPipeline, TheRealTimePathAgreesWithTheExactOrganizedPath) {
+  for (const float noise : {0.0F, 0.002F}) {
+    const Cloud camera = renderBoxes(noise);
+    const GreenSegResult exact = runPipeline(camera, SearchMethod::kOrganized);
+    const GreenSegResult fast = runPipeline(camera, realTimeParameters(GreenSegParameters()));
+    EXPECT_EQ(fast.search, "box");
+    const Agreement agreement = agreementOf(fast, exact);
+    ASSERT_GT(agreement.valid, 40000U);
+    // As the decimated box path above; its boundary test decides the boxes' feet on their
+    // own spheres.
+    EXPECT_GE(agreement.same, 0.97) << "noise " << noise;
+    EXPECT_GE(agreement.ground_iou, 0.97) << "noise " << noise;
+    EXPECT_EQ(fast.base_ground_points, exact.base_ground_points);
   }
 }
 

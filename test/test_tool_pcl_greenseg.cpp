@@ -173,6 +173,23 @@ TEST_F(PclGreenSegTool, JsonIsOneParseableObject) {
   EXPECT_GT(j["timings_ms"]["total"].get<double>(), 0.0);
 }
 
+TEST_F(PclGreenSegTool, RealtimeTakesTheDecimatedBoxPathUnderTheFlags) {
+  const ToolRun fast = greenseg(
+      {kFixture, path("out/fast.pcd"), "-transform", kLearn0Transform, "-realtime", "-json"});
+  ASSERT_EQ(fast.status, 0) << fast.err;
+  const nlohmann::json j = nlohmann::json::parse(fast.out);
+  EXPECT_EQ(j["search"], "box");
+  EXPECT_TRUE(j["timings_ms"].contains("upsampling"));  // decimation 2
+  EXPECT_GT(j["labels"]["ground"].get<int>(), 3000);
+  // A flag after it wins: every pixel, still the box path.
+  const ToolRun full = greenseg({kFixture, path("out/full.pcd"), "-transform", kLearn0Transform,
+                                 "-realtime", "-decimation", "1", "-json"});
+  ASSERT_EQ(full.status, 0) << full.err;
+  const nlohmann::json k = nlohmann::json::parse(full.out);
+  EXPECT_EQ(k["search"], "box");
+  EXPECT_FALSE(k["timings_ms"].contains("upsampling"));
+}
+
 TEST_F(PclGreenSegTool, TwoRunsWriteIdenticalFiles) {
   for (const char* name : {"a.pcd", "b.pcd"}) {
     const ToolRun r = greenseg({kFixture, path(std::string("out/") + name), "-transform",

@@ -177,6 +177,7 @@ struct FrameFacts {
   std::size_t lattice_differing = 0;            ///< lattice vs organized
   std::size_t box_differing = 0;                ///< box vs organized
   std::size_t decimated_differing = 0;          ///< box, decimation 2 vs organized
+  std::size_t realtime_differing = 0;           ///< realtime vs organized
 };
 
 /// Long runs say what they are doing, on stderr (stdout holds the tables or the JSON).
@@ -224,6 +225,17 @@ Row pipelineRow(const Settings& settings, const SizedFrame& frame, gs::SearchMet
   return row;
 }
 
+/// The real-time path: gs::realTimeParameters on top of the flags' parameters.
+Row realTimeRow(const Settings& settings, const SizedFrame& frame, int frames,
+                gs::GreenSegResult& result) {
+  Settings real_time = settings;
+  real_time.parameters = gs::realTimeParameters(settings.parameters);
+  Row row = pipelineRow(real_time, frame, real_time.parameters.search, gs::Method::kGreenSeg,
+                        frames, result, 1, real_time.parameters.decimation);
+  row.path = "realtime";
+  return row;
+}
+
 /// Points labelled differently by two runs on the same frame.
 std::size_t labelsDiffering(const gs::GreenSegResult& a, const gs::GreenSegResult& b) {
   std::size_t differing = 0;
@@ -267,8 +279,16 @@ void greenhouseRows(const Settings& settings, std::vector<Row>& rows) {
                           settings.repeat, decimated, 1, 2);
     row.size = label;
     rows.push_back(std::move(row));
+    std::cerr << kTool << ": " << label << " realtime" << std::endl;
+    gs::GreenSegResult real_time;
+    row = realTimeRow(scene_settings, frame, settings.repeat, real_time);
+    row.size = label;
+    rows.push_back(std::move(row));
     const std::pair<const char*, const gs::GreenSegResult*> others[] = {
-        {"lattice", &lattice}, {"box", &box}, {"box, decimation 2", &decimated}};
+        {"lattice", &lattice},
+        {"box", &box},
+        {"box, decimation 2", &decimated},
+        {"realtime", &real_time}};
     for (const auto& [name, other] : others)
       std::cerr << kTool << ": " << label << ": " << labelsDiffering(*other, organized) << " of "
                 << organized.valid_points << " valid points labelled differently by the " << name
@@ -447,6 +467,7 @@ struct Ratios {
   double lattice = kNaN;     ///< organized total / lattice total
   double box = kNaN;         ///< organized total / box total
   double decimated = kNaN;   ///< organized total / box, decimation 2 total
+  double realtime = kNaN;    ///< organized total / realtime total
   double voxel = kNaN;       ///< kd-tree reference total / voxel total
 };
 
@@ -468,6 +489,7 @@ Ratios ratiosOf(const std::vector<Row>& rows, const std::string& size) {
   r.lattice = over(total("organized"), total("lattice"));
   r.box = over(total("organized"), total("box"));
   r.decimated = over(total("organized"), total("box, decimation 2"));
+  r.realtime = over(total("organized"), total("realtime"));
   r.voxel = over(total("kdtree reference"), total("voxel"));
   return r;
 }
@@ -487,16 +509,16 @@ void printTables(std::ostream& out, const Settings& settings, const std::vector<
 
   out << "| size | points | valid | base ground | exact pass | labels organized != kdtree | "
          "labels lattice != organized | labels box != organized | labels box, decimation 2 != "
-         "organized | fx | fy | cx | cy |\n"
-         "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+         "organized | labels realtime != organized | fx | fy | cx | cy |\n"
+         "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const FrameFacts& f : facts) {
     const auto& d = f.frame->depth;
     out << "| " << f.frame->size.text() << (f.frame->real ? " (real)" : "") << " | "
         << f.frame->camera->size() << " | " << f.valid << " | " << f.base_ground << " | " << f.exact
         << " | " << (f.labels_differing ? std::to_string(*f.labels_differing) : std::string("-"))
         << " | " << f.lattice_differing << " | " << f.box_differing << " | "
-        << f.decimated_differing << " | " << number(d.fx) << " | " << number(d.fy) << " | "
-        << number(d.cx) << " | " << number(d.cy) << " |\n";
+        << f.decimated_differing << " | " << f.realtime_differing << " | " << number(d.fx) << " | "
+        << number(d.fy) << " | " << number(d.cx) << " | " << number(d.cy) << " |\n";
   }
 
   out << "\n| size | path | frames |";
@@ -518,14 +540,14 @@ void printTables(std::ostream& out, const Settings& settings, const std::vector<
   out << "\n| size | kdtree reference / organized | naive PCL / organized | organized "
          "local_surface / IntegralImage COVARIANCE_MATRIX | organized local_surface / "
          "IntegralImage AVERAGE_3D_GRADIENT | organized / floor | organized / lattice | "
-         "organized / box | organized / box, decimation 2 | kdtree reference / voxel "
-         "|\n|---|---|---|---|---|---|---|---|---|---|\n";
+         "organized / box | organized / box, decimation 2 | organized / realtime | kdtree "
+         "reference / voxel |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const FrameFacts& f : facts) {
     const Ratios r = ratiosOf(rows, f.frame->size.text());
     out << "| " << r.size << " | " << times(r.reference) << " | " << times(r.naive) << " | "
         << times(r.covariance) << " | " << times(r.gradient) << " | " << times(r.floor) << " | "
         << times(r.lattice) << " | " << times(r.box) << " | " << times(r.decimated) << " | "
-        << times(r.voxel) << " |\n";
+        << times(r.realtime) << " | " << times(r.voxel) << " |\n";
   }
 }
 
@@ -560,6 +582,7 @@ void printJson(std::ostream& out, const Settings& settings, const std::vector<Fr
          {"lattice_labels_differing", f.lattice_differing},
          {"box_labels_differing", f.box_differing},
          {"box_decimation_2_labels_differing", f.decimated_differing},
+         {"realtime_labels_differing", f.realtime_differing},
          {"intrinsics", {{"fx", d.fx}, {"fy", d.fy}, {"cx", d.cx}, {"cy", d.cy}}}});
   }
   json["rows"] = nlohmann::ordered_json::array();
@@ -592,6 +615,7 @@ void printJson(std::ostream& out, const Settings& settings, const std::vector<Fr
          {"organized_over_lattice", finite(r.lattice)},
          {"organized_over_box", finite(r.box)},
          {"organized_over_box_decimation_2", finite(r.decimated)},
+         {"organized_over_realtime", finite(r.realtime)},
          {"kdtree_reference_over_voxel", finite(r.voxel)}});
   }
   out << json.dump(2) << std::endl;
@@ -772,6 +796,10 @@ int run(int argc, char** argv) {
     size_rows.push_back(pipelineRow(settings, frame, gs::SearchMethod::kBox, gs::Method::kGreenSeg,
                                     settings.repeat, decimated, 1, 2));
     fact.decimated_differing = labelsDiffering(decimated, organized);
+    progress(size, "realtime", settings.repeat);
+    gs::GreenSegResult real_time;
+    size_rows.push_back(realTimeRow(settings, frame, settings.repeat, real_time));
+    fact.realtime_differing = labelsDiffering(real_time, organized);
     progress(size, "voxel", settings.repeat);
     gs::GreenSegResult voxel;
     size_rows.push_back(pipelineRow(settings, frame, gs::SearchMethod::kVoxel,

@@ -124,11 +124,19 @@ const OptionSpec kProfileOption{
     "components, density, raised rule: docs/profiles.md); -config and the flags below go on top",
     "paper"};
 
+const OptionSpec kRealTimeOption{
+    "-realtime", "",
+    "the real-time path on top of the profile: -search box -decimation 2 "
+    "-decimation_boundary 1 -box_passes 2 (README \"Real time\"); -config and the flags below "
+    "go on top",
+    ""};
+
 }  // namespace
 
 std::vector<OptionSpec> parameterOptions(const GreenSegParameters& defaults) {
   std::vector<OptionSpec> options{
       kProfileOption,
+      kRealTimeOption,
       {"-config", "F.yaml",
        "parameters from a YAML file (the keys below), applied before the flags", ""}};
   std::vector<YamlEntry> entries;
@@ -150,6 +158,7 @@ bool parseParameterOptions(const Arguments& arguments, GreenSegParameters& param
     }
     parameters = profileParameters(chosen);
   }
+  if (arguments.has("-realtime")) parameters = realTimeParameters(parameters);
   if (const auto config = arguments.value("-config")) {
     if (!loadParameters(*config, parameters, error)) return false;
   }

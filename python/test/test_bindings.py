@@ -63,6 +63,22 @@ def test_keyword_parameters_are_the_tools_flags(tmp_path, learn0):
     assert not np.array_equal(result.labels, default.labels)
 
 
+def test_realtime_is_the_tools_realtime_and_keywords_go_on_top(tmp_path, learn0):
+    points, _, transform = learn0
+    out = tmp_path / "out.pcd"
+    tool("pcl_greenseg", LEARN0, str(out), "-transform", ",".join(f"{v:.6f}" for v in transform.ravel()),
+         "-realtime")
+    _, tool_labels = gs.read_pcd(str(out))
+    fast = gs.Pipeline(extrinsics=transform, realtime=True)
+    assert "decimation: 2" in fast.parameters and "search: box" in fast.parameters
+    result = fast.segment(points)
+    assert "upsampling" in result.timings  # decimated
+    assert np.array_equal(result.labels, tool_labels.astype(np.uint8))
+    full = gs.Pipeline(extrinsics=transform, realtime=True, decimation=1)
+    assert "decimation: 1" in full.parameters and "search: box" in full.parameters
+    assert "decimation: 1" in gs.Pipeline(realtime=False).parameters
+
+
 def test_numpy_scalars_are_keyword_values_like_python_numbers(learn0):
     points, _, transform = learn0
     python = gs.Pipeline(extrinsics=transform, kappa_max=0.0625, n_neighbors=40,

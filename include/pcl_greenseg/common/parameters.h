@@ -172,6 +172,13 @@ enum class Profile {
 /// The parameters of a profile (everything else as GreenSegParameters()).
 GreenSegParameters profileParameters(Profile profile);
 
+/// The real-time path (issue 18, README "Real time"): `p` with search = box, decimation 2,
+/// decimation_boundary 1 and box_passes 2, everything else as it was. The combination that
+/// holds the truth bars against the exact organized path on the 45 mOSD learn frames and
+/// the 4 x 4 greenhouse trials (mean IoU within 0.005, missed obstacles at most 0.2 points
+/// above it) at 2.5 / 9.5 ms a 320x240 / 640x480 frame; its labels are not the exact path's.
+GreenSegParameters realTimeParameters(GreenSegParameters p);
+
 /// Checks ranges and consistency; returns an empty string when valid, otherwise one line
 /// naming the offending parameter.
 std::string validate(const GreenSegParameters& parameters);
