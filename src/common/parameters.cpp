@@ -127,11 +127,12 @@ GreenSegParameters realTimeParameters(GreenSegParameters p) {
   p.search = SearchMethod::kBox;
   p.decimation = 2;
   // Stems and edges too thin for a sample decide on their own spheres: the trials' missed
-  // obstacles within 0.2 points of the exact path's (0.35 % against 0.10 % on rows without).
+  // obstacles within 0.2 points of the exact path's (rows 0.24 %, without the test 0.35 %,
+  // the exact path 0.10 %).
   p.decimation_boundary = 1;
   // Two rounds of the box boundary pass, not eight: the rounds after the second reject
   // ground beside the rejected points of the ones before, and the boundary test already
-  // decides those pixels on their own spheres (turn's mean IoU 0.531 against 0.511).
+  // decides those pixels on their own spheres (turn's mean IoU 0.530 against 0.510).
   p.box_passes = 2;
   return p;
 }
