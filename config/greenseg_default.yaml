@@ -47,6 +47,7 @@ density_fill: 0.0                   # organized: |N_i| needs min(n_neighbors, th
 search: auto                        # auto | organized | kdtree | lattice | box | voxel: neighbours for Eqs. 10-19: image grid (organized, exact), its lattice or depth-gated boxes (real time), kd-tree (the reference) or 1 cm voxels (fast, any cloud)
 box_boundary: 1                     # [pixels] search = box: points this near a label change take a finer sphere (boxed: sampled, sampled: exact); 0 = off
 box_passes: 8                       # search = box: rounds of the box_boundary pass (each takes the neighbours of the points the last one turned); 8 = closest to the exact labels, 4 = same missed obstacles, higher mean IoU
+box_reject_passes: 8                # search = box: of those rounds, how many also put in question the ground beside a point a sphere rejected (later ones only the rejected points beside new ground); 2 in -realtime
 decimation: 1                       # [pixels] organized clouds: Eqs. 3-21 on every S-th pixel (1, 2 and 6 on all), labels carried to the rest by the nearest sample; 1 = every pixel
 decimation_rows: 4                  # [lattice rows] decimation > 1: rejected base ground whose disk spans fewer lattice rows takes its sphere on every pixel (the far floor); 0 = off
 decimation_boundary: 0              # decimation > 1: 1 = a pixel beside a sample that is not ground decides on its own sphere (thin stems; fewer missed obstacles, slower); 0 = off

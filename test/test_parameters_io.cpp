@@ -212,6 +212,11 @@ TEST(ParametersIo, TheBoxPassesAreOneToSixtyFour) {
   expectIntegerRange(&GreenSegParameters::box_passes, "box_passes", 8, {1, 4, 64}, {0, 65});
 }
 
+TEST(ParametersIo, TheBoxRejectPassesAreOneToSixtyFour) {
+  expectIntegerRange(&GreenSegParameters::box_reject_passes, "box_reject_passes", 8, {1, 2, 64},
+                     {0, 65});
+}
+
 TEST(ParametersIo, TheDecimationIsOneToFour) {
   expectIntegerRange(&GreenSegParameters::decimation, "decimation", 1, {1, 2, 4}, {0, 5});
   expectIntegerRange(&GreenSegParameters::decimation_rows, "decimation_rows", 4, {0, 4, 64},

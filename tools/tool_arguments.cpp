@@ -127,7 +127,7 @@ const OptionSpec kProfileOption{
 const OptionSpec kRealTimeOption{
     "-realtime", "",
     "the real-time path on top of the profile: -search box -decimation 2 "
-    "-decimation_boundary 1 -box_passes 2 (README \"Real time\"); -config and the flags below "
+    "-decimation_boundary 1 -box_reject_passes 2 (README \"Real time\"); -config and the flags "
     "go on top",
     ""};
 

@@ -83,6 +83,8 @@ std::string validate(const GreenSegParameters& p) {
     return describe("box_boundary", p.box_boundary, "in [0, 8] pixels (0 = off)");
   if (p.box_passes < 1 || p.box_passes > 64)
     return describe("box_passes", p.box_passes, "in [1, 64]");
+  if (p.box_reject_passes < 1 || p.box_reject_passes > 64)
+    return describe("box_reject_passes", p.box_reject_passes, "in [1, 64]");
   if (p.decimation < 1 || p.decimation > 4)
     return describe("decimation", p.decimation, "in [1, 4] (1 = every pixel)");
   if (p.decimation_rows < 0 || p.decimation_rows > 64)
@@ -130,10 +132,11 @@ GreenSegParameters realTimeParameters(GreenSegParameters p) {
   // obstacles within 0.2 points of the exact path's (rows 0.24 %, without the test 0.35 %,
   // the exact path 0.10 %).
   p.decimation_boundary = 1;
-  // Two rounds of the box boundary pass, not eight: the rounds after the second reject
-  // ground beside the rejected points of the ones before, and the boundary test already
-  // decides those pixels on their own spheres (turn's mean IoU 0.530 against 0.510).
-  p.box_passes = 2;
+  // The box boundary pass rejects ground beside newly rejected points for two rounds, not
+  // eight: the later rejections fall where the boundary test already decides the pixels on
+  // their own spheres (turn's mean IoU 0.530 against 0.510). Its later rounds still give
+  // back the ground beside points a sphere accepted (learn frames 0.913 against 0.909).
+  p.box_reject_passes = 2;
   return p;
 }
 

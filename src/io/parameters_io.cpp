@@ -174,6 +174,10 @@ const Field kFields[] = {
      "search = box: rounds of the box_boundary pass (each takes the neighbours of the points "
      "the last one turned); 8 = closest to the exact labels, 4 = same missed obstacles, higher "
      "mean IoU"},
+    {"box_reject_passes", &P::box_reject_passes,
+     "search = box: of those rounds, how many also put in question the ground beside a point "
+     "a sphere rejected (later ones only the rejected points beside new ground); 2 in "
+     "-realtime"},
     {"decimation", &P::decimation,
      "[pixels] organized clouds: Eqs. 3-21 on every S-th pixel (1, 2 and 6 on all), labels "
      "carried to the rest by the nearest sample; 1 = every pixel"},

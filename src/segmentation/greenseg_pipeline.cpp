@@ -737,7 +737,8 @@ void GreenSegPipeline::refineBoxBoundary(GreenSegResult& result) const {
     ws.boundary.clear();
     for (const auto i : *ws.refined) {
       const std::uint8_t other = opposite(ws.boundary_state[i]);
-      if (other == kNone) continue;
+      // After box_reject_passes rounds a rejected point no longer questions its ground.
+      if (other == kNone || (other == kCandidate && pass + 1 >= p.box_reject_passes)) continue;
       forSquare(i, [&](pcl::index_t j) {
         if (ws.boundary_state[j] == other) ws.boundary.push_back(j);
         return false;

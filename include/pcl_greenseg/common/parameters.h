@@ -139,6 +139,13 @@ struct GreenSegParameters {
   /// fewer frames at the agreement bar, and is hardly faster (0-4 ms a greenhouse frame;
   /// docs/box.md, "Fewer rounds").
   int box_passes = 8;
+  /// search = box: of those rounds, the first this many also put in question the ground
+  /// beside a point a sphere rejected; the later ones go on only from the points a sphere
+  /// turned to ground (their rejected neighbours take a finer sphere). 8 (with box_passes
+  /// 8): every round both ways. -realtime takes 2: with the decimation boundary test, the
+  /// later rejections cost the trials' mean IoU (turn 0.510 against 0.530) while the ground
+  /// they give back keeps the learn frames' (0.913 against 0.909 with 2 rounds in all).
+  int box_reject_passes = 8;
   /// [pixels] S: organized clouds run Eqs. 3-21 (plane and verification) on a lattice of
   /// every S-th pixel in both directions (a 640x480 frame on 320x240 for S = 2), whose
   /// labels every base ground pixel then takes from its nearest base ground sample
@@ -173,7 +180,7 @@ enum class Profile {
 GreenSegParameters profileParameters(Profile profile);
 
 /// The real-time path (issue 18, README "Real time"): `p` with search = box, decimation 2,
-/// decimation_boundary 1 and box_passes 2, everything else as it was. The combination that
+/// decimation_boundary 1 and box_reject_passes 2, everything else as it was. The combination that
 /// holds the truth bars against the exact organized path on the 45 mOSD learn frames and
 /// the 4 x 4 greenhouse trials (mean IoU within 0.005, missed obstacles at most 0.2 points
 /// above it) at 2.5 / 9.8 ms a 320x240 / 640x480 frame (bench, one core); its labels are
