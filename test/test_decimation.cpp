@@ -318,36 +318,6 @@ TEST(RealTimeParameters, SetTheRealTimePathAndKeepTheProfile) {
   EXPECT_EQ(validate(p), "");
 }
 
-TEST(DecimatedPipeline, RoundsAfterTheRejectingOnesOnlyGiveGroundBack) {
-  for (const float noise : {0.0F, 0.002F}) {
-    const Cloud camera = renderBoxes(noise);
-    GreenSegParameters two = decimated(SearchMethod::kBox, 2);
-    two.decimation_boundary = 1;
-    two.box_passes = 2;
-    GreenSegParameters later = two;
-    later.box_passes = 8;
-    later.box_reject_passes = 2;
-    const GreenSegResult a = runPipeline(camera, two);
-    const GreenSegResult b = runPipeline(camera, later);
-    std::size_t ground_a = 0, ground_b = 0;
-    for (std::size_t i = 0; i < a.cloud->size(); ++i) {
-      const bool was = (*a.cloud)[i].label == toValue(Label::kGround);
-      const bool is = (*b.cloud)[i].label == toValue(Label::kGround);
-      ground_a += was ? 1 : 0;
-      ground_b += is ? 1 : 0;
-      EXPECT_TRUE(!was || is) << i << " noise " << noise;  // no ground is taken away
-    }
-    EXPECT_GE(ground_b, ground_a) << noise;
-    // With as many rejecting rounds as rounds, it is box_passes alone, bit for bit.
-    later.box_reject_passes = 8;
-    const GreenSegResult c = runPipeline(camera, later);
-    later.box_reject_passes = 64;
-    const GreenSegResult d = runPipeline(camera, later);
-    for (std::size_t i = 0; i < c.cloud->size(); ++i)
-      ASSERT_EQ((*c.cloud)[i].label, (*d.cloud)[i].label) << i;
-  }
-}
-
 TEST(DecimatedPipeline, TheRealTimePathAgreesWithTheExactOrganizedPath) {
   for (const float noise : {0.0F, 0.002F}) {
     const Cloud camera = renderBoxes(noise);

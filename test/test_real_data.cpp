@@ -1,6 +1,6 @@
-// End to end on real frames nobody here made: the labelled Kinect table-top scene learn0 of
-// the mOSD data (bundled in data/mosd with its calibrated mount). Thresholds sit a margin
-// below what the reference path measures (README, "Measured on real data").
+// End to end on real frames nobody here made: the labelled Kinect table-top scenes learn0 and
+// learn33 of the mOSD data (bundled in data/mosd with their calibrated mounts). Thresholds sit
+// a margin below what the reference path measures (README, "Measured on real data").
 
 #include <gtest/gtest.h>
 
@@ -8,6 +8,8 @@
 #include <map>
 #include <string>
 
+#include "pcl_greenseg/common/labels.h"
+#include "pcl_greenseg/common/parameters.h"
 #include "pcl_greenseg/evaluation/evaluation.h"
 #include "pcl_greenseg/io/extrinsics.h"
 #include "pcl_greenseg/io/pcd_io.h"
@@ -147,6 +149,40 @@ TEST(RealData, DecimationTwoKeepsLearn0sScores) {
   const GreenSegResult threaded = run(SearchMethod::kBox, 2, 2);
   for (std::size_t i = 0; i < exact.cloud->size(); ++i)
     ASSERT_EQ((*threaded.cloud)[i].label, (*decimated.cloud)[i].label) << i;
+}
+
+TEST(RealData, RoundsAfterTheRejectingOnesGiveLearn33sTableBack) {
+  // -realtime's box_reject_passes 2 (docs/decimation.md, "-realtime"): on learn33 the
+  // rounds after the second give back table that two rounds in all leave rejected, where
+  // eight rounds both ways reject more of it.
+  const Frame frame = loadFrame("learn33.pcd");
+  const auto run = [&frame](int passes, int reject_passes) {
+    GreenSegParameters parameters = realTimeParameters(GreenSegParameters());
+    parameters.box_passes = passes;
+    parameters.box_reject_passes = reject_passes;
+    GreenSegPipeline pipeline(parameters);
+    pipeline.setExtrinsics(frame.extrinsics.cast<float>());
+    GreenSegResult result;
+    pipeline.compute(frame.cloud, result);
+    return result;
+  };
+  const GreenSegResult two = run(2, 2), realtime = run(8, 2), both_ways = run(8, 8);
+  const auto ground = [](const GreenSegResult& result, std::size_t i) {
+    return (*result.cloud)[i].label == toValue(Label::kGround);
+  };
+  std::size_t given_back = 0;
+  for (std::size_t i = 0; i < two.cloud->size(); ++i) {
+    ASSERT_TRUE(!ground(two, i) || ground(realtime, i)) << i;  // no ground is taken away
+    given_back += ground(realtime, i) && !ground(two, i) ? 1 : 0;
+  }
+  EXPECT_GT(given_back, 100U);
+  EXPECT_LT(both_ways.label_counts[toValue(Label::kGround)],
+            realtime.label_counts[toValue(Label::kGround)]);
+  EXPECT_GT(score(frame, realtime).mean().iou, score(frame, two).mean().iou);
+  // As many rejecting rounds as rounds, or more: every round both ways, bit for bit.
+  const GreenSegResult more = run(8, 64);
+  for (std::size_t i = 0; i < more.cloud->size(); ++i)
+    ASSERT_EQ((*more.cloud)[i].label, (*both_ways.cloud)[i].label) << i;
 }
 
 }  // namespace
