@@ -109,10 +109,12 @@ class LabelUpsampler {
   std::int64_t nearestSample(const PointCloud& cloud, const Eigen::Vector3f& point, int i0, int i1,
                              int j0, int j1) const;
 
-  /// Any sample of lattice pixels i0..i1 x j0..j1 (clamped) labelled neither ground nor
-  /// unknown.
-  bool cellChanges(const pcl::PointCloud<pcl::PointXYZL>& samples, int i0, int i1, int j0,
-                   int j1) const;
+  /// nearestSample over a cell, i1 <= i0 + 1 and j1 <= j0 + 1 inside the lattice, unrolled.
+  std::int64_t nearestInCell(const PointT* points, std::size_t width, const Eigen::Vector3f& point,
+                             int i0, int i1, int j0, int j1) const;
+  /// cell_changes_ for the cells of lattice row j: whether any sample of lattice pixels
+  /// i..i+1 x j..j+1 (clamped) is labelled neither ground nor unknown.
+  void readCellChanges(const pcl::PointCloud<pcl::PointXYZL>& samples, int j);
   /// The label pixel (u, v) at p takes on its own sphere; writes its surface.
   Label boundaryVerdict(int u, int v, const Eigen::Vector3f& p, const GroundPlane& plane,
                         pcl::Normal& normal, float& rho, std::uint32_t& count) const;
@@ -121,6 +123,7 @@ class LabelUpsampler {
   BoundaryTest boundary_;
   std::uint32_t lattice_width_ = 0, lattice_height_ = 0;
   std::vector<std::uint8_t> sample_is_ground_;  ///< per lattice pixel
+  std::vector<std::uint8_t> cell_changes_;      ///< per cell of the current lattice row
 };
 
 }  // namespace pcl_greenseg

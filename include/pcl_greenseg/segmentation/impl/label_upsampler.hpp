@@ -77,17 +77,49 @@ std::int64_t LabelUpsampler<PointT>::nearestSample(const PointCloud& cloud,
 }
 
 template <typename PointT>
-bool LabelUpsampler<PointT>::cellChanges(const pcl::PointCloud<pcl::PointXYZL>& samples, int i0,
-                                         int i1, int j0, int j1) const {
-  i1 = std::min(i1, static_cast<int>(lattice_width_) - 1);
-  j1 = std::min(j1, static_cast<int>(lattice_height_) - 1);
-  const auto ground = toValue(Label::kGround), unknown = toValue(Label::kUnknown);
-  for (int j = j0; j <= j1; ++j)
-    for (int i = i0; i <= i1; ++i) {
-      const auto label = samples[static_cast<std::size_t>(j) * lattice_width_ + i].label;
-      if (label != ground && label != unknown) return true;
+std::int64_t LabelUpsampler<PointT>::nearestInCell(const PointT* points, std::size_t width,
+                                                   const Eigen::Vector3f& point, int i0, int i1,
+                                                   int j0, int j1) const {
+  // nearestSample's search over i0..i1 x j0..j1 (i1 <= i0 + 1, j1 <= j0 + 1, inside the
+  // lattice), in its order, so that ties resolve the same way.
+  const auto S = static_cast<std::size_t>(decimation_);
+  std::int64_t best = -1;
+  float best_distance = std::numeric_limits<float>::infinity();
+  const auto consider = [&](int i, int j) {
+    const std::size_t sample = static_cast<std::size_t>(j) * lattice_width_ + i;
+    if (sample_is_ground_[sample] == 0) return;
+    const float distance =
+        (points[static_cast<std::size_t>(j) * S * width + i * S].getVector3fMap() - point)
+            .squaredNorm();
+    if (distance < best_distance) {
+      best_distance = distance;
+      best = static_cast<std::int64_t>(sample);
     }
-  return false;
+  };
+  consider(i0, j0);
+  if (i1 != i0) consider(i1, j0);
+  if (j1 != j0) {
+    consider(i0, j1);
+    if (i1 != i0) consider(i1, j1);
+  }
+  return best;
+}
+
+template <typename PointT>
+void LabelUpsampler<PointT>::readCellChanges(const pcl::PointCloud<pcl::PointXYZL>& samples,
+                                             int j) {
+  const int j1 = std::min(j + 1, static_cast<int>(lattice_height_) - 1);
+  const auto ground = toValue(Label::kGround), unknown = toValue(Label::kUnknown);
+  const auto changes = [&](std::size_t sample) {
+    const auto label = samples[sample].label;
+    return label != ground && label != unknown;
+  };
+  const std::size_t row0 = static_cast<std::size_t>(j) * lattice_width_;
+  const std::size_t row1 = static_cast<std::size_t>(j1) * lattice_width_;
+  // A column's two samples, then each cell's pair of columns (clamped at the last).
+  for (std::uint32_t i = 0; i < lattice_width_; ++i)
+    cell_changes_[i] = changes(row0 + i) || changes(row1 + i) ? 1 : 0;
+  for (std::uint32_t i = 0; i + 1 < lattice_width_; ++i) cell_changes_[i] |= cell_changes_[i + 1];
 }
 
 template <typename PointT>
@@ -163,31 +195,44 @@ typename LabelUpsampler<PointT>::Counts LabelUpsampler<PointT>::transfer(
   pcl::Normal* const normals_out = normals.data();
   float* const rho_out = rho.data();
   std::uint32_t* const neighbours_out = neighbours.data();
+  PointT* const points = cloud.data();
+  const std::uint8_t* const is_valid = valid.data();
+  const std::size_t width = cloud.width;
+  const int last_i = static_cast<int>(lattice_width_) - 1;
+  const int last_j = static_cast<int>(lattice_height_) - 1;
+  const bool boundary = boundary_.sphere != nullptr;
+  if (boundary) cell_changes_.resize(lattice_width_);
+  // Eq. 6 on a local copy of the plane: through the pointer the compiler reloaded it at
+  // every pixel, the output stores being able to alias it for all it knows.
+  const GroundPlane plane = base.plane != nullptr ? *base.plane : GroundPlane();
+  const GroundPlane* const base_plane = base.plane != nullptr ? &plane : nullptr;
+  const float h_ground = base.h_ground, robot_height = base.robot_height;
+  const HeightReference reference = base.reference;
   for (int v = 0; v < static_cast<int>(cloud.height); ++v) {
-    const int j0 = v / S, j1 = v % S != 0 ? j0 + 1 : j0;
-    if (v % S == 0) readSampleRow(cloud, valid, base, j0 + 2);
-    const std::size_t row = static_cast<std::size_t>(v) * cloud.width;
+    const int j0 = v / S, j1 = v % S != 0 ? std::min(j0 + 1, last_j) : j0;
+    if (v % S == 0) {
+      readSampleRow(cloud, valid, base, j0 + 2);
+      if (boundary) readCellChanges(samples, j0);
+    }
+    const std::size_t row = static_cast<std::size_t>(v) * width;
     // u / S and u % S kept by counting, not divided out at every pixel.
     int i0 = 0, phase = 0;
-    for (int u = 0; u < static_cast<int>(cloud.width); ++u, ++phase) {
+    for (int u = 0; u < static_cast<int>(width); ++u, ++phase) {
       if (phase == S) {
         phase = 0;
         ++i0;
       }
       const std::size_t index = row + static_cast<std::size_t>(u);
-      auto& point = cloud[index];
+      auto& point = points[index];
       const Eigen::Vector3f p = point.getVector3fMap();
-      const Label label = valid[index] == 0 ? Label::kUnknown
-                                            : classifyBase(p, base.plane, base.h_ground,
-                                                           base.robot_height, base.reference);
+      const Label label = is_valid[index] == 0
+                              ? Label::kUnknown
+                              : classifyBase(p, base_plane, h_ground, robot_height, reference);
       std::int64_t k = -1;
-      const int i1 = phase != 0 ? i0 + 1 : i0;
+      const int i1 = phase != 0 ? std::min(i0 + 1, last_i) : i0;
       if (label == Label::kGround) {
         ++counts.base_ground;
-        const std::size_t own = static_cast<std::size_t>(j0) * lattice_width_ + i0;
-        k = i0 == i1 && j0 == j1 && sample_is_ground_[own] != 0
-                ? static_cast<std::int64_t>(own)  // the sample itself
-                : nearestSample(cloud, p, i0, i1, j0, j1);
+        k = nearestInCell(points, width, p, i0, i1, j0, j1);  // the sample itself, if one
         if (k < 0) k = nearestSample(cloud, p, i0 - 1, i1 + 1, j0 - 1, j1 + 1);
         if (k < 0) ++counts.orphans;
       } else if (label != Label::kUnknown) {
@@ -210,8 +255,8 @@ typename LabelUpsampler<PointT>::Counts LabelUpsampler<PointT>::transfer(
       float own_rho = sample_rho[sample];
       std::uint32_t count = sample_neighbours[sample] * scale;
       point.label = sample_points[sample].label;
-      if (point.label == ground && boundary_.sphere != nullptr && (phase != 0 || v % S != 0) &&
-          cellChanges(samples, i0, i0 + 1, j0, j0 + 1)) {
+      if (boundary && point.label == ground && (phase != 0 || v % S != 0) &&
+          cell_changes_[i0] != 0) {
         ++counts.boundary_tested;
         own = *normal;
         point.label = toValue(boundaryVerdict(u, v, p, *base.plane, own, own_rho, count));
