@@ -123,7 +123,7 @@ class Pipeline {
  private:
   std::unique_ptr<gs::python::SegmentationResult> run(const pcl::PointCloud<pcl::PointXYZ>& cloud,
                                                       bool organized) {
-    auto out = std::make_unique<gs::python::SegmentationResult>();
+    auto out = std::make_unique<gs::python::SegmentationResult>(pool_->take(), pool_);
     try {
       py::gil_scoped_release release;  // other Python threads run while a frame is segmented
       pipeline_.compute(cloud, out->result);
@@ -135,6 +135,7 @@ class Pipeline {
   }
 
   gs::GreenSegPipeline pipeline_;
+  std::shared_ptr<gs::python::ResultPool> pool_ = std::make_shared<gs::python::ResultPool>();
   gs::RealSenseDepthAdapter adapter_;
   pcl::PointCloud<pcl::PointXYZ> depth_cloud_;
 };

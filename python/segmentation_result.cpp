@@ -9,6 +9,23 @@ namespace py = pybind11;
 
 namespace pcl_greenseg::python {
 
+ResultBuffers ResultPool::take() {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  if (free_.empty()) return ResultBuffers();
+  ResultBuffers buffers = std::move(free_.back());
+  free_.pop_back();
+  return buffers;
+}
+
+void ResultPool::give(ResultBuffers&& buffers) {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  if (free_.size() < kCapacity) free_.push_back(std::move(buffers));
+}
+
+SegmentationResult::~SegmentationResult() {
+  if (const auto owner = pool.lock()) owner->give(std::move(static_cast<ResultBuffers&>(*this)));
+}
+
 void SegmentationResult::finish(bool organized) {
   const auto& cloud = *result.cloud;
   labels.resize(cloud.size());

@@ -99,6 +99,34 @@ def test_a_pipeline_gives_the_same_labels_every_frame(learn0):
         assert np.array_equal(pipeline.segment(points).labels, first)
 
 
+def test_a_stream_reuses_the_buffers_of_freed_results_and_never_of_held_ones(learn0):
+    points, _, transform = learn0
+    pipeline = gs.Pipeline(extrinsics=transform, realtime=True)
+    address = lambda array: array.__array_interface__["data"][0]
+    held = pipeline.segment(points)
+    held_labels, held_normals = held.labels, held.normals.copy()
+    # Another frame: learn0 with its upper half missing.
+    half = points.copy()
+    half[:240] = np.nan
+    freed = pipeline.segment(half)
+    freed_address = address(freed.points)
+    assert freed_address != address(held.points)
+    assert not np.array_equal(freed.labels, held_labels)
+    del freed  # its buffers go back to the pipeline
+    reused = pipeline.segment(points)
+    assert address(reused.points) == freed_address
+    assert np.array_equal(reused.labels, held_labels)
+    # The held result and its arrays are untouched by the frames after it.
+    assert np.array_equal(held.labels, held_labels)
+    np.testing.assert_array_equal(held.normals, held_normals)
+    # While a result's array lives, the result is not freed and its buffers are not reused.
+    view = reused.labels
+    del reused
+    other = pipeline.segment(half)
+    assert address(other.points) != address(view.base.points)
+    assert np.array_equal(view, held_labels)
+
+
 def test_prepare_heap_changes_no_label_and_can_be_turned_off(tmp_path, learn0):
     # In a process of its own: the heap settings are the whole process's.
     points, _, transform = learn0
