@@ -17,16 +17,20 @@ void GreenSegPipeline::compute(const pcl::PointCloud<PointInT>& input,
   cloud.is_dense = input.is_dense;
   cloud.sensor_origin_ = input.sensor_origin_;
   cloud.sensor_orientation_ = input.sensor_orientation_;
-  cloud.resize(input.size());
   // A cloud whose width x height disagrees with its size is treated as unorganized.
   if (static_cast<std::size_t>(input.width) * input.height != input.size()) {
     cloud.width = static_cast<std::uint32_t>(input.size());
     cloud.height = 1;
   }
+  // Each point written once, as it is made: resize() would first write every new point of
+  // a first frame with the default one (10 MB at 640x480) and then this loop again.
+  auto& points = cloud.points;
+  points.clear();
+  points.reserve(input.size());
   const Eigen::Isometry3f transform = extrinsics_.value_or(Eigen::Isometry3f::Identity());
-  for (std::size_t i = 0; i < input.size(); ++i) {
-    cloud[i].getVector3fMap() = transform * input[i].getVector3fMap();  // Eq. 1
-    cloud[i].label = 0;
+  for (const auto& in : input) {
+    const Eigen::Vector3f p = transform * in.getVector3fMap();  // Eq. 1
+    points.emplace_back(p.x(), p.y(), p.z(), 0U);
   }
   if (extrinsics_) {
     // The written PCD's VIEWPOINT then records where the camera was in base_link.
