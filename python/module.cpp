@@ -104,9 +104,11 @@ class Pipeline {
   std::unique_ptr<gs::python::SegmentationResult> segment(
       const py::array& points, const std::optional<py::array>& extrinsics) {
     // Checked before anything changes: a bad matrix leaves the pipeline's mount as it was.
-    const auto cloud = gs::python::toCloud(points);
-    if (extrinsics) pipeline_.setExtrinsics(gs::python::toExtrinsics(*extrinsics));
-    return run(cloud, points.ndim() == 3);
+    const std::optional<Eigen::Isometry3f> mount =
+        extrinsics ? std::optional(gs::python::toExtrinsics(*extrinsics)) : std::nullopt;
+    gs::python::toCloud(points, input_cloud_);
+    if (mount) pipeline_.setExtrinsics(*mount);
+    return run(input_cloud_, points.ndim() == 3);
   }
 
   std::unique_ptr<gs::python::SegmentationResult> segmentDepth(const py::array& depth,
@@ -137,6 +139,7 @@ class Pipeline {
   gs::GreenSegPipeline pipeline_;
   std::shared_ptr<gs::python::ResultPool> pool_ = std::make_shared<gs::python::ResultPool>();
   gs::RealSenseDepthAdapter adapter_;
+  pcl::PointCloud<pcl::PointXYZ> input_cloud_;  ///< segment()'s points, buffer kept
   pcl::PointCloud<pcl::PointXYZ> depth_cloud_;
 };
 

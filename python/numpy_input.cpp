@@ -1,5 +1,6 @@
 #include "numpy_input.h"
 
+#include "pcl_greenseg/common/process_heap.h"
 #include "pcl_greenseg/io/extrinsics.h"
 
 #include <cmath>
@@ -47,7 +48,7 @@ void raise(const std::string& message) {
   throw py::error_already_set();
 }
 
-pcl::PointCloud<pcl::PointXYZ> toCloud(const py::array& points) {
+void toCloud(const py::array& points, pcl::PointCloud<pcl::PointXYZ>& cloud) {
   const bool organized = points.ndim() == 3;
   if (!(organized || points.ndim() == 2) || points.shape(points.ndim() - 1) != 3)
     raise("points must have shape (H, W, 3) or (N, 3), not " + shapeText(points));
@@ -56,7 +57,8 @@ pcl::PointCloud<pcl::PointXYZ> toCloud(const py::array& points) {
   if (!is_float && !is_double)
     raise("points must be float32 or float64, not " + std::string(py::str(points.dtype())));
   if (!contiguous(points)) raise("points must be C-contiguous (numpy.ascontiguousarray)");
-  pcl::PointCloud<pcl::PointXYZ> cloud;
+  const auto count = static_cast<std::size_t>(points.size() / 3);
+  reserveOnHugePages(cloud.points, count);  // a stream's first frame: few page faults
   if (organized) {
     cloud.resize(static_cast<std::uint32_t>(points.shape(1)),
                  static_cast<std::uint32_t>(points.shape(0)));
@@ -68,7 +70,6 @@ pcl::PointCloud<pcl::PointXYZ> toCloud(const py::array& points) {
   else
     fill<double>(points, cloud);
   cloud.is_dense = false;
-  return cloud;
 }
 
 Eigen::Isometry3f toExtrinsics(const py::array& matrix) {

@@ -16,8 +16,9 @@ void registerError(pybind11::module_& module);
 [[noreturn]] void raise(const std::string& message);
 
 /// An (H, W, 3) organized or (N, 3) unorganized array of float32 or float64 x y z, C-contiguous,
-/// as a PointXYZ cloud (organized H x W, or N x 1). NaN points are kept (no data).
-pcl::PointCloud<pcl::PointXYZ> toCloud(const pybind11::array& points);
+/// into `cloud` as a PointXYZ cloud (organized H x W, or N x 1; its buffer kept from call to
+/// call). NaN points are kept (no data). Raises before `cloud` changes.
+void toCloud(const pybind11::array& points, pcl::PointCloud<pcl::PointXYZ>& cloud);
 
 /// A 4x4 homogeneous or 3x4 [R|t] camera -> base_link transform: finite, last row
 /// (0, 0, 0, 1) for 4x4, R a rotation (validateRotation, as the extrinsics files).

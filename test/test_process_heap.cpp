@@ -10,6 +10,7 @@
 #include <memory>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "pcl_greenseg/common/process_heap.h"
 
@@ -86,6 +87,35 @@ TEST(ProcessHeap, AFramesBufferLiesOnTheAdvisedHeap) {
   buffer.reset();
   // Freed, the memory stays with the process: the same block again, no fresh pages.
   EXPECT_EQ(reinterpret_cast<std::uintptr_t>(allocate().get()), address);
+}
+
+TEST(HugePageAdvice, AReservedFrameBufferIsAdvisedBeforeItIsWritten) {
+#ifdef PCL_GREENSEG_OWN_ALLOCATOR
+  GTEST_SKIP() << "the sanitizer's allocator maps its own memory";
+#endif
+  if (!transparentHugePagesOffered()) GTEST_SKIP() << "no transparent huge pages here";
+  // 16 MiB on the process's own heap (this test does not prepare it): a mapping of its own,
+  // not advised, unless reserveOnHugePages advises it.
+  std::vector<float> buffer;
+  pcl_greenseg::reserveOnHugePages(buffer, 4U << 20);
+  ASSERT_GE(buffer.capacity(), 4U << 20);
+  EXPECT_TRUE(buffer.empty());
+  buffer.resize(4U << 20, 1.0F);
+  const Mapping mapping = mappingOf(buffer.data() + (2U << 20));
+  EXPECT_TRUE(mapping.found);
+  EXPECT_TRUE(mapping.huge_advised);
+  // A frame that fits keeps the block and what it holds.
+  const float* block = buffer.data();
+  pcl_greenseg::reserveOnHugePages(buffer, 1U << 20);
+  EXPECT_EQ(buffer.data(), block);
+  EXPECT_EQ(buffer.size(), 4U << 20);
+  EXPECT_EQ(buffer.back(), 1.0F);
+}
+
+TEST(HugePageAdvice, NothingWithoutAWholeHugePage) {
+  EXPECT_FALSE(pcl_greenseg::adviseHugePages(nullptr, 8U << 20));
+  std::vector<char> small(1U << 20);
+  EXPECT_FALSE(pcl_greenseg::adviseHugePages(small.data(), small.size()));
 }
 
 }  // namespace

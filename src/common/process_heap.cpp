@@ -3,9 +3,11 @@
 #include <cstdint>
 #include <cstdlib>
 
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
 #if defined(__linux__) && defined(__GLIBC__)
 #include <malloc.h>
-#include <sys/mman.h>
 #include <unistd.h>
 #endif
 
@@ -34,6 +36,21 @@ bool prepareProcessHeap() {
   std::free(probe);
   return advised;
 #else
+  return false;
+#endif
+}
+
+bool adviseHugePages(const void* begin, std::size_t bytes) {
+#if defined(__linux__)
+  constexpr std::uintptr_t kHugePage = 2U << 20;
+  const auto first = reinterpret_cast<std::uintptr_t>(begin);
+  const std::uintptr_t from = (first + kHugePage - 1) & ~(kHugePage - 1);
+  const std::uintptr_t to = (first + bytes) & ~(kHugePage - 1);
+  if (begin == nullptr || to <= from) return false;
+  return madvise(reinterpret_cast<void*>(from), to - from, MADV_HUGEPAGE) == 0;
+#else
+  (void)begin;
+  (void)bytes;
   return false;
 #endif
 }

@@ -10,6 +10,7 @@
 #include <pcl/common/point_tests.h>
 #include <pcl/point_types.h>
 
+#include "pcl_greenseg/common/process_heap.h"
 #include "pcl_greenseg/features/box_local_surface_estimation.h"
 #include "pcl_greenseg/features/full_resolution_sphere_refinement.h"
 #include "pcl_greenseg/features/halo_surface_refinement.h"
@@ -271,6 +272,11 @@ void GreenSegPipeline::run(GreenSegResult& result, double transform_ms) const {
   result.method = toString(method_);
   const bool decimated = method_ == Method::kGreenSeg && p.decimation > 1 && cloud->height > 1 &&
                          p.search != SearchMethod::kKdTree && p.search != SearchMethod::kVoxel;
+  // Every path writes one normal, rho and |N_i| per point: a first frame's blocks are
+  // advised for huge pages before anything writes them (process_heap.h).
+  reserveOnHugePages(result.normals->points, n);
+  reserveOnHugePages(result.rho, n);
+  reserveOnHugePages(result.neighbours, n);
   if (!decimated) result.rho.assign(n, kNaN);  // the upsampler writes every pixel's itself
   // No local surface for a point the verification stage does not reach; when it runs, its
   // estimator writes every point's (one pass over the frame instead of two).

@@ -1,5 +1,7 @@
 #pragma once
 
+#include <cstddef>
+
 namespace pcl_greenseg {
 
 /// Prepares the heap of a process for frames (Linux with glibc; elsewhere nothing). Every
@@ -15,5 +17,24 @@ namespace pcl_greenseg {
 /// Memory is only committed where it is touched. Set PCL_GREENSEG_PLAIN_HEAP=1 to skip.
 /// Returns true when the huge-page advice was taken.
 bool prepareProcessHeap();
+
+/// Advises the whole 2 MiB pages inside [begin, begin + bytes) for transparent huge pages
+/// (MADV_HUGEPAGE, Linux; elsewhere nothing). For memory that nothing has touched yet: its
+/// first touch then faults in 2 MiB at a time instead of 4 KiB. False when nothing was
+/// advised (too small, not Linux, or the kernel refused).
+bool adviseHugePages(const void* begin, std::size_t bytes);
+
+/// Reserves room for n elements in `buffer` (a std::vector) and, when that takes a new
+/// block, advises the block for huge pages before anything is written to it: a first
+/// frame's large buffers then cost a few page faults whatever heap the process has
+/// (Python's default included; prepareProcessHeap does the same for the whole heap of a
+/// tool). On a VM of 2026 a 4 KiB fault cost about 10 us: 2,400 of them for one 640x480
+/// cloud. Nothing when `buffer` holds n already (every frame after the first).
+template <typename Vector>
+void reserveOnHugePages(Vector& buffer, std::size_t n) {
+  if (buffer.capacity() >= n) return;
+  buffer.reserve(n);
+  adviseHugePages(buffer.data(), n * sizeof(typename Vector::value_type));
+}
 
 }  // namespace pcl_greenseg

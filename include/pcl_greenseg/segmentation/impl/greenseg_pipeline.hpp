@@ -2,6 +2,7 @@
 
 #include <chrono>
 
+#include "pcl_greenseg/common/process_heap.h"
 #include "pcl_greenseg/segmentation/greenseg_pipeline.h"
 
 namespace pcl_greenseg {
@@ -26,7 +27,7 @@ void GreenSegPipeline::compute(const pcl::PointCloud<PointInT>& input,
   // a first frame with the default one (10 MB at 640x480) and then this loop again.
   auto& points = cloud.points;
   points.clear();
-  points.reserve(input.size());
+  reserveOnHugePages(points, input.size());
   const Eigen::Isometry3f transform = extrinsics_.value_or(Eigen::Isometry3f::Identity());
   for (const auto& in : input) {
     const Eigen::Vector3f p = transform * in.getVector3fMap();  // Eq. 1
