@@ -1,6 +1,7 @@
 // The pcl_greenseg Python module: the same pipeline, adapter, bag reader and evaluation as
 // the C++ library and tools, in numpy terms (README "Python").
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 
@@ -103,6 +104,7 @@ class Pipeline {
 
   std::unique_ptr<gs::python::SegmentationResult> segment(
       const py::array& points, const std::optional<py::array>& extrinsics) {
+    const auto frame = lockFrame();
     // Checked before anything changes: a bad matrix leaves the pipeline's mount as it was.
     const std::optional<Eigen::Isometry3f> mount =
         extrinsics ? std::optional(gs::python::toExtrinsics(*extrinsics)) : std::nullopt;
@@ -113,6 +115,7 @@ class Pipeline {
 
   std::unique_ptr<gs::python::SegmentationResult> segmentDepth(const py::array& depth,
                                                                const py::handle& intrinsics) {
+    const auto frame = lockFrame();
     adapter_.setIntrinsics(intrinsicsFrom(intrinsics));
     const gs::DepthImage image = gs::python::toDepthImage(depth);
     std::string error;
@@ -123,6 +126,16 @@ class Pipeline {
   gs::GreenSegParameters getParameters() const { return pipeline_.getParameters(); }
 
  private:
+  /// One frame at a time, whichever Python thread calls: the GIL is released while a frame
+  /// is segmented, and the pipeline's buffers and the input clouds here are one frame's.
+  /// Waits without the GIL, which the thread holding the lock needs to finish its frame.
+  std::unique_lock<std::mutex> lockFrame() {
+    std::unique_lock<std::mutex> lock(frame_mutex_, std::defer_lock);
+    const py::gil_scoped_release release;
+    lock.lock();
+    return lock;
+  }
+
   std::unique_ptr<gs::python::SegmentationResult> run(const pcl::PointCloud<pcl::PointXYZ>& cloud,
                                                       bool organized) {
     auto out = std::make_unique<gs::python::SegmentationResult>(pool_->take(), pool_);
@@ -136,6 +149,7 @@ class Pipeline {
     return out;
   }
 
+  std::mutex frame_mutex_;
   gs::GreenSegPipeline pipeline_;
   std::shared_ptr<gs::python::ResultPool> pool_ = std::make_shared<gs::python::ResultPool>();
   gs::RealSenseDepthAdapter adapter_;
@@ -312,7 +326,8 @@ PYBIND11_MODULE(pcl_greenseg, m) {
 
   py::class_<Pipeline>(
       m, "Pipeline",
-      "A pipeline kept from frame to frame (buffers reused: use it for streams).\n"
+      "A pipeline kept from frame to frame (buffers reused: use it for streams). Threads may\n"
+      "share one: it segments one frame at a time (others wait, without the GIL).\n"
       "Keywords: the parameter names of config/greenseg_default.yaml; realtime=True\n"
       "starts from the real-time path (the tools' -realtime).")
       .def(py::init<const std::string&, const std::string&, const std::optional<py::array>&,

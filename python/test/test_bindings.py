@@ -127,6 +127,31 @@ def test_a_stream_reuses_the_buffers_of_freed_results_and_never_of_held_ones(lea
     assert np.array_equal(view, held_labels)
 
 
+def test_threads_sharing_a_pipeline_get_each_frame_right(learn0):
+    import threading
+    points, _, transform = learn0
+    half = points.copy()
+    half[:240] = np.nan
+    expected = {}
+    for name, frame in (("full", points), ("half", half)):
+        expected[name] = gs.Pipeline(extrinsics=transform, realtime=True).segment(frame).labels.copy()
+    assert not np.array_equal(expected["full"], expected["half"])
+    shared = gs.Pipeline(extrinsics=transform, realtime=True)
+    wrong = []
+
+    def stream(name, frame):
+        for _ in range(6):
+            if not np.array_equal(shared.segment(frame).labels, expected[name]):
+                wrong.append(name)
+
+    threads = [threading.Thread(target=stream, args=(n, f)) for n, f in (("full", points), ("half", half))]
+    for thread in threads:
+        thread.start()
+    for thread in threads:
+        thread.join()
+    assert wrong == []
+
+
 def test_prepare_heap_changes_no_label_and_can_be_turned_off(tmp_path, learn0):
     # In a process of its own: the heap settings are the whole process's.
     points, _, transform = learn0
