@@ -25,7 +25,7 @@ What each side is given and timed, from the same float32 points of a frame:
   both range filters, the result's arrays): the exact organized path (the default),
   `search="box", decimation=2`, and `realtime=True` (the tools' -realtime: that with the
   boundary test and two rejecting box passes); the Python call is timed, binding
-  included (a new result's arrays every frame), and the C++ pipeline's own time
+  included (the Pipeline reuses the buffers of freed results), and the C++ pipeline's own time
   (result.timings["total"], what pcl_greenseg -json reports) is printed beside it.
 The process keeps Python's own heap, as the authors' node runs; --prepare_heap gives it,
 before the frames are read, the heap every pcl_greenseg tool prepares (gs.prepare_heap():

@@ -49,6 +49,15 @@ ConfusionMatrix score(const Frame& frame, const GreenSegResult& result) {
   return matrix;
 }
 
+/// One frame of a fresh pipeline with `parameters` on the frame's calibrated mount.
+GreenSegResult segment(const Frame& frame, const GreenSegParameters& parameters) {
+  GreenSegPipeline pipeline(parameters);
+  pipeline.setExtrinsics(frame.extrinsics.cast<float>());
+  GreenSegResult result;
+  pipeline.compute(frame.cloud, result);
+  return result;
+}
+
 TEST(RealData, GreenSegOnMosdLearn0FindsTheTableAndMissesNoObject) {
   const Frame frame = loadFrame("learn0.pcd");
   ASSERT_EQ(frame.cloud.width, 640U);
@@ -121,11 +130,7 @@ TEST(RealData, DecimationTwoKeepsLearn0sScores) {
     parameters.search = search;
     parameters.decimation = decimation;
     parameters.frame_threads = frame_threads;
-    GreenSegPipeline pipeline(parameters);
-    pipeline.setExtrinsics(frame.extrinsics.cast<float>());
-    GreenSegResult result;
-    pipeline.compute(frame.cloud, result);
-    return result;
+    return segment(frame, parameters);
   };
   const GreenSegResult exact = run(SearchMethod::kOrganized, 1, 1);
   const GreenSegResult decimated = run(SearchMethod::kBox, 2, 1);
@@ -160,11 +165,7 @@ TEST(RealData, RoundsAfterTheRejectingOnesGiveLearn33sTableBack) {
     GreenSegParameters parameters = realTimeParameters(GreenSegParameters());
     parameters.box_passes = passes;
     parameters.box_reject_passes = reject_passes;
-    GreenSegPipeline pipeline(parameters);
-    pipeline.setExtrinsics(frame.extrinsics.cast<float>());
-    GreenSegResult result;
-    pipeline.compute(frame.cloud, result);
-    return result;
+    return segment(frame, parameters);
   };
   const GreenSegResult two = run(2, 2), realtime = run(8, 2), both_ways = run(8, 8);
   const auto ground = [](const GreenSegResult& result, std::size_t i) {

@@ -36,12 +36,23 @@ class RangeFilter : public pcl::FilterIndices<PointT> {
   void setDistanceReference(DistanceReference reference) { reference_ = reference; }
 
   /// The distance the Table 2 limits apply to, for one base_link point.
-  float cameraDistance(const Eigen::Vector3f& p) const;
+  float cameraDistance(const Eigen::Vector3f& p) const {
+    return distanceFrom(p - camera_to_base_.translation(), camera_to_base_.linear().col(2),
+                        reference_);
+  }
 
  protected:
   void applyFilter(pcl::Indices& indices) override;
 
  private:
+  /// cameraDistance of the point `from_camera` away from the camera, which looks along
+  /// `optical_axis`.
+  static float distanceFrom(const Eigen::Vector3f& from_camera, const Eigen::Vector3f& optical_axis,
+                            DistanceReference reference) {
+    return reference == DistanceReference::kRange ? from_camera.norm()
+                                                  : from_camera.dot(optical_axis);
+  }
+
   Eigen::Isometry3f camera_to_base_ = Eigen::Isometry3f::Identity();
   float min_distance_ = 0.3F;
   float max_distance_ = 3.0F;

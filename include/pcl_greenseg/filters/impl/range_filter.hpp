@@ -15,13 +15,6 @@ void RangeFilter<PointT>::setParameters(const GreenSegParameters& parameters) {
 }
 
 template <typename PointT>
-float RangeFilter<PointT>::cameraDistance(const Eigen::Vector3f& p) const {
-  const Eigen::Vector3f from_camera = p - camera_to_base_.translation();
-  if (reference_ == DistanceReference::kRange) return from_camera.norm();
-  return from_camera.dot(camera_to_base_.linear().col(2));
-}
-
-template <typename PointT>
 void RangeFilter<PointT>::applyFilter(pcl::Indices& indices) {
   indices.clear();
   indices.reserve(this->indices_->size());
@@ -36,7 +29,7 @@ void RangeFilter<PointT>::applyFilter(pcl::Indices& indices) {
   const float d_min_squared = d_min_ * d_min_;
   const Eigen::Vector3f camera = camera_to_base_.translation();
   const Eigen::Vector3f optical_axis = camera_to_base_.linear().col(2);
-  const bool range = reference_ == DistanceReference::kRange;
+  const DistanceReference reference = reference_;
   for (const auto i : *this->indices_) {
     const Eigen::Vector3f p = points[i].getVector3fMap();
     // Non-finite points are removed in both polarities, as pcl::PassThrough does.
@@ -44,8 +37,7 @@ void RangeFilter<PointT>::applyFilter(pcl::Indices& indices) {
       if (removed != nullptr) removed->push_back(i);
       continue;
     }
-    const Eigen::Vector3f from_camera = p - camera;  // as cameraDistance
-    const float distance = range ? from_camera.norm() : from_camera.dot(optical_axis);
+    const float distance = distanceFrom(p - camera, optical_axis, reference);
     const bool in_range = distance >= min_distance && distance <= max_distance &&
                           p.x() * p.x() + p.y() * p.y() >= d_min_squared;  // Eq. 2
     if (in_range != negative)
