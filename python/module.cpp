@@ -125,6 +125,12 @@ class Pipeline {
 
   gs::GreenSegParameters getParameters() const { return pipeline_.getParameters(); }
 
+  std::size_t prefault(std::size_t points) const {
+    // The pipeline's first frame and segment()'s copy of the points.
+    return gs::prefaultProcessHeap(pipeline_.firstFrameHeapBytes(points) +
+                                   points * sizeof(pcl::PointXYZ));
+  }
+
  private:
   /// One frame at a time, whichever Python thread calls: the GIL is released while a frame
   /// is segmented, and the pipeline's buffers and the input clouds here are one frame's.
@@ -340,6 +346,10 @@ PYBIND11_MODULE(pcl_greenseg, m) {
            "next ones (a camera that moves), buffers kept.")
       .def("segment_depth", &Pipeline::segmentDepth, py::arg("depth"), py::arg("intrinsics"),
            "Segments a 16-bit depth image through the RealSense adapter.")
+      .def("prefault", &Pipeline::prefault, py::arg("points"),
+           "After prepare_heap(): faults in now the memory a first frame of this many points "
+           "takes, so that the first frame does not pay for it (docs/speed.md, \"First "
+           "frames\"). Returns the bytes (0 on a heap prepare_heap() did not prepare).")
       .def_property_readonly("parameters",
                              [](const Pipeline& p) { return gs::toYaml(p.getParameters()); });
 

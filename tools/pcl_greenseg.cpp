@@ -13,6 +13,7 @@
 
 #include "depth_source.h"
 #include "grid_options.h"
+#include "pcl_greenseg/common/process_heap.h"
 #include "pcl_greenseg/common/thread_team.h"
 #include "pcl_greenseg/segmentation/greenseg_pipeline.h"
 #include "tool_common.h"
@@ -114,6 +115,10 @@ Outcome segmentAndWrite(const Settings& settings, const gs::GreenSegPipeline& pi
                         const pcl::PointCloud<PointT>& cloud, const std::string& name,
                         const std::string& output, const std::string& obstacles,
                         gs::GreenSegResult& result, std::string& error) {
+  // A result's first frame: its memory is faulted in before the frame and not in it, so
+  // that the frame's -json timings are a frame's (docs/speed.md, "First frames").
+  if (result.cloud->points.capacity() == 0)
+    gs::prefaultProcessHeap(pipeline.firstFrameHeapBytes(cloud.size()));
   try {
     pipeline.compute(cloud, result);
   } catch (const std::exception& e) {  // a frame the method cannot take: that frame fails

@@ -152,7 +152,7 @@ def test_threads_sharing_a_pipeline_get_each_frame_right(learn0):
     assert wrong == []
 
 
-def test_prepare_heap_changes_no_label_and_can_be_turned_off(tmp_path, learn0):
+def test_prepare_heap_and_prefault_change_no_label_and_can_be_turned_off(tmp_path, learn0):
     # In a process of its own: the heap settings are the whole process's.
     points, _, transform = learn0
     np.save(tmp_path / "points.npy", points)
@@ -162,8 +162,10 @@ def test_prepare_heap_changes_no_label_and_can_be_turned_off(tmp_path, learn0):
         "advised = gs.prepare_heap()\n"
         "assert isinstance(advised, bool)\n"
         "p = np.load(sys.argv[1]); t = np.load(sys.argv[2])\n"
-        "np.save(sys.argv[3], gs.Pipeline(extrinsics=t).segment(p).labels)\n"
-        "print(advised)\n")
+        "pipeline = gs.Pipeline(extrinsics=t)\n"
+        "prefaulted = pipeline.prefault(p.shape[0] * p.shape[1])\n"
+        "np.save(sys.argv[3], pipeline.segment(p).labels)\n"
+        "print(advised, prefaulted >= 300 * p.shape[0] * p.shape[1])\n")
     outputs = {}
     for plain in ("0", "1"):
         out = tmp_path / f"labels_{plain}.npy"
@@ -173,7 +175,8 @@ def test_prepare_heap_changes_no_label_and_can_be_turned_off(tmp_path, learn0):
                              capture_output=True, text=True, env=env)
         assert run.returncode == 0, run.stderr
         outputs[plain] = run.stdout.strip()
-    assert outputs["1"] == "False"  # PCL_GREENSEG_PLAIN_HEAP=1: nothing is changed
+    assert outputs["1"] == "False False"  # PCL_GREENSEG_PLAIN_HEAP=1: nothing is changed
+    assert outputs["0"].endswith(" True")  # the exact path's first frame, its input's copy
     expected = gs.Pipeline(extrinsics=transform).segment(points).labels
     for plain in ("0", "1"):
         assert np.array_equal(np.load(tmp_path / f"labels_{plain}.npy"), expected)

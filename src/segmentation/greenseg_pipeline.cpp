@@ -218,6 +218,15 @@ void GreenSegPipeline::setParameters(const GreenSegParameters& parameters) {
   parameters_ = parameters;
 }
 
+std::size_t GreenSegPipeline::firstFrameHeapBytes(std::size_t points) const {
+  // Bytes a point, from the page faults of a first frame after prefaultProcessHeap (they
+  // stop falling at about 130 for -realtime and 260 for the exact path, on learn0 and the
+  // greenhouse): a fifth more for what the held-out frames may add.
+  const bool decimated = parameters_.decimation > 1;
+  const std::size_t per_point = decimated ? 160 : 320;
+  return points * per_point;
+}
+
 bool GreenSegPipeline::chooseOrganized(GreenSegResult& result) const {
   auto& ws = *workspace_;
   result.search_note.clear();

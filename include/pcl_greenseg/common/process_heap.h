@@ -18,6 +18,19 @@ namespace pcl_greenseg {
 /// Returns true when the huge-page advice was taken.
 bool prepareProcessHeap();
 
+/// Whether prepareProcessHeap has prepared this process's heap (so freed memory stays).
+bool processHeapPrepared();
+
+/// Writes `bytes` of fresh heap now and hands it back to the heap, where it stays: a first
+/// frame's buffers then land on pages the kernel has already mapped and zeroed, and the
+/// process pays that once at its start instead of in its first frame (the common practice of
+/// real-time programs, which fault their memory in before their loop). For the bytes of a
+/// frame, GreenSegPipeline::firstFrameHeapBytes. Only after prepareProcessHeap: on glibc's
+/// default settings freed blocks this large go back to the kernel. The blocks are below the
+/// prepared mmap threshold, so they come from the main heap. Returns the bytes written
+/// (0 when the heap was not prepared, or not Linux with glibc).
+std::size_t prefaultProcessHeap(std::size_t bytes);
+
 /// Advises the whole 2 MiB pages inside [begin, begin + bytes) for transparent huge pages
 /// (MADV_HUGEPAGE, Linux; elsewhere nothing). For memory that nothing has touched yet: its
 /// first touch then faults in 2 MiB at a time instead of 4 KiB. False when nothing was

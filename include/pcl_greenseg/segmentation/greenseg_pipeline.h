@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstddef>
 #include <memory>
 #include <optional>
 #include <string>
@@ -73,6 +74,12 @@ class GreenSegPipeline {
   /// when column_scan / organized_multiplane get an unorganized cloud.
   template <typename PointInT>
   void compute(const pcl::PointCloud<PointInT>& input, GreenSegResult& result) const;
+
+  /// The heap a first frame of `points` points takes on this pipeline's parameters, the
+  /// result's buffers and the pipeline's own together, rounded up: measured on the bundled
+  /// frames (docs/speed.md, "First frames"; test FirstFrame.*). For prefaultProcessHeap, so
+  /// that a program can fault a first frame's memory in before its first frame.
+  std::size_t firstFrameHeapBytes(std::size_t points) const;
 
  private:
   struct Workspace;
