@@ -210,6 +210,35 @@ TEST(LabelUpsampler, APixelBesideASampleThatIsNotGroundDecidesOnItsOwnSphere) {
   EXPECT_EQ(flat_out.counts.boundary_rejected, 0U);
 }
 
+TEST(LabelUpsampler, ASampleThatIsNotGroundTestsOnlyThePixelsWithinReach) {
+  // The scene above: B, rejected ground, is pixel (2, 0) at (2, 0, 1.4) cm. Within 2 cm of
+  // it: (1, 0) at 1.2 cm and (1, 1) at 1.6 cm, which decide on their own spheres; (0, 1),
+  // 2.6 cm away, takes A's label as without the test.
+  const std::vector<std::uint8_t> valid(16, 1);
+  const GreenSegResult lattice =
+      gridLattice(Label::kGround, Label::kObstacle, Label::kGround, Label::kGround);
+  Cloud cloud = tiltedGrid();
+  FullResolutionSphereRefinement<pcl::PointXYZL> sphere;
+  auto test = boundaryTestOn(sphere, cloud, valid);
+  test.reach = 0.02F;
+  const Transferred out = transfer(cloud, lattice, valid, &test);
+  EXPECT_EQ(labelAt(cloud, 1, 0), Label::kObstacle);
+  EXPECT_EQ(labelAt(cloud, 1, 1), Label::kObstacle);
+  EXPECT_EQ(labelAt(cloud, 0, 1), Label::kGround);
+  EXPECT_EQ(out.counts.boundary_tested, 2U);
+
+  // Nothing within 1 cm of B: no pixel is tested, the labels are the nearest samples'.
+  Cloud near = tiltedGrid();
+  FullResolutionSphereRefinement<pcl::PointXYZL> near_sphere;
+  auto near_test = boundaryTestOn(near_sphere, near, valid);
+  near_test.reach = 0.01F;
+  const Transferred near_out = transfer(near, lattice, valid, &near_test);
+  EXPECT_EQ(near_out.counts.boundary_tested, 0U);
+  Cloud plain = tiltedGrid();
+  transfer(plain, lattice);
+  for (std::size_t i = 0; i < plain.size(); ++i) EXPECT_EQ(near[i].label, plain[i].label) << i;
+}
+
 TEST(LabelUpsampler, ASampleOffTheBaseGroundIsNeverTaken) {
   // B's own pixel is an obstacle by Eq. 6, so whatever the lattice called B does not count:
   // its neighbours take A or D.

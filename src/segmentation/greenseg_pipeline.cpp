@@ -487,6 +487,7 @@ void GreenSegPipeline::runDecimated(GreenSegResult& result) const {
     // obstacles (11,883 of 1,764,399 points against 11,854).
     boundary.rows_per_half = kBoundaryRowsPerHalf;
     boundary.column_step = kBoundaryColumnStep;
+    boundary.reach = kBoundaryReach * boundary.radius;
   }
   ws.upsampler.setBoundaryTest(boundary);
   const auto counts = ws.upsampler.transfer(cloud, ws.valid_mask, base, inner, *result.normals,

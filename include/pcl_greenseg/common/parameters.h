@@ -159,11 +159,11 @@ struct GreenSegParameters {
   /// which a lattice sphere of one or two rows rejects. 0 = off. docs/decimation.md.
   int decimation_rows = 4;
   /// decimation > 1: 1 = a base ground pixel (not a sample) that would take a ground
-  /// sample's label while one of the 2 x 2 samples around it is neither ground nor missing
-  /// decides on its own Eq. 10 sphere on every pixel instead (LabelUpsampler::BoundaryTest):
-  /// stems and edges one or two pixels wide, which no sample sees. Fewer missed obstacles on
-  /// the greenhouse, 1.0-2.1 ms more a 640x480 frame, 6-10 ms more a greenhouse one (bench).
-  /// 0 = off.
+  /// sample's label while one of the 2 x 2 samples around it, within 2 r of it, is neither
+  /// ground nor missing decides on its own Eq. 10 sphere on every pixel instead
+  /// (LabelUpsampler::BoundaryTest): stems and edges one or two pixels wide, which no sample
+  /// sees. Fewer missed obstacles on the greenhouse, 1.0-2.1 ms more a 640x480 frame, 6-10 ms
+  /// more a greenhouse one before the 2 r (bench), 2-3 ms less since. 0 = off.
   int decimation_boundary = 0;
   /// Threads for the organized neighbourhood work of one frame (0 = one per hardware
   /// thread). The labels do not depend on it.
@@ -183,7 +183,7 @@ GreenSegParameters profileParameters(Profile profile);
 /// decimation_boundary 1 and box_reject_passes 2, everything else as it was. The combination that
 /// holds the truth bars against the exact organized path on the 45 mOSD learn frames and
 /// the 4 x 4 greenhouse trials (mean IoU within 0.005, missed obstacles at most 0.2 points
-/// above it) at 2.4 / 9.4 ms a 320x240 / 640x480 frame (bench, one core); its labels are
+/// above it) at 2.3 / 8.7 ms a 320x240 / 640x480 frame (bench, one core); its labels are
 /// not the exact path's (51 of 56 real frames at the agreement bar).
 GreenSegParameters realTimeParameters(GreenSegParameters p);
 

@@ -38,7 +38,9 @@ namespace pcl_greenseg {
 /// ground when it passes Eqs. 14 and 16, noise without a surface (too few neighbours), else
 /// rejected ground, obstacle or noise as Eq. 20 makes it. (The cell alone is not enough: a
 /// pixel on a sample row has two samples in its cell, both on the floor, and the stem in
-/// the next sample row.)
+/// the next sample row.) With BoundaryTest::reach > 0 only such a sample within `reach` of
+/// the pixel in 3D puts it to the test: a sample farther away is a leaf above the floor or
+/// a plant behind it, which the pixel's sphere does not hold.
 template <typename PointT>
 class LabelUpsampler {
  public:
@@ -66,6 +68,9 @@ class LabelUpsampler {
     int rows_per_half = 0;
     /// 2: every second column of a row, the centre's parity, the count times 2 (1 = every).
     int column_step = 1;
+    /// [m] > 0: a sample that is neither ground nor missing tests the pixel only when it
+    /// lies within this distance of it (0: whatever its distance).
+    float reach = 0.0F;
   };
 
   /// What one transfer found.
@@ -115,6 +120,11 @@ class LabelUpsampler {
   /// cell_changes_ for the cells of lattice row j: whether any sample of lattice pixels
   /// i..i+1 x j..j+1 (clamped) is labelled neither ground nor unknown.
   void readCellChanges(const pcl::PointCloud<pcl::PointXYZL>& samples, int j);
+  /// Whether a sample of lattice pixels i0..i1 x j0..j1 (inside the lattice) labelled
+  /// neither ground nor unknown lies within sqrt(reach2) of `point`.
+  bool changeWithin(const PointT* points, std::size_t width,
+                    const pcl::PointCloud<pcl::PointXYZL>& samples, const Eigen::Vector3f& point,
+                    int i0, int i1, int j0, int j1, float reach2) const;
   /// The label pixel (u, v) at p takes on its own sphere; writes its surface.
   Label boundaryVerdict(int u, int v, const Eigen::Vector3f& p, const GroundPlane& plane,
                         pcl::Normal& normal, float& rho, std::uint32_t& count) const;

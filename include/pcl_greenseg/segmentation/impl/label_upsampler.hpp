@@ -123,6 +123,25 @@ void LabelUpsampler<PointT>::readCellChanges(const pcl::PointCloud<pcl::PointXYZ
 }
 
 template <typename PointT>
+bool LabelUpsampler<PointT>::changeWithin(const PointT* points, std::size_t width,
+                                          const pcl::PointCloud<pcl::PointXYZL>& samples,
+                                          const Eigen::Vector3f& point, int i0, int i1, int j0,
+                                          int j1, float reach2) const {
+  const auto S = static_cast<std::size_t>(decimation_);
+  const auto ground = toValue(Label::kGround), unknown = toValue(Label::kUnknown);
+  for (int j = j0; j <= j1; ++j)
+    for (int i = i0; i <= i1; ++i) {
+      const std::size_t sample = static_cast<std::size_t>(j) * lattice_width_ + i;
+      const auto label = samples[sample].label;
+      if (label == ground || label == unknown) continue;
+      if ((points[static_cast<std::size_t>(j) * S * width + i * S].getVector3fMap() - point)
+              .squaredNorm() < reach2)
+        return true;
+    }
+  return false;
+}
+
+template <typename PointT>
 Label LabelUpsampler<PointT>::boundaryVerdict(int u, int v, const Eigen::Vector3f& p,
                                               const GroundPlane& plane, pcl::Normal& normal,
                                               float& rho, std::uint32_t& count) const {
@@ -201,6 +220,7 @@ typename LabelUpsampler<PointT>::Counts LabelUpsampler<PointT>::transfer(
   const int last_i = static_cast<int>(lattice_width_) - 1;
   const int last_j = static_cast<int>(lattice_height_) - 1;
   const bool boundary = boundary_.sphere != nullptr;
+  const float reach2 = boundary_.reach * boundary_.reach;
   if (boundary) cell_changes_.resize(lattice_width_);
   // Eq. 6 on a local copy of the plane: through the pointer the compiler reloaded it at
   // every pixel, the output stores being able to alias it for all it knows.
@@ -256,7 +276,9 @@ typename LabelUpsampler<PointT>::Counts LabelUpsampler<PointT>::transfer(
       std::uint32_t count = sample_neighbours[sample] * scale;
       point.label = sample_points[sample].label;
       if (boundary && point.label == ground && (phase != 0 || v % S != 0) &&
-          cell_changes_[i0] != 0) {
+          cell_changes_[i0] != 0 &&
+          (reach2 == 0.0F || changeWithin(points, width, samples, p, i0, std::min(i0 + 1, last_i),
+                                          j0, std::min(j0 + 1, last_j), reach2))) {
         ++counts.boundary_tested;
         own = *normal;
         point.label = toValue(boundaryVerdict(u, v, p, *base.plane, own, own_rho, count));
