@@ -201,6 +201,29 @@ TEST(GreenSegPipeline, ExtrinsicsBringOpticalFrameIntoBaseLink) {
   EXPECT_NEAR(result.cloud->sensor_origin_.z(), 0.5F, 1e-6);
 }
 
+TEST(GreenSegPipeline, WithoutAPoseTheLimitsHoldFromTheOriginWhateverTheLastFrameHad) {
+  // In base_link: 1.1 m and 3.5 m from the origin; Table 2 keeps [0.3, 3] m.
+  Cloud cloud;
+  pcl::PointXYZL near, far;
+  near.x = 1.0F, near.y = 0.5F, near.z = 0.0F;
+  far.x = 3.5F, far.y = 0.0F, far.z = 0.0F;
+  cloud.push_back(near);
+  cloud.push_back(far);
+  GreenSegPipeline fresh;
+  GreenSegResult result;
+  fresh.compute(cloud, result);
+  EXPECT_EQ(result.valid_points, 1U);
+  // A frame from a camera 3 m out along x, then one without a pose: the same as fresh.
+  GreenSegPipeline pipeline;
+  Eigen::Isometry3f out_there = Eigen::Isometry3f::Identity();
+  out_there.translation() = Eigen::Vector3f(3.0F, 0.0F, 0.0F);
+  pipeline.setExtrinsics(out_there);
+  pipeline.compute(cloud, result);
+  pipeline.clearExtrinsics();
+  pipeline.compute(cloud, result);
+  EXPECT_EQ(result.valid_points, 1U);
+}
+
 TEST(GreenSegPipeline, HardButWellFormedClouds) {
   GreenSegPipeline pipeline(sceneParameters());
   GreenSegResult result;

@@ -319,6 +319,8 @@ void GreenSegPipeline::run(GreenSegResult& result, double transform_ms) const {
       ws.range_filter.setCameraPose(*pose);
       ws.range_filter.setDistanceReference(p.distance_reference);
     } else {
+      // From the base_link origin, whatever pose an earlier frame had.
+      ws.range_filter.setCameraPose(Eigen::Isometry3f::Identity());
       ws.range_filter.setDistanceReference(DistanceReference::kRange);
     }
     ws.range_filter.setInputCloud(cloud);

@@ -1,5 +1,7 @@
 #pragma once
 
+#include <cmath>
+
 #include <pcl/filters/filter_indices.h>
 #include <Eigen/Geometry>
 
@@ -45,6 +47,34 @@ class RangeFilter : public pcl::FilterIndices<PointT> {
   void applyFilter(pcl::Indices& indices) override;
 
  private:
+  /// Eq. 2 and the Table 2 limits for one base_link point, as the filter applies them.
+  class Test {
+   public:
+    bool operator()(const Eigen::Vector3f& p) const {
+      const float distance = distanceFrom(p - camera_, optical_axis_, reference_);
+      // A point with a coordinate that is not finite has no finite distance: removed.
+      return std::isfinite(distance) && distance >= min_distance_ && distance <= max_distance_ &&
+             p.x() * p.x() + p.y() * p.y() >= d_min_squared_;
+    }
+
+   private:
+    friend class RangeFilter;
+    Eigen::Vector3f camera_, optical_axis_;
+    float min_distance_ = 0.0F, max_distance_ = 0.0F, d_min_squared_ = 0.0F;
+    DistanceReference reference_ = DistanceReference::kCameraDepth;
+  };
+  /// The test with this filter's settings now, in locals for applyFilter's loop.
+  Test test() const {
+    Test t;
+    t.camera_ = camera_to_base_.translation();
+    t.optical_axis_ = camera_to_base_.linear().col(2);
+    t.min_distance_ = min_distance_;
+    t.max_distance_ = max_distance_;
+    t.d_min_squared_ = d_min_ * d_min_;
+    t.reference_ = reference_;
+    return t;
+  }
+
   /// cameraDistance of the point `from_camera` away from the camera, which looks along
   /// `optical_axis`.
   static float distanceFrom(const Eigen::Vector3f& from_camera, const Eigen::Vector3f& optical_axis,

@@ -16,20 +16,32 @@ void RangeFilter<PointT>::setParameters(const GreenSegParameters& parameters) {
 
 template <typename PointT>
 void RangeFilter<PointT>::applyFilter(pcl::Indices& indices) {
-  indices.clear();
-  indices.reserve(this->indices_->size());
   pcl::Indices* const removed =
       this->extract_removed_indices_ ? this->removed_indices_.get() : nullptr;
   if (removed != nullptr) removed->clear();
-  // Everything the loop reads held in locals: push_back may write anywhere as far as the
+  // The cloud and the test held in locals: push_back may write anywhere as far as the
   // compiler knows, and through the members it reloaded them at every point.
   const PointT* const points = this->input_->data();
   const bool negative = this->negative_;
-  const float min_distance = min_distance_, max_distance = max_distance_;
-  const float d_min_squared = d_min_ * d_min_;
-  const Eigen::Vector3f camera = camera_to_base_.translation();
-  const Eigen::Vector3f optical_axis = camera_to_base_.linear().col(2);
-  const DistanceReference reference = reference_;
+  const Test in_range = test();
+  if (removed == nullptr && !negative && this->fake_indices_) {
+    // Every point in index order and only the kept ones wanted (the pipeline's case): each
+    // index is written where the next kept one goes and counted if kept, with no branch on
+    // the point, in a buffer of all points cut to size after (the last frame's size kept:
+    // only the rest is filled).
+    const std::size_t n = this->input_->size();
+    indices.resize(n);
+    pcl::index_t* const out = indices.data();
+    std::size_t kept = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      out[kept] = static_cast<pcl::index_t>(i);
+      kept += in_range(points[i].getVector3fMap()) ? 1U : 0U;  // Eq. 2
+    }
+    indices.resize(kept);
+    return;
+  }
+  indices.clear();
+  indices.reserve(this->indices_->size());
   for (const auto i : *this->indices_) {
     const Eigen::Vector3f p = points[i].getVector3fMap();
     // Non-finite points are removed in both polarities, as pcl::PassThrough does.
@@ -37,10 +49,7 @@ void RangeFilter<PointT>::applyFilter(pcl::Indices& indices) {
       if (removed != nullptr) removed->push_back(i);
       continue;
     }
-    const float distance = distanceFrom(p - camera, optical_axis, reference);
-    const bool in_range = distance >= min_distance && distance <= max_distance &&
-                          p.x() * p.x() + p.y() * p.y() >= d_min_squared;  // Eq. 2
-    if (in_range != negative)
+    if (in_range(p) != negative)  // Eq. 2
       indices.push_back(i);
     else if (removed != nullptr)
       removed->push_back(i);
