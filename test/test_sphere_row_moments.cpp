@@ -8,6 +8,9 @@
 #include <random>
 #include <vector>
 
+#include <pcl/point_types.h>
+
+#include "pcl_greenseg/features/sphere_row_copies.h"
 #include "pcl_greenseg/features/sphere_row_moments.h"
 
 namespace {
@@ -98,6 +101,30 @@ TEST(SphereRowMoments, NothingCountsWithoutPoints) {
   double sums[SphereRowMoments::kChannels];
   moments.total(sums);
   for (const double sum : sums) EXPECT_EQ(sum, 0.0);
+}
+
+TEST(SphereRowCopies, EachRowIsItsEvenColumnsThenItsOddOnesFarWhereNotValid) {
+  // 3 x 2: x = 10 v + u, y = -x, z = 2 x; pixel (1, 0) not valid. An odd width leaves the
+  // odd half one entry it does not fill: far, as the kLanes of padding at the end.
+  pcl::PointCloud<pcl::PointXYZ> cloud(3, 2);
+  for (int v = 0; v < 2; ++v)
+    for (int u = 0; u < 3; ++u) {
+      const auto value = static_cast<float>(10 * v + u);
+      cloud.at(u, v) = pcl::PointXYZ(value, -value, 2.0F * value);
+    }
+  std::vector<std::uint8_t> valid(6, 1);
+  valid[1] = 0;
+  std::vector<float> x(100, 7.0F), y, z;  // a longer buffer of another frame: cut to size
+  pcl_greenseg::copyRowsByParity(cloud, valid, x, y, z);
+  constexpr float far = SphereRowMoments::kFar;
+  const std::vector<float> expected_x = {0, 2, far, far, 10, 12, 11, far};
+  ASSERT_EQ(x.size(), expected_x.size() + SphereRowMoments::kLanes);
+  for (std::size_t k = 0; k < expected_x.size(); ++k) {
+    EXPECT_EQ(x[k], expected_x[k]) << k;
+    EXPECT_EQ(y[k], expected_x[k] == far ? far : -expected_x[k]) << k;
+    EXPECT_EQ(z[k], expected_x[k] == far ? far : 2.0F * expected_x[k]) << k;
+  }
+  for (std::size_t k = expected_x.size(); k < x.size(); ++k) EXPECT_EQ(x[k], far) << k;
 }
 
 }  // namespace

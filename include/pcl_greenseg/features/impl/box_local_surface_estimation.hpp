@@ -7,6 +7,7 @@
 #include "pcl_greenseg/features/box_local_surface_estimation.h"
 #include "pcl_greenseg/features/impl/surface_from_moments.hpp"
 #include "pcl_greenseg/features/impl/surface_input.hpp"
+#include "pcl_greenseg/features/sphere_row_copies.h"
 
 namespace pcl_greenseg {
 
@@ -64,22 +65,7 @@ bool BoxLocalSurfaceEstimation<PointT>::initCompute() {
 
 template <typename PointT>
 void BoxLocalSurfaceEstimation<PointT>::buildSphereCopies() {
-  const auto& cloud = *this->input_;
-  const std::size_t width = cloud.width, half_width = (width + 1) / 2;
-  const std::size_t size = 2 * half_width * cloud.height + SphereRowMoments::kLanes;  // padded
-  soa_x_.assign(size, SphereRowMoments::kFar);
-  soa_y_.assign(size, SphereRowMoments::kFar);
-  soa_z_.assign(size, SphereRowMoments::kFar);
-  for (std::size_t v = 0; v < cloud.height; ++v) {
-    for (std::size_t u = 0; u < width; ++u) {
-      const std::size_t i = v * width + u;
-      if (!valid_[i]) continue;
-      const std::size_t at = v * 2 * half_width + (u & 1) * half_width + (u >> 1);
-      soa_x_[at] = cloud[i].x;
-      soa_y_[at] = cloud[i].y;
-      soa_z_[at] = cloud[i].z;
-    }
-  }
+  copyRowsByParity(*this->input_, valid_, soa_x_, soa_y_, soa_z_);  // kNone is 0
 }
 
 template <typename PointT>

@@ -6,6 +6,7 @@
 
 #include "pcl_greenseg/features/full_resolution_sphere_refinement.h"
 #include "pcl_greenseg/features/impl/surface_from_moments.hpp"
+#include "pcl_greenseg/features/sphere_row_copies.h"
 
 namespace pcl_greenseg {
 
@@ -24,23 +25,7 @@ float FullResolutionSphereRefinement<PointT>::diskRows(const OrganizedProjection
 
 template <typename PointT>
 void FullResolutionSphereRefinement<PointT>::buildCopies() {
-  const auto& cloud = *cloud_;
-  const auto& valid = *valid_;
-  const std::size_t width = cloud.width, half_width = (width + 1) / 2;
-  const std::size_t size = 2 * half_width * cloud.height + SphereRowMoments::kLanes;  // padded
-  soa_x_.assign(size, SphereRowMoments::kFar);
-  soa_y_.assign(size, SphereRowMoments::kFar);
-  soa_z_.assign(size, SphereRowMoments::kFar);
-  for (std::size_t v = 0; v < cloud.height; ++v) {
-    const std::size_t row = v * width, copy_row = v * 2 * half_width;
-    for (std::size_t u = 0; u < width; ++u) {
-      if (valid[row + u] == 0) continue;
-      const std::size_t at = copy_row + (u & 1) * half_width + (u >> 1);
-      soa_x_[at] = cloud[row + u].x;
-      soa_y_[at] = cloud[row + u].y;
-      soa_z_[at] = cloud[row + u].z;
-    }
-  }
+  copyRowsByParity(*cloud_, *valid_, soa_x_, soa_y_, soa_z_);
 }
 
 template <typename PointT>
