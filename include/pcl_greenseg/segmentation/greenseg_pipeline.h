@@ -127,9 +127,9 @@ class GreenSegPipeline {
   /// obstacle points against 11,366 (box_passes 2).
   static constexpr int kBoundaryColumnStep = 2;
   /// decimation_boundary: a sample that is not ground tests a pixel only within this many r
-  /// of it (LabelUpsampler::BoundaryTest::reach): the greenhouse transfer took 2.3-3.6 ms
-  /// less (bench), the trials' missed obstacles and mean IoU moved by at most 0.01 points
-  /// and 0.0013, the learn frames' scores not at all (docs/decimation.md).
+  /// of it (LabelUpsampler::BoundaryTest::reach): a greenhouse frame took 2.0-3.4 ms less
+  /// (bench), the trials' missed obstacles and mean IoU moved by at most 0.01 points and
+  /// 0.0013, the learn frames' scores not at all (docs/decimation.md).
   static constexpr float kBoundaryReach = 2.0F;
   /// Eqs. 10-19 on the organized path or the kd-tree reference.
   void verify(GreenSegResult& result, bool organized) const;

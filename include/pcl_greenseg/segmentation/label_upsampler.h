@@ -7,6 +7,7 @@
 #include <pcl/point_types.h>
 #include <pcl/types.h>
 
+#include "pcl_greenseg/common/labels.h"
 #include "pcl_greenseg/common/parameters.h"
 #include "pcl_greenseg/features/full_resolution_sphere_refinement.h"
 #include "pcl_greenseg/features/organized_projection.h"
@@ -117,6 +118,10 @@ class LabelUpsampler {
   /// nearestSample over a cell, i1 <= i0 + 1 and j1 <= j0 + 1 inside the lattice, unrolled.
   std::int64_t nearestInCell(const PointT* points, std::size_t width, const Eigen::Vector3f& point,
                              int i0, int i1, int j0, int j1) const;
+  /// A sample labelled neither ground nor unknown: a label change for its neighbours.
+  static bool isChange(std::uint32_t label) {
+    return label != toValue(Label::kGround) && label != toValue(Label::kUnknown);
+  }
   /// cell_changes_ for the cells of lattice row j: whether any sample of lattice pixels
   /// i..i+1 x j..j+1 (clamped) is labelled neither ground nor unknown.
   void readCellChanges(const pcl::PointCloud<pcl::PointXYZL>& samples, int j);

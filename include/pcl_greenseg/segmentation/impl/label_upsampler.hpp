@@ -109,11 +109,7 @@ template <typename PointT>
 void LabelUpsampler<PointT>::readCellChanges(const pcl::PointCloud<pcl::PointXYZL>& samples,
                                              int j) {
   const int j1 = std::min(j + 1, static_cast<int>(lattice_height_) - 1);
-  const auto ground = toValue(Label::kGround), unknown = toValue(Label::kUnknown);
-  const auto changes = [&](std::size_t sample) {
-    const auto label = samples[sample].label;
-    return label != ground && label != unknown;
-  };
+  const auto changes = [&](std::size_t sample) { return isChange(samples[sample].label); };
   const std::size_t row0 = static_cast<std::size_t>(j) * lattice_width_;
   const std::size_t row1 = static_cast<std::size_t>(j1) * lattice_width_;
   // A column's two samples, then each cell's pair of columns (clamped at the last).
@@ -128,12 +124,10 @@ bool LabelUpsampler<PointT>::changeWithin(const PointT* points, std::size_t widt
                                           const Eigen::Vector3f& point, int i0, int i1, int j0,
                                           int j1, float reach2) const {
   const auto S = static_cast<std::size_t>(decimation_);
-  const auto ground = toValue(Label::kGround), unknown = toValue(Label::kUnknown);
   for (int j = j0; j <= j1; ++j)
     for (int i = i0; i <= i1; ++i) {
       const std::size_t sample = static_cast<std::size_t>(j) * lattice_width_ + i;
-      const auto label = samples[sample].label;
-      if (label == ground || label == unknown) continue;
+      if (!isChange(samples[sample].label)) continue;
       if ((points[static_cast<std::size_t>(j) * S * width + i * S].getVector3fMap() - point)
               .squaredNorm() < reach2)
         return true;
