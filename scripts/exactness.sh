@@ -10,6 +10,8 @@
 # Prints one markdown table row per frame on stdout (progress on stderr); a frame that fails
 # is reported in its row and the run goes on. Exit status 1 when a frame errors or misses the
 # bar. OUT_DIR keeps both label clouds, the -json summaries and the eval output per frame.
+# The mOSD frames carry their truth: their rows also say which path the truth sides with
+# where the two differ, and a line under the table sums that over them.
 # Frames: the mOSD frames of DATA (default the two in data/mosd; the full dataset and its
 # mounts: scripts/mosd_dataset.sh) and every bundled real frame of data/ (pcl_floor and its
 # TIFFs, office1, TUM, NYU, CAPE, the D435 bag and PNG). PCL_TEST (a checkout's test/ folder
@@ -57,6 +59,24 @@ floor_transform=$(awk '$1 == "frame_20121214T142255.814212.pcd" {
 
 echo "| frame | mount | valid points | agreement % | ground IoU | $candidate exact_points | $candidate ms | $reference ms | result |"
 echo "|---|---|---|---|---|---|---|---|---|"
+
+# Frames with truth labels (the mOSD frames: their input's label field) also say which path
+# the truth sides with where the two differ (pcl_greenseg_eval -versus): agreement with a
+# reference measures the distance to it, not which is right. truth_pcd is set around their
+# frame calls; the sums over those frames are printed after the table.
+truth_pcd=""
+truth_frames=0 truth_candidate=0 truth_reference=0 truth_neither=0
+missed_candidate=0 missed_reference=0
+
+# "...: N (share), ... M (share), ... K (share)": the three counts of the -versus report.
+#   arbitrate candidate.pcd reference.pcd truth.pcd eval-output-file
+arbitrate() {
+  "$tools/pcl_greenseg_eval" "$1" "$3" -truth_map mosd -versus "$2" >"$4" 2>&1 || return 1
+  awk '/^where they differ/ { gsub(/[(),]/, ""); n = 0
+         for (i = 1; i <= NF; ++i) if ($i == "at") { ++n; c[n] = $(i + 1) } }
+       /^truth obstacles called ground/ { gsub(/,/, ""); a = $(NF - 4); b = $NF }
+       END { if (n != 3) exit 1; print c[1], c[2], c[3], a, b }' "$4"
+}
 
 # Compares one frame's two outputs and prints its row.
 #   row name mount organized.pcd kdtree.pcd organized-json-line kdtree-json-line
@@ -121,6 +141,20 @@ row() {
   local agreement iou pass note
   IFS='|' read -r agreement iou pass note <<<"$verdict"
   [ "$pass" = pass ] || status=1
+  if [ -n "$truth_pcd" ]; then
+    local counts c r n mc mr
+    if counts=$(arbitrate "$org_pcd" "$kd_pcd" "$truth_pcd" "$base.truth.txt"); then
+      read -r c r n mc mr <<<"$counts"
+      note="$note; truth sides with $candidate at $c, $reference at $r, neither at $n"
+      note="$note; obstacles called ground by $candidate alone $mc, $reference alone $mr"
+      truth_frames=$((truth_frames + 1)) truth_candidate=$((truth_candidate + c))
+      truth_reference=$((truth_reference + r)) truth_neither=$((truth_neither + n))
+      missed_candidate=$((missed_candidate + mc)) missed_reference=$((missed_reference + mr))
+    else
+      note="$note; truth comparison failed: $(first_error "$base.truth.txt")"
+      status=1
+    fi
+  fi
   echo "| $name | $mount | $valid | $agreement | $iou | $exact | $org_ms | $kd_ms | $pass: $note$stages |"
 }
 
@@ -177,9 +211,11 @@ recording() {
 }
 
 for pcd in $(printf '%s\n' "$data"/learn*.pcd | sort -V); do
+  truth_pcd=$pcd
   frame "$(basename "$pcd" .pcd)" "calibrated ($(basename "$extrinsics"))" \
     "$pcd" -extrinsics_table "$extrinsics"
 done
+truth_pcd=""
 
 floor=$root/data/pcl_floor
 frame pcl_floor/frame_20121214T142255.814212 "estimated from its floor (extrinsics_estimated.txt)" \
@@ -229,4 +265,13 @@ frame d435_png "paper's mount (data/realsense_d435/extrinsics_paper_mount.yaml)"
   -depth "$d435/Depth_0_0_z16.png" -intrinsics "$root/config/intrinsics_d435_640x480.json" \
   -extrinsics_file "$root/data/realsense_d435/extrinsics_paper_mount.yaml"
 
+if [ "$truth_frames" -gt 0 ]; then
+  differing=$((truth_candidate + truth_reference + truth_neither))
+  echo
+  awk -v f="$truth_frames" -v c="$truth_candidate" -v r="$truth_reference" -v n="$truth_neither" \
+    -v d="$differing" -v mc="$missed_candidate" -v mr="$missed_reference" \
+    -v cn="$candidate" -v rn="$reference" 'BEGIN {
+      printf "On the %d frames with truth, where the two paths differ (%d points) the truth sides with %s at %d (%.1f %%), with %s at %d (%.1f %%), with neither at %d; truth obstacles called ground by %s alone: %d, by %s alone: %d.\n",
+        f, d, cn, c, d ? 100 * c / d : 0, rn, r, d ? 100 * r / d : 0, n, cn, mc, rn, mr }'
+fi
 exit $status

@@ -16,6 +16,7 @@ endfunction()
 
 greenseg_add_test(test_labels test_labels.cpp)
 greenseg_add_test(test_evaluation test_evaluation.cpp)
+greenseg_add_test(test_disagreement test_disagreement.cpp)
 greenseg_add_test(test_depth_band_evaluation test_depth_band_evaluation.cpp)
 greenseg_add_test(test_eval_tool test_eval_tool.cpp)
 if(TARGET tool_pcl_greenseg_eval)

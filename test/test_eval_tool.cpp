@@ -287,6 +287,64 @@ TEST_F(EvalTool, TwoLabellingsOfOneFrame) {
   EXPECT_DOUBLE_EQ(j["classes"]["ground"]["iou"].get<double>(), 3.0 / 4.0);
 }
 
+TEST_F(EvalTool, VersusScoresASecondLabellingWhereTheTwoDiffer) {
+  // test_disagreement's ten points: 5 of 8 differ, 2 / 2 / 1, one lone miss each.
+  const std::string truth = writeCloud("truth.pcd", {G, G, O, O, O, A, N, U, G, O}).string();
+  const std::string first = writeCloud("first.pcd", {G, O, O, G, G, A, O, G, U, O}).string();
+  const std::string second = writeCloud("second.pcd", {G, G, G, O, G, O, A, O, G, O}).string();
+  const Result r = run({first, truth, "-versus", second});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("the prediction vs -versus: 5 of 8 points"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("with the prediction at 2 (40.0 %), with -versus at 2 (40.0 %)"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("by the prediction alone: 1, by -versus alone: 1"), std::string::npos)
+      << r.out;
+  // Folders: the frames add up, by file name.
+  writeCloud("pred/a.pcd", {G, O});
+  writeCloud("other/a.pcd", {O, O});
+  writeCloud("gt/a.pcd", {G, O});
+  writeCloud("pred/b.pcd", {G});
+  writeCloud("other/b.pcd", {O});
+  writeCloud("gt/b.pcd", {O});
+  const Result folders = run({"-pred_dir", (dir_ / "pred").string(), "-truth_dir",
+                              (dir_ / "gt").string(), "-versus", (dir_ / "other").string()});
+  ASSERT_EQ(folders.status, 0) << folders.err;
+  EXPECT_NE(folders.out.find("-versus: 2 of 3 points"), std::string::npos) << folders.out;
+  EXPECT_NE(folders.out.find("with the prediction at 1 (50.0 %), with -versus at 1 (50.0 %)"),
+            std::string::npos)
+      << folders.out;
+  EXPECT_NE(folders.out.find("by the prediction alone: 1, by -versus alone: 0"), std::string::npos)
+      << folders.out;
+}
+
+TEST_F(EvalTool, VersusFailsOnOneLine) {
+  const std::string truth = writeCloud("truth.pcd", {G, O}).string();
+  const std::string pred = writeCloud("pred.pcd", {G, O}).string();
+  const std::string shorter = writeCloud("short.pcd", {G}).string();
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{pred, truth, "-versus", shorter},
+        {pred, truth, "-versus", (dir_ / "nope.pcd").string()},
+        {pred, truth, "-versus", pred, "-json"},
+        {"-pred_dir", dir_.string(), "-truth_dir", dir_.string(), "-versus", pred}}) {
+    const Result r = run(args);
+    EXPECT_NE(r.status, 0) << ::testing::PrintToString(args);
+    EXPECT_EQ(lineCount(r.err), 1U) << r.err;
+  }
+  // A frame whose -versus file is missing is that frame's error; the others still count.
+  writeCloud("pred/a.pcd", {G});
+  writeCloud("gt/a.pcd", {G});
+  writeCloud("other/a.pcd", {O});
+  writeCloud("pred/b.pcd", {G});
+  writeCloud("gt/b.pcd", {G});
+  const Result r = run({"-pred_dir", (dir_ / "pred").string(), "-truth_dir", (dir_ / "gt").string(),
+                        "-versus", (dir_ / "other").string()});
+  EXPECT_NE(r.status, 0);
+  EXPECT_EQ(lineCount(r.err), 1U) << r.err;
+  EXPECT_NE(r.err.find("b.pcd"), std::string::npos) << r.err;
+  EXPECT_NE(r.out.find("-versus: 1 of 1 points"), std::string::npos) << r.out;
+}
+
 TEST_F(EvalTool, FrameWithoutTruthIsAnErrorLine) {
   writeCloud("pred/a.pcd", {G});
   writeCloud("truth/a.pcd", {G});

@@ -31,6 +31,7 @@
 #include "bench_memory.h"
 #include "frame_resampler.h"
 #include "naive_pcl_baseline.h"
+#include "pcl_greenseg/evaluation/disagreement.h"
 #include "pcl_greenseg/io/parameters_io.h"
 #include "pcl_greenseg/sim/simulation.h"
 #include "tool_common.h"
@@ -289,10 +290,27 @@ void greenhouseRows(const Settings& settings, std::vector<Row>& rows) {
         {"box", &box},
         {"box, decimation 2", &decimated},
         {"realtime", &real_time}};
-    for (const auto& [name, other] : others)
+    // The simulator's labels are the truth: where a path differs from the exact one, which
+    // of the two is right.
+    std::vector<std::uint32_t> truth(frame.camera->size()), exact(truth.size()),
+        theirs(truth.size());
+    for (std::size_t i = 0; i < truth.size(); ++i) {
+      truth[i] = (*frame.camera)[i].label;
+      exact[i] = (*organized.cloud)[i].label;
+    }
+    const auto truth_map = *gs::truthMapFromString("greenseg");
+    for (const auto& [name, other] : others) {
+      for (std::size_t i = 0; i < truth.size(); ++i) theirs[i] = (*other->cloud)[i].label;
+      gs::Disagreement d;
+      std::string error;
+      if (!gs::compareLabellings(truth, theirs, exact, truth_map, gs::LabelScheme::kGreenSeg, d,
+                                 error))
+        std::cerr << kTool << ": " << label << ": " << error << std::endl;
       std::cerr << kTool << ": " << label << ": " << labelsDiffering(*other, organized) << " of "
                 << organized.valid_points << " valid points labelled differently by the " << name
-                << " path" << std::endl;
+                << " path; the truth sides with it at " << d.firstRight()
+                << ", with the organized path at " << d.secondRight() << std::endl;
+    }
   }
 }
 

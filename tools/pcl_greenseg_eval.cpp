@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "pcl_greenseg/evaluation/depth_band_evaluation.h"
+#include "pcl_greenseg/evaluation/disagreement.h"
 #include "pcl_greenseg/evaluation/evaluation.h"
 #include "pcl_greenseg/evaluation/evaluation_report.h"
 #include "pcl_greenseg/io/parameters_io.h"
@@ -51,6 +52,9 @@ const std::vector<OptionSpec> kOptions = {
     {"-depth_bands", "e1,e2,...",
      "also score by truth depth: bands [0,e1), [e1,e2), ... [en,inf) m", ""},
     {"-config", "file", "-depth_bands: parameters the prediction was made with", "Table 2"},
+    {"-versus", "file|dir",
+     "a second labelling (a dir with -pred_dir): which one the truth sides with where they differ",
+     ""},
 };
 
 constexpr const char* kDescription =
@@ -68,7 +72,10 @@ constexpr const char* kDescription =
     "every method's per-frame scores.\n"
     "-depth_bands adds a table by depth along the truth camera's optical axis (from the\n"
     "truth cloud's VIEWPOINT) and, for pcl_greenseg outputs, which verification test\n"
-    "(|N_i| < n_neighbors, Eq. 14, Eq. 16, region growing) took each band's lost ground.";
+    "(|N_i| < n_neighbors, Eq. 14, Eq. 16, region growing) took each band's lost ground.\n"
+    "-versus scores a second labelling of the same frames only where the two differ: whose\n"
+    "label the truth is there, and the truth obstacles each alone calls ground (a fast path\n"
+    "against its reference, when the reference is not the truth either).";
 
 struct Options {
   pg::TruthMap truth_map;
@@ -76,12 +83,15 @@ struct Options {
   std::string truth_field = "label";
   std::string pred_field = "label";
   pg::DepthBandEvaluation* depth_bands = nullptr;  ///< also filled when set
+  std::string versus_dir;                          ///< -versus with -pred_dir
+  pg::Disagreement* disagreement = nullptr;        ///< also filled when set (-versus)
 };
 
 struct FramePaths {
   std::string name;
   std::string predicted;
   std::string truth;
+  std::string versus;  ///< the second labelling, with -versus
 };
 
 bool evaluateFrame(const FramePaths& frame, const Options& options, pg::ConfusionMatrix& matrix,
@@ -91,6 +101,16 @@ bool evaluateFrame(const FramePaths& frame, const Options& options, pg::Confusio
     return false;
   std::string why;
   pg::ConfusionMatrix frame_matrix;
+  pg::Disagreement frame_disagreement;
+  pg::PCDCloud versus;
+  if (options.disagreement != nullptr &&
+      (!pg::loadPCD(frame.versus, versus, error) ||
+       !pg::compareClouds(truth.blob, options.truth_field, options.truth_map, predicted.blob,
+                          versus.blob, options.pred_field, options.scheme, frame_disagreement,
+                          why))) {
+    if (error.empty()) error = frame.predicted + " vs " + frame.versus + ": " + why;
+    return false;
+  }
   if (!pg::evaluateClouds(truth.blob, options.truth_field, options.truth_map, predicted.blob,
                           options.pred_field, options.scheme, frame_matrix, why) ||
       (options.depth_bands != nullptr &&
@@ -101,6 +121,7 @@ bool evaluateFrame(const FramePaths& frame, const Options& options, pg::Confusio
     return false;
   }
   matrix = frame_matrix;
+  if (options.disagreement != nullptr) *options.disagreement += frame_disagreement;
   return true;
 }
 
@@ -133,7 +154,7 @@ bool listFrames(const std::string& pred_dir, const std::string& truth_dir,
       frame_errors.push_back("frame " + name + ": no truth file " + truth.string());
       continue;
     }
-    frames.push_back({name, (fs::path(pred_dir) / name).string(), truth.string()});
+    frames.push_back({name, (fs::path(pred_dir) / name).string(), truth.string(), ""});
   }
   return true;
 }
@@ -145,7 +166,9 @@ bool evaluateFolder(const std::string& pred_dir, const std::string& truth_dir,
                     std::string& error) {
   std::vector<FramePaths> frames;
   if (!listFrames(pred_dir, truth_dir, frames, frame_errors, error)) return false;
-  for (const FramePaths& frame : frames) {
+  for (FramePaths& frame : frames) {
+    if (options.disagreement != nullptr)
+      frame.versus = (fs::path(options.versus_dir) / frame.name).string();
     pg::ConfusionMatrix matrix;
     if (!evaluateFrame(frame, options, matrix, error)) {
       frame_errors.push_back("frame " + frame.name + ": " + error);
@@ -303,6 +326,20 @@ int run(int argc, char** argv) {
                        "unknown -label_scheme " + scheme + " (greenseg, reference, groundfloor)");
   options.scheme = *label_scheme;
 
+  std::string versus;
+  pcl::console::parse_argument(argc, argv, "-versus", versus);
+  pg::Disagreement disagreement;
+  if (!versus.empty()) {
+    if (!compare.empty() || json)
+      return tools::fail(kTool,
+                         "-versus goes with a file pair or -pred_dir, not -compare or -json");
+    std::error_code ec;
+    if (!pred_dir.empty() && !fs::is_directory(versus, ec))
+      return tools::fail(kTool, "-versus " + versus + " is no directory (it goes with -pred_dir)");
+    options.versus_dir = versus;
+    options.disagreement = &disagreement;
+  }
+
   if (!compare.empty()) {
     if (truth_dir.empty() || !pred_dir.empty() || !positional.empty() || json)
       return tools::fail(kTool, "-compare takes -truth_dir and no -pred_dir, -json or file names");
@@ -329,7 +366,7 @@ int run(int argc, char** argv) {
   } else {
     if (positional.size() != 2) return tools::fail(kTool, "need predicted.pcd truth.pcd (see -h)");
     const FramePaths frame{fs::path(positional[0]).filename().string(), positional[0],
-                           positional[1]};
+                           positional[1], versus};
     pg::ConfusionMatrix matrix;
     if (!evaluateFrame(frame, options, matrix, error)) return tools::fail(kTool, error);
     total += matrix;
@@ -343,6 +380,8 @@ int run(int argc, char** argv) {
   else
     std::cout << pg::formatTable(total, results.size());
   if (depth_bands) std::cout << "\nby depth:\n\n" << depth_bands->format();
+  if (options.disagreement != nullptr)
+    std::cout << '\n' << pg::formatDisagreement(disagreement, "the prediction", "-versus");
   return frame_errors.empty() ? 0 : 1;
 }
 

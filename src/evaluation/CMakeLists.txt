@@ -2,6 +2,7 @@
 # the temporal-consistency ground truth (Sec. 4.4.1) and occupancy-grid scores.
 target_sources(pcl_greenseg PRIVATE
   depth_band_evaluation.cpp
+  disagreement.cpp
   evaluation.cpp
   evaluation_report.cpp
   grid_evaluation.cpp
