@@ -50,5 +50,5 @@ box_passes: 8                       # search = box: rounds of the box_boundary p
 box_reject_passes: 8                # search = box: of those rounds, how many also put in question the ground beside a point a sphere rejected (later ones only the rejected points beside new ground); 2 in -realtime
 decimation: 1                       # [pixels] organized clouds: Eqs. 3-21 on every S-th pixel (1, 2 and 6 on all), labels carried to the rest by the nearest sample; 1 = every pixel
 decimation_rows: 4                  # [lattice rows] decimation > 1: rejected base ground whose disk spans fewer lattice rows takes its sphere on every pixel (the far floor); 0 = off
-decimation_boundary: 0              # decimation > 1: 1 = a pixel beside a sample that is not ground decides on its own sphere (thin stems; fewer missed obstacles, slower); 0 = off
+decimation_boundary: 0              # decimation > 1: 1 = a pixel beside a sample that is not ground decides on its own sphere (thin stems; fewer missed obstacles, slower); 2 = also the ground pixels beside rejected ground (one ring, fewer still); 0 = off
 frame_threads: 1                    # threads for the organized neighbourhoods of one frame (0 = all; same labels)

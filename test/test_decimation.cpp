@@ -6,6 +6,7 @@
 #include <cstring>
 #include <limits>
 #include <stdexcept>
+#include <utility>
 
 #include <gtest/gtest.h>
 
@@ -239,6 +240,55 @@ TEST(LabelUpsampler, ASampleThatIsNotGroundTestsOnlyThePixelsWithinReach) {
   for (std::size_t i = 0; i < plain.size(); ++i) EXPECT_EQ(near[i].label, plain[i].label) << i;
 }
 
+TEST(LabelUpsampler, TheRingTestsTheGroundBesideRejectedGroundOnce) {
+  // The reach scene: rejected ground after the transfer is B (2, 0), the pixels that take
+  // B's label, (3, 0), (2, 1) and (3, 1), and the two the boundary test rejects, (1, 0) and
+  // (1, 1). The ring: the ground pixels beside those that are no sample and were not
+  // tested, (0, 1), (1, 2) and (3, 2); all reject on the tilted grid. A and D, samples
+  // beside them, keep their own labels. Row 3 lies beside (1, 2) and (3, 2) only, which the
+  // ring rejected: it makes no further ring, and row 3 stays ground.
+  const std::vector<std::uint8_t> valid(16, 1);
+  const GreenSegResult lattice =
+      gridLattice(Label::kGround, Label::kObstacle, Label::kGround, Label::kGround);
+  Cloud cloud = tiltedGrid();
+  FullResolutionSphereRefinement<pcl::PointXYZL> sphere;
+  auto test = boundaryTestOn(sphere, cloud, valid);
+  test.reach = 0.02F;
+  test.ring = true;
+  const Transferred out = transfer(cloud, lattice, valid, &test);
+  for (const auto& [u, v] : {std::pair{0, 1}, {1, 2}, {3, 2}, {1, 0}, {1, 1}})
+    EXPECT_EQ(labelAt(cloud, u, v), Label::kObstacle) << u << ", " << v;
+  for (const auto& [u, v] : {std::pair{0, 0}, {2, 2}, {0, 2}, {0, 3}, {1, 3}, {2, 3}, {3, 3}})
+    EXPECT_EQ(labelAt(cloud, u, v), Label::kGround) << u << ", " << v;
+  EXPECT_EQ(out.counts.boundary_tested, 2U + 3U);
+  EXPECT_EQ(out.counts.boundary_rejected, 2U + 3U);
+  std::size_t ground = 0;
+  pcl::Indices expected;
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const Label label = labelFromValue(cloud[i].label);
+    ground += label == Label::kGround ? 1 : 0;
+    if (label == Label::kObstacle || label == Label::kNoise)
+      expected.push_back(static_cast<pcl::index_t>(i));
+  }
+  EXPECT_EQ(out.counts.verified, ground);
+  EXPECT_EQ(out.obstacles, expected);  // P_obs^RG in index order, the ring's merged in
+  // A ring pixel carries its own surface, as a tested one does.
+  EXPECT_NEAR(out.rho[1 * 4 + 0], std::cos(std::atan(0.7F)), 1e-4F);
+  EXPECT_EQ(out.neighbours[1 * 4 + 0], 16U);
+
+  // A flat grid: (1, 0) and (1, 1) pass, so only (1, 2) and (3, 2) lie beside rejected
+  // ground (B's pixels); all four tested stay ground, and (0, 1) is not tested.
+  Cloud flat = gridCloud();
+  FullResolutionSphereRefinement<pcl::PointXYZL> flat_sphere;
+  auto flat_test = boundaryTestOn(flat_sphere, flat, valid);
+  flat_test.reach = 0.02F;
+  flat_test.ring = true;
+  const Transferred flat_out = transfer(flat, lattice, valid, &flat_test);
+  EXPECT_EQ(flat_out.counts.boundary_tested, 2U + 2U);
+  EXPECT_EQ(flat_out.counts.boundary_rejected, 0U);
+  EXPECT_EQ(labelAt(flat, 0, 1), Label::kGround);
+}
+
 TEST(LabelUpsampler, ASampleOffTheBaseGroundIsNeverTaken) {
   // B's own pixel is an obstacle by Eq. 6, so whatever the lattice called B does not count:
   // its neighbours take A or D.
@@ -332,12 +382,60 @@ TEST(DecimatedPipeline, TheBoundaryTestOnlyRejectsGroundAndComesCloserToTheExact
   }
 }
 
+TEST(DecimatedPipeline, TheRingOnlyRejectsGroundBesideRejectedGround) {
+  // decimation_boundary 2 is 1 and then the ring: every label it changes was ground, is
+  // no sample, and lies beside a pixel that the run without the ring does not call ground.
+  for (const float noise : {0.0F, 0.002F}) {
+    const Cloud camera = renderBoxes(noise);
+    const GreenSegResult exact = runPipeline(camera, SearchMethod::kOrganized);
+    GreenSegParameters parameters = decimated(SearchMethod::kBox, 2);
+    parameters.decimation_boundary = 1;
+    const GreenSegResult tested = runPipeline(camera, parameters);
+    parameters.decimation_boundary = 2;
+    const GreenSegResult ring = runPipeline(camera, parameters);
+    const auto labelOf = [](const GreenSegResult& r, int u, int v) {
+      return labelFromValue((*r.cloud)[static_cast<std::size_t>(v) * kWidth + u].label);
+    };
+    std::size_t turned = 0;
+    for (int v = 0; v < static_cast<int>(kHeight); ++v)
+      for (int u = 0; u < static_cast<int>(kWidth); ++u) {
+        const Label before = labelOf(tested, u, v), after = labelOf(ring, u, v);
+        if (before == after) continue;
+        ++turned;
+        EXPECT_EQ(before, Label::kGround) << u << ", " << v;
+        EXPECT_TRUE(after == Label::kObstacle || after == Label::kNoise) << u << ", " << v;
+        EXPECT_FALSE(u % 2 == 0 && v % 2 == 0) << u << ", " << v;  // never a sample
+        bool beside = false;
+        for (int y = std::max(v - 1, 0); y <= std::min(v + 1, static_cast<int>(kHeight) - 1); ++y)
+          for (int x = std::max(u - 1, 0); x <= std::min(u + 1, static_cast<int>(kWidth) - 1);
+               ++x) {
+            const Label l = labelOf(tested, x, y);
+            beside = beside || (l != Label::kGround && l != Label::kUnknown);
+          }
+        EXPECT_TRUE(beside) << u << ", " << v;
+      }
+    EXPECT_GT(turned, 0U) << "noise " << noise;
+    EXPECT_GE(agreementOf(ring, exact).same, agreementOf(tested, exact).same) << noise;
+    // Eq. 21's obstacle cloud keeps index order and every obstacle, the ring's included.
+    std::size_t obstacles = 0, listed = 0;
+    for (const auto& p : *ring.cloud) obstacles += labelFromValue(p.label) == Label::kObstacle;
+    for (std::size_t k = 0; k < ring.obstacle_indices.size(); ++k) {
+      if (k > 0) {
+        EXPECT_LT(ring.obstacle_indices[k - 1], ring.obstacle_indices[k]);
+      }
+      listed += labelFromValue((*ring.cloud)[ring.obstacle_indices[k]].label) == Label::kObstacle;
+    }
+    EXPECT_EQ(listed, obstacles);
+    EXPECT_EQ(ring.region_points, ring.label_counts[toValue(Label::kGround)]);
+  }
+}
+
 TEST(RealTimeParameters, SetTheRealTimePathAndKeepTheProfile) {
   const GreenSegParameters field = profileParameters(Profile::kField);
   const GreenSegParameters p = realTimeParameters(field);
   EXPECT_EQ(p.search, SearchMethod::kBox);
   EXPECT_EQ(p.decimation, 2);
-  EXPECT_EQ(p.decimation_boundary, 1);
+  EXPECT_EQ(p.decimation_boundary, 2);
   EXPECT_EQ(p.box_reject_passes, 2);
   EXPECT_EQ(p.box_passes, field.box_passes);
   EXPECT_EQ(p.max_step, field.max_step);  // the profile's own choices stay

@@ -221,8 +221,8 @@ TEST(ParametersIo, TheDecimationIsOneToFour) {
   expectIntegerRange(&GreenSegParameters::decimation, "decimation", 1, {1, 2, 4}, {0, 5});
   expectIntegerRange(&GreenSegParameters::decimation_rows, "decimation_rows", 4, {0, 4, 64},
                      {-1, 65});
-  expectIntegerRange(&GreenSegParameters::decimation_boundary, "decimation_boundary", 0, {0, 1},
-                     {-1, 2});
+  expectIntegerRange(&GreenSegParameters::decimation_boundary, "decimation_boundary", 0, {0, 1, 2},
+                     {-1, 3});
 }
 
 TEST(ParametersIo, RejectsSyntaxErrorsAndNonMappings) {

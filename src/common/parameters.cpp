@@ -89,8 +89,8 @@ std::string validate(const GreenSegParameters& p) {
     return describe("decimation", p.decimation, "in [1, 4] (1 = every pixel)");
   if (p.decimation_rows < 0 || p.decimation_rows > 64)
     return describe("decimation_rows", p.decimation_rows, "in [0, 64] (0 = off)");
-  if (p.decimation_boundary < 0 || p.decimation_boundary > 1)
-    return describe("decimation_boundary", p.decimation_boundary, "0 (off) or 1");
+  if (p.decimation_boundary < 0 || p.decimation_boundary > 2)
+    return describe("decimation_boundary", p.decimation_boundary, "0 (off), 1 or 2");
   if (p.frame_threads < 0 || p.frame_threads > 256)
     return describe("frame_threads", p.frame_threads, "in [0, 256] (0 = one per hardware thread)");
   return {};
@@ -128,10 +128,11 @@ GreenSegParameters profileParameters(Profile profile) {
 GreenSegParameters realTimeParameters(GreenSegParameters p) {
   p.search = SearchMethod::kBox;
   p.decimation = 2;
-  // Stems and edges too thin for a sample decide on their own spheres: the trials' missed
-  // obstacles within 0.2 points of the exact path's (rows 0.24 %, without the test 0.35 %,
-  // the exact path 0.10 %).
-  p.decimation_boundary = 1;
+  // Stems and edges too thin for a sample decide on their own spheres, and so does the ring
+  // of ground around every rejection: the trials' missed obstacles within 0.04 points of
+  // the exact path's (rows 0.14 %; the boundary test alone 0.24 %, neither 0.35 %, the exact
+  // path 0.10 %), for 2.5-3 ms a greenhouse frame and about 0.3 ms at 640x480.
+  p.decimation_boundary = 2;
   // The box boundary pass rejects ground beside newly rejected points for two rounds, not
   // eight: the later rejections fall where the boundary test already decides the pixels on
   // their own spheres (turn's mean IoU 0.530 against 0.510). Its later rounds still give

@@ -186,7 +186,8 @@ const Field kFields[] = {
      "takes its sphere on every pixel (the far floor); 0 = off"},
     {"decimation_boundary", &P::decimation_boundary,
      "decimation > 1: 1 = a pixel beside a sample that is not ground decides on its own "
-     "sphere (thin stems; fewer missed obstacles, slower); 0 = off"},
+     "sphere (thin stems; fewer missed obstacles, slower); 2 = also the ground pixels beside "
+     "rejected ground (one ring, fewer still); 0 = off"},
     {"frame_threads", &P::frame_threads,
      "threads for the organized neighbourhoods of one frame (0 = all; same labels)"},
 };

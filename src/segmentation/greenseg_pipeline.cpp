@@ -490,6 +490,7 @@ void GreenSegPipeline::runDecimated(GreenSegResult& result) const {
     boundary.rows_per_half = kBoundaryRowsPerHalf;
     boundary.column_step = kBoundaryColumnStep;
     boundary.reach = kBoundaryReach * boundary.radius;
+    boundary.ring = p.decimation_boundary >= 2;
   }
   ws.upsampler.setBoundaryTest(boundary);
   const auto counts = ws.upsampler.transfer(cloud, ws.valid_mask, base, inner, *result.normals,

@@ -163,7 +163,12 @@ struct GreenSegParameters {
   /// ground nor missing decides on its own Eq. 10 sphere on every pixel instead
   /// (LabelUpsampler::BoundaryTest): stems and edges one or two pixels wide, which no sample
   /// sees. Fewer missed obstacles on the greenhouse, 1.0-2.1 ms more a 640x480 frame, 6-10 ms
-  /// more a greenhouse one before the 2 r (bench), 2-3 ms less since. 0 = off.
+  /// more a greenhouse one before the 2 r (bench), 2-3 ms less since. 2 = that, then one ring
+  /// at full resolution (BoundaryTest::ring): every ground pixel, not a sample and not tested,
+  /// beside base ground the transfer rejected decides on its own sphere too: the foot of a
+  /// stem whose samples all lie on the floor. On the greenhouse trials missed obstacles
+  /// within 0.04 points of the exact path (1 within 0.19), 2.5-3 ms more a greenhouse frame.
+  /// 0 = off.
   int decimation_boundary = 0;
   /// Threads for the organized neighbourhood work of one frame (0 = one per hardware
   /// thread). The labels do not depend on it.
@@ -180,7 +185,7 @@ enum class Profile {
 GreenSegParameters profileParameters(Profile profile);
 
 /// The real-time path (issue 18, README "Real time"): `p` with search = box, decimation 2,
-/// decimation_boundary 1 and box_reject_passes 2, everything else as it was. The combination that
+/// decimation_boundary 2 and box_reject_passes 2, everything else as it was. The combination that
 /// holds the truth bars against the exact organized path on the 45 mOSD learn frames and
 /// the 4 x 4 greenhouse trials (mean IoU within 0.005, missed obstacles at most 0.2 points
 /// above it) at 2.3 / 8.7 ms a 320x240 / 640x480 frame (bench, one core); its labels are

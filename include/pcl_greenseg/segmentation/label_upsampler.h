@@ -41,7 +41,11 @@ namespace pcl_greenseg {
 /// pixel on a sample row has two samples in its cell, both on the floor, and the stem in
 /// the next sample row.) With BoundaryTest::reach > 0 only such a sample within `reach` of
 /// the pixel in 3D puts it to the test: a sample farther away is a leaf above the floor or
-/// a plant behind it, which the pixel's sphere does not hold.
+/// a plant behind it, which the pixel's sphere does not hold. With BoundaryTest::ring the
+/// test then takes one ring at full resolution: every ground pixel, not a sample and not
+/// tested yet, beside (8-neighbourhood) a base ground pixel that the transfer rejected decides
+/// on its own sphere — the foot of a stem or a leaf's edge whose lattice samples all lie on
+/// the floor. The ring's own rejections make no further ring.
 template <typename PointT>
 class LabelUpsampler {
  public:
@@ -72,6 +76,8 @@ class LabelUpsampler {
     /// [m] > 0: a sample that is neither ground nor missing tests the pixel only when it
     /// lies within this distance of it (0: whatever its distance).
     float reach = 0.0F;
+    /// Then also the untested ground pixels beside rejected base ground (one ring).
+    bool ring = false;
   };
 
   /// What one transfer found.
@@ -130,6 +136,11 @@ class LabelUpsampler {
   bool changeWithin(const PointT* points, std::size_t width,
                     const pcl::PointCloud<pcl::PointXYZL>& samples, const Eigen::Vector3f& point,
                     int i0, int i1, int j0, int j1, float reach2) const;
+  /// BoundaryTest::ring after the transfer: the untested ground pixels beside base ground
+  /// that the transfer rejected take their own spheres; the rejected join `obstacles`.
+  void testRing(PointCloud& cloud, const GroundPlane& plane, pcl::PointCloud<pcl::Normal>& normals,
+                std::vector<float>& rho, std::vector<std::uint32_t>& neighbours,
+                pcl::Indices& obstacles, Counts& counts);
   /// The label pixel (u, v) at p takes on its own sphere; writes its surface.
   Label boundaryVerdict(int u, int v, const Eigen::Vector3f& p, const GroundPlane& plane,
                         pcl::Normal& normal, float& rho, std::uint32_t& count) const;
@@ -139,6 +150,12 @@ class LabelUpsampler {
   std::uint32_t lattice_width_ = 0, lattice_height_ = 0;
   std::vector<std::uint8_t> sample_is_ground_;  ///< per lattice pixel
   std::vector<std::uint8_t> cell_changes_;      ///< per cell of the current lattice row
+  /// BoundaryTest::ring: per pixel what the transfer made of it; per column of the row
+  /// being scanned, rejected ground in it or the rows beside it, and the pixels to test;
+  /// the ring's rejections and their merge into the obstacles.
+  enum PixelState : std::uint8_t { kOther = 0, kGroundUntested, kGroundTested, kRejected };
+  std::vector<std::uint8_t> state_, near_, ring_candidates_;
+  pcl::Indices ring_rejected_, merged_;
 };
 
 }  // namespace pcl_greenseg

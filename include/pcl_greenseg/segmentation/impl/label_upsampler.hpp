@@ -214,7 +214,9 @@ typename LabelUpsampler<PointT>::Counts LabelUpsampler<PointT>::transfer(
   const int last_i = static_cast<int>(lattice_width_) - 1;
   const int last_j = static_cast<int>(lattice_height_) - 1;
   const bool boundary = boundary_.sphere != nullptr;
+  const bool ring = boundary && boundary_.ring;
   const float reach2 = boundary_.reach * boundary_.reach;
+  if (ring) state_.assign(cloud.size(), kOther);
   if (boundary) cell_changes_.resize(lattice_width_);
   // Eq. 6 on a local copy of the plane: through the pointer the compiler reloaded it at
   // every pixel, the output stores being able to alias it for all it knows.
@@ -249,6 +251,7 @@ typename LabelUpsampler<PointT>::Counts LabelUpsampler<PointT>::transfer(
         k = nearestInCell(points, width, p, i0, i1, j0, j1);  // the sample itself, if one
         if (k < 0) k = nearestSample(cloud, p, i0 - 1, i1 + 1, j0 - 1, j1 + 1);
         if (k < 0) ++counts.orphans;
+        if (k < 0 && ring) state_[index] = kRejected;
       } else if (label != Label::kUnknown) {
         point.label = toValue(label);
         if (label == Label::kObstacle) obstacles.push_back(static_cast<pcl::index_t>(index));
@@ -269,11 +272,13 @@ typename LabelUpsampler<PointT>::Counts LabelUpsampler<PointT>::transfer(
       float own_rho = sample_rho[sample];
       std::uint32_t count = sample_neighbours[sample] * scale;
       point.label = sample_points[sample].label;
+      bool tested = false;
       if (boundary && point.label == ground && (phase != 0 || v % S != 0) &&
           cell_changes_[i0] != 0 &&
           (reach2 == 0.0F || changeWithin(points, width, samples, p, i0, std::min(i0 + 1, last_i),
                                           j0, std::min(j0 + 1, last_j), reach2))) {
         ++counts.boundary_tested;
+        tested = true;
         own = *normal;
         point.label = toValue(boundaryVerdict(u, v, p, *base.plane, own, own_rho, count));
         normal = &own;
@@ -283,6 +288,12 @@ typename LabelUpsampler<PointT>::Counts LabelUpsampler<PointT>::transfer(
         ++counts.verified;
       else
         obstacles.push_back(static_cast<pcl::index_t>(index));  // rejected ground
+      if (ring) {  // a sample has its own sphere (the lattice's): it keeps its label
+        const bool is_sample = phase == 0 && v % S == 0;
+        state_[index] = point.label != ground ? kRejected
+                        : tested || is_sample ? kGroundTested
+                                              : kGroundUntested;
+      }
       upsampler_detail::storeNormal(normals_out[index], *normal);
       rho_out[index] = own_rho;
       neighbours_out[index] = count;
@@ -291,7 +302,70 @@ typename LabelUpsampler<PointT>::Counts LabelUpsampler<PointT>::transfer(
 #if defined(__SSE2__)
   _mm_sfence();  // the streamed normals are visible before the result is handed on
 #endif
+  if (ring) testRing(cloud, plane, normals, rho, neighbours, obstacles, counts);
   return counts;
+}
+
+template <typename PointT>
+void LabelUpsampler<PointT>::testRing(PointCloud& cloud, const GroundPlane& plane,
+                                      pcl::PointCloud<pcl::Normal>& normals,
+                                      std::vector<float>& rho,
+                                      std::vector<std::uint32_t>& neighbours,
+                                      pcl::Indices& obstacles, Counts& counts) {
+  // Only the transfer's own rejections (kRejected) make a ring, not the ring's: a pixel's
+  // verdict is its own sphere's, so the result does not depend on the scan's order. Spreading
+  // on from the ring's rejections rejected the floor along every near-threshold chain (greenhouse
+  // trials: mean IoU up to 0.017 below the exact path).
+  const auto width = static_cast<int>(cloud.width), height = static_cast<int>(cloud.height);
+  const auto ground = toValue(Label::kGround);
+  ring_rejected_.clear();
+  pcl::Normal own;
+  near_.resize(static_cast<std::size_t>(width) + 2);  // one pad byte each side
+  ring_candidates_.resize(static_cast<std::size_t>(width));
+  near_.front() = near_.back() = 0;
+  for (int v = 0; v < height; ++v) {
+    const std::uint8_t* above =
+        state_.data() + static_cast<std::size_t>(std::max(v - 1, 0)) * width;
+    const std::uint8_t* row = state_.data() + static_cast<std::size_t>(v) * width;
+    const std::uint8_t* below =
+        state_.data() + static_cast<std::size_t>(std::min(v + 1, height - 1)) * width;
+    // Branch-free byte passes the compiler vectorizes: which columns of the three rows hold
+    // rejected ground, then which pixels of this row are untested ground beside one. A
+    // test only turns untested ground into tested ground, so neither pass sees it.
+    std::uint8_t* near = near_.data() + 1;
+    for (int u = 0; u < width; ++u)
+      near[u] = static_cast<std::uint8_t>((above[u] == kRejected) | (row[u] == kRejected) |
+                                          (below[u] == kRejected));
+    std::uint8_t* candidate = ring_candidates_.data();
+    for (int u = 0; u < width; ++u)
+      candidate[u] = static_cast<std::uint8_t>((row[u] == kGroundUntested) &
+                                               (near[u - 1] | near[u] | near[u + 1]));
+    for (int u = 0; u < width; ++u) {
+      if (candidate[u] == 0) continue;
+      const std::size_t index = static_cast<std::size_t>(v) * width + u;
+      ++counts.boundary_tested;
+      auto& point = cloud[index];
+      own = normals[index];
+      float own_rho = rho[index];
+      std::uint32_t count = neighbours[index];
+      point.label =
+          toValue(boundaryVerdict(u, v, point.getVector3fMap(), plane, own, own_rho, count));
+      normals[index] = own;
+      rho[index] = own_rho;
+      neighbours[index] = count;
+      state_[index] = kGroundTested;  // a ring rejection is no kRejected: it makes no ring
+      if (point.label == ground) continue;
+      ++counts.boundary_rejected;
+      --counts.verified;
+      ring_rejected_.push_back(static_cast<pcl::index_t>(index));
+    }
+  }
+  if (ring_rejected_.empty()) return;
+  // P_obs^RG stays in index order: the ring's rejections (found in index order) merged in.
+  merged_.resize(obstacles.size() + ring_rejected_.size());
+  std::merge(obstacles.begin(), obstacles.end(), ring_rejected_.begin(), ring_rejected_.end(),
+             merged_.begin());
+  obstacles.assign(merged_.begin(), merged_.end());
 }
 
 }  // namespace pcl_greenseg
