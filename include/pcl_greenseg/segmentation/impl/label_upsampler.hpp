@@ -1,6 +1,7 @@
 #pragma once
 
 #include <algorithm>
+#include <cstring>
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
@@ -341,6 +342,15 @@ void LabelUpsampler<PointT>::testRing(PointCloud& cloud, const GroundPlane& plan
       candidate[u] = static_cast<std::uint8_t>((row[u] == kGroundUntested) &
                                                (near[u - 1] | near[u] | near[u + 1]));
     for (int u = 0; u < width; ++u) {
+      // Candidates are rare: eight columns a load where none of them is one.
+      if (u + 8 <= width) {
+        std::uint64_t eight = 0;
+        std::memcpy(&eight, candidate + u, sizeof(eight));
+        if (eight == 0) {
+          u += 7;
+          continue;
+        }
+      }
       if (candidate[u] == 0) continue;
       const std::size_t index = static_cast<std::size_t>(v) * width + u;
       ++counts.boundary_tested;
