@@ -127,4 +127,27 @@ TEST(SphereRowCopies, EachRowIsItsEvenColumnsThenItsOddOnesFarWhereNotValid) {
   for (std::size_t k = expected_x.size(); k < x.size(); ++k) EXPECT_EQ(x[k], far) << k;
 }
 
+TEST(SphereRowCopies, RowsCopiedOneByOneInAnyOrderAreTheWholeCopy) {
+  // What FullResolutionSphereRefinement does: size once, copy the rows a sphere reads.
+  pcl::PointCloud<pcl::PointXYZ> cloud(5, 4);
+  for (std::size_t i = 0; i < cloud.size(); ++i)
+    cloud[i] = pcl::PointXYZ(static_cast<float>(i), 0.5F * static_cast<float>(i), 1.0F);
+  std::vector<std::uint8_t> valid(cloud.size(), 1);
+  valid[7] = valid[12] = 0;
+  std::vector<float> x, y, z, rx(3, 9.0F), ry, rz;
+  pcl_greenseg::copyRowsByParity(cloud, valid, x, y, z);
+  pcl_greenseg::sizeRowCopies(cloud, rx, ry, rz);
+  for (const std::size_t v : {3U, 0U, 2U})
+    pcl_greenseg::copyRowByParity(cloud, valid, v, rx, ry, rz);
+  ASSERT_EQ(rx.size(), x.size());
+  const std::size_t row_size = 2 * 3;  // two halves of ceil(5 / 2)
+  for (std::size_t k = 0; k < x.size(); ++k) {
+    if (k / row_size == 1 && k < 4 * row_size) continue;  // row 1: not copied
+    EXPECT_EQ(rx[k], x[k]) << k;
+    EXPECT_EQ(ry[k], y[k]) << k;
+    EXPECT_EQ(rz[k], z[k]) << k;
+  }
+  EXPECT_EQ(rx.back(), SphereRowMoments::kFar);  // the padding, set by sizeRowCopies
+}
+
 }  // namespace

@@ -41,7 +41,8 @@ class FullResolutionSphereRefinement {
     cloud_ = &cloud;
     valid_ = &valid;
     decimation_ = decimation;
-    copied_ = false;
+    sized_ = false;
+    row_copied_.assign(cloud.height, 0);
   }
   void setRadius(float radius) { radius_ = radius; }
   /// n_neighbors at full resolution: fewer in the sphere, no normal (NaN).
@@ -80,9 +81,10 @@ class FullResolutionSphereRefinement {
                         const Eigen::Vector3f& up, float radius);
 
  private:
-  /// soa_x_, soa_y_, soa_z_ from the valid pixels (SphereRowMoments::kFar elsewhere): per
-  /// row its even columns, then its odd ones.
-  void buildCopies();
+  /// Row y of soa_x_, soa_y_, soa_z_ (copyRowByParity), made the first time a sphere reads
+  /// it: a frame's boundary tests read a few of its rows, and copying every row took 0.6 ms
+  /// at 640x480 (learn0) where they read under half of them.
+  void ensureRow(int y);
 
   const PointCloud* cloud_ = nullptr;
   const std::vector<std::uint8_t>* valid_ = nullptr;
@@ -91,7 +93,8 @@ class FullResolutionSphereRefinement {
   int min_neighbours_ = 30;
   int max_lattice_rows_ = 0;
   std::vector<float> soa_x_, soa_y_, soa_z_;
-  bool copied_ = false;  ///< the copies are the cloud's
+  bool sized_ = false;                    ///< the copies have the cloud's size
+  std::vector<std::uint8_t> row_copied_;  ///< per image row: the copies hold it
   std::vector<SphereRowMoments::Run> runs_;
 };
 

@@ -24,16 +24,18 @@ float FullResolutionSphereRefinement<PointT>::diskRows(const OrganizedProjection
 }
 
 template <typename PointT>
-void FullResolutionSphereRefinement<PointT>::buildCopies() {
-  copyRowsByParity(*cloud_, *valid_, soa_x_, soa_y_, soa_z_);
+void FullResolutionSphereRefinement<PointT>::ensureRow(int y) {
+  if (row_copied_[static_cast<std::size_t>(y)] != 0) return;
+  if (!sized_) sizeRowCopies(*cloud_, soa_x_, soa_y_, soa_z_);
+  sized_ = true;
+  copyRowByParity(*cloud_, *valid_, static_cast<std::size_t>(y), soa_x_, soa_y_, soa_z_);
+  row_copied_[static_cast<std::size_t>(y)] = 1;
 }
 
 template <typename PointT>
 std::uint32_t FullResolutionSphereRefinement<PointT>::sphereAt(int u, int v, int half_u, int half_v,
                                                                pcl::Normal& normal, int row_step,
                                                                int column_step) {
-  if (!copied_) buildCopies();
-  copied_ = true;
   const auto& cloud = *cloud_;
   const int width = static_cast<int>(cloud.width), height = static_cast<int>(cloud.height);
   const std::size_t half_width = (static_cast<std::size_t>(width) + 1) / 2;
@@ -52,6 +54,7 @@ std::uint32_t FullResolutionSphereRefinement<PointT>::sphereAt(int u, int v, int
   runs_.clear();
   const int first = v - (std::min(half_v, v) / row_step) * row_step;
   for (int y = first; y <= std::min(height - 1, v + half_v); y += row_step) {
+    ensureRow(y);  // a run reads past its end into rows not copied: masked (SphereRowMoments)
     const std::size_t copy_row = static_cast<std::size_t>(y) * 2 * half_width;
     addRun(copy_row, u_first);
     if (column_step == 1) addRun(copy_row, u_first + 1);
