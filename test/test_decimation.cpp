@@ -74,7 +74,7 @@ struct Transferred {
 const GroundPlane kFloor;  // z = 0
 
 Transferred transfer(Cloud& cloud, const GreenSegResult& lattice,
-                     std::vector<std::uint8_t> valid = std::vector<std::uint8_t>(16, 1),
+                     const std::vector<std::uint8_t>& valid = std::vector<std::uint8_t>(16, 1),
                      const LabelUpsampler<pcl::PointXYZL>::BoundaryTest* boundary = nullptr) {
   LabelUpsampler<pcl::PointXYZL> upsampler;
   upsampler.setDecimation(2);

@@ -188,8 +188,8 @@ GreenSegParameters profileParameters(Profile profile);
 /// decimation_boundary 2 and box_reject_passes 2, everything else as it was. The combination that
 /// holds the truth bars against the exact organized path on the 45 mOSD learn frames and
 /// the 4 x 4 greenhouse trials (mean IoU within 0.005, missed obstacles at most 0.2 points
-/// above it) at 2.3 / 8.7 ms a 320x240 / 640x480 frame (bench, one core); its labels are
-/// not the exact path's (51 of 56 real frames at the agreement bar).
+/// above it; on the trials within 0.04) at 2.3 / 9.5 ms a 320x240 / 640x480 frame (bench,
+/// one core); its labels are not the exact path's (52 of 56 real frames at the agreement bar).
 GreenSegParameters realTimeParameters(GreenSegParameters p);
 
 /// Checks ranges and consistency; returns an empty string when valid, otherwise one line
