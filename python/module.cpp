@@ -11,6 +11,7 @@
 
 #include "numpy_input.h"
 #include "pcl_greenseg/common/process_heap.h"
+#include "pcl_greenseg/evaluation/disagreement.h"
 #include "pcl_greenseg/evaluation/evaluation.h"
 #include "pcl_greenseg/io/depth_image_io.h"
 #include "pcl_greenseg/io/extrinsics.h"
@@ -221,17 +222,27 @@ std::vector<std::uint32_t> labelValues(const py::array& array, const char* what)
   return out;
 }
 
-py::dict evaluate(const py::array& predicted, const py::array& truth, const std::string& truth_map,
-                  const std::string& label_scheme) {
+gs::TruthMap truthMap(const std::string& truth_map) {
   const auto map = gs::truthMapFromString(truth_map);
   if (!map) raise("unknown truth_map '" + truth_map + "' (greenseg, reference, groundfloor, mosd)");
+  return *map;
+}
+
+gs::LabelScheme labelScheme(const std::string& label_scheme) {
   const auto scheme = gs::labelSchemeFromString(label_scheme);
   if (!scheme)
     raise("unknown label_scheme '" + label_scheme + "' (greenseg, reference, groundfloor)");
+  return *scheme;
+}
+
+py::dict evaluate(const py::array& predicted, const py::array& truth, const std::string& truth_map,
+                  const std::string& label_scheme) {
+  const auto map = truthMap(truth_map);
+  const auto scheme = labelScheme(label_scheme);
   gs::ConfusionMatrix matrix;
   std::string error;
-  if (!gs::evaluateLabels(labelValues(truth, "truth"), labelValues(predicted, "predicted"), *map,
-                          *scheme, matrix, error))
+  if (!gs::evaluateLabels(labelValues(truth, "truth"), labelValues(predicted, "predicted"), map,
+                          scheme, matrix, error))
     raise(error);
   py::dict out;
   for (const gs::Label k : gs::kEvaluatedClasses)
@@ -245,6 +256,27 @@ py::dict evaluate(const py::array& predicted, const py::array& truth, const std:
     for (std::uint32_t p = 0; p < gs::kNumLabels; ++p)
       c(t, p) = matrix.count(gs::labelFromValue(t), gs::labelFromValue(p));
   out["confusion"] = confusion;
+  return out;
+}
+
+py::dict compare(const py::array& first, const py::array& second, const py::array& truth,
+                 const std::string& truth_map, const std::string& label_scheme) {
+  const auto map = truthMap(truth_map);
+  const auto scheme = labelScheme(label_scheme);
+  gs::Disagreement d;
+  std::string error;
+  if (!gs::compareLabellings(labelValues(truth, "truth"), labelValues(first, "first"),
+                             labelValues(second, "second"), map, scheme, d, error))
+    raise(error);
+  py::dict out;
+  out["compared"] = d.compared();
+  out["differing"] = d.differing();
+  out["agreement"] = d.agreement();
+  out["first_right"] = d.firstRight();
+  out["second_right"] = d.secondRight();
+  out["neither_right"] = d.neitherRight();
+  out["missed_by_first_only"] = d.missedByFirstOnly();
+  out["missed_by_second_only"] = d.missedBySecondOnly();
   return out;
 }
 
@@ -401,4 +433,9 @@ PYBIND11_MODULE(pcl_greenseg, m) {
         py::arg("truth_map") = "greenseg", py::arg("label_scheme") = "greenseg",
         "Eqs. 22-25 as pcl_greenseg_eval computes them: per class and mean precision, recall, "
         "F1, IoU, the missed-obstacle rate and the 5x5 confusion matrix.");
+  m.def("compare", &compare, py::arg("first"), py::arg("second"), py::arg("truth"),
+        py::arg("truth_map") = "greenseg", py::arg("label_scheme") = "greenseg",
+        "Two labellings of one frame where they differ (pcl_greenseg_eval -versus): points "
+        "compared and differing, whose label the truth is (first, second, neither), and the "
+        "truth obstacles each alone calls ground.");
 }

@@ -300,6 +300,17 @@ TEST_F(EvalTool, VersusScoresASecondLabellingWhereTheTwoDiffer) {
       << r.out;
   EXPECT_NE(r.out.find("by the prediction alone: 1, by -versus alone: 1"), std::string::npos)
       << r.out;
+  const nlohmann::json j =
+      nlohmann::json::parse(run({first, truth, "-versus", second, "-json"}).out);
+  EXPECT_EQ(j["versus"]["compared"].get<int>(), 8);
+  EXPECT_EQ(j["versus"]["differing"].get<int>(), 5);
+  EXPECT_DOUBLE_EQ(j["versus"]["agreement"].get<double>(), 3.0 / 8.0);
+  EXPECT_EQ(j["versus"]["prediction_right"].get<int>(), 2);
+  EXPECT_EQ(j["versus"]["versus_right"].get<int>(), 2);
+  EXPECT_EQ(j["versus"]["neither_right"].get<int>(), 1);
+  EXPECT_EQ(j["versus"]["obstacles_missed_by_prediction_only"].get<int>(), 1);
+  EXPECT_EQ(j["versus"]["obstacles_missed_by_versus_only"].get<int>(), 1);
+  EXPECT_EQ(j["points"].get<int>(), 9);  // the prediction's own scores stay as they were
   // Folders: the frames add up, by file name.
   writeCloud("pred/a.pcd", {G, O});
   writeCloud("other/a.pcd", {O, O});
@@ -325,7 +336,7 @@ TEST_F(EvalTool, VersusFailsOnOneLine) {
   for (const std::vector<std::string>& args :
        {std::vector<std::string>{pred, truth, "-versus", shorter},
         {pred, truth, "-versus", (dir_ / "nope.pcd").string()},
-        {pred, truth, "-versus", pred, "-json"},
+        {pred, truth, "-versus", pred, "-compare", "a=" + dir_.string()},
         {"-pred_dir", dir_.string(), "-truth_dir", dir_.string(), "-versus", pred}}) {
     const Result r = run(args);
     EXPECT_NE(r.status, 0) << ::testing::PrintToString(args);

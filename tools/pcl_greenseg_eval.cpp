@@ -1,6 +1,7 @@
 // Scores predicted labels against truth labels (Eqs. 22-25), for one pair of clouds or
 // micro-averaged over two folders of same-name clouds.
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -213,6 +214,23 @@ bool medianTotalMs(const std::string& path, double& median, std::string& error) 
   return true;
 }
 
+/// The -json report with a "versus" object: the Disagreement of the prediction (first) and
+/// -versus (second).
+std::string withVersus(const std::string& report, const pg::Disagreement& d) {
+  auto json = nlohmann::ordered_json::parse(report);
+  const double agreement = d.agreement();
+  json["versus"] = {{"compared", d.compared()},
+                    {"differing", d.differing()},
+                    {"agreement", std::isnan(agreement) ? nlohmann::ordered_json()
+                                                        : nlohmann::ordered_json(agreement)},
+                    {"prediction_right", d.firstRight()},
+                    {"versus_right", d.secondRight()},
+                    {"neither_right", d.neitherRight()},
+                    {"obstacles_missed_by_prediction_only", d.missedByFirstOnly()},
+                    {"obstacles_missed_by_versus_only", d.missedBySecondOnly()}};
+  return json.dump(2);
+}
+
 /// -compare name=dir[:times.jsonl],... against truth_dir.
 int runCompare(const std::string& spec, const std::string& truth_dir, const Options& options,
                const std::string& base_name, const std::string& ours_name, const std::string& csv) {
@@ -330,9 +348,8 @@ int run(int argc, char** argv) {
   pcl::console::parse_argument(argc, argv, "-versus", versus);
   pg::Disagreement disagreement;
   if (!versus.empty()) {
-    if (!compare.empty() || json)
-      return tools::fail(kTool,
-                         "-versus goes with a file pair or -pred_dir, not -compare or -json");
+    if (!compare.empty())
+      return tools::fail(kTool, "-versus goes with a file pair or -pred_dir, not -compare");
     std::error_code ec;
     if (!pred_dir.empty() && !fs::is_directory(versus, ec))
       return tools::fail(kTool, "-versus " + versus + " is no directory (it goes with -pred_dir)");
@@ -375,12 +392,14 @@ int run(int argc, char** argv) {
 
   if (!csv.empty() && !pg::writeTextFileAtomic(csv, pg::formatCsv(results, total), error))
     return tools::fail(kTool, error);
-  if (json)
+  if (json && options.disagreement != nullptr)
+    std::cout << withVersus(pg::formatJson(total, results.size()), disagreement) << '\n';
+  else if (json)
     std::cout << pg::formatJson(total, results.size()) << '\n';
   else
     std::cout << pg::formatTable(total, results.size());
   if (depth_bands) std::cout << "\nby depth:\n\n" << depth_bands->format();
-  if (options.disagreement != nullptr)
+  if (options.disagreement != nullptr && !json)
     std::cout << '\n' << pg::formatDisagreement(disagreement, "the prediction", "-versus");
   return frame_errors.empty() ? 0 : 1;
 }

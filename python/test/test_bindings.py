@@ -245,6 +245,32 @@ def test_evaluate_gives_the_scores_of_pcl_greenseg_eval(tmp_path, learn0):
     assert scores["confusion"].tolist() == report["confusion_matrix"]["rows"]
 
 
+def test_compare_gives_the_counts_of_pcl_greenseg_eval_versus(tmp_path, learn0):
+    points, truth, transform = learn0
+    fast, exact = tmp_path / "fast.pcd", tmp_path / "exact.pcd"
+    mount = ",".join(f"{v:.6f}" for v in transform.ravel())
+    tool("pcl_greenseg", LEARN0, str(fast), "-transform", mount, "-realtime")
+    tool("pcl_greenseg", LEARN0, str(exact), "-transform", mount)
+    report = json.loads(tool("pcl_greenseg_eval", str(fast), LEARN0, "-truth_map", "mosd",
+                             "-versus", str(exact), "-json"))["versus"]
+    _, fast_labels = gs.read_pcd(str(fast))
+    _, exact_labels = gs.read_pcd(str(exact))
+    counts = gs.compare(fast_labels, exact_labels, truth, truth_map="mosd")
+    assert counts["differing"] > 0
+    assert counts["compared"] == report["compared"]
+    assert counts["differing"] == report["differing"]
+    assert counts["first_right"] == report["prediction_right"]
+    assert counts["second_right"] == report["versus_right"]
+    assert counts["neither_right"] == report["neither_right"]
+    assert counts["missed_by_first_only"] == report["obstacles_missed_by_prediction_only"]
+    assert counts["missed_by_second_only"] == report["obstacles_missed_by_versus_only"]
+    assert counts["agreement"] == pytest.approx(report["agreement"])
+    swapped = gs.compare(exact_labels, fast_labels, truth, truth_map="mosd")
+    assert swapped["first_right"] == counts["second_right"]
+    with pytest.raises(gs.Error, match="the two labellings"):
+        gs.compare(fast_labels, exact_labels[:10], truth, truth_map="mosd")
+
+
 def test_bag_frames_through_the_depth_adapter_match_the_tool(tmp_path):
     tool("pcl_greenseg", "-bag", BAG, "-output_dir", str(tmp_path), "-extrinsics_file", PAPER_MOUNT)
     reader = gs.BagReader(BAG)
