@@ -354,6 +354,22 @@ TEST_F(EvalTool, VersusFailsOnOneLine) {
   EXPECT_EQ(lineCount(r.err), 1U) << r.err;
   EXPECT_NE(r.err.find("b.pcd"), std::string::npos) << r.err;
   EXPECT_NE(r.out.find("-versus: 1 of 1 points"), std::string::npos) << r.out;
+
+  // Two frames that fail differently each say their own reason: b has no -versus file,
+  // c's has two points against one.
+  writeCloud("pred/c.pcd", {G});
+  writeCloud("gt/c.pcd", {G});
+  writeCloud("other/c.pcd", {O, O});
+  const Result two = run({"-pred_dir", (dir_ / "pred").string(), "-truth_dir",
+                          (dir_ / "gt").string(), "-versus", (dir_ / "other").string()});
+  EXPECT_NE(two.status, 0);
+  ASSERT_EQ(lineCount(two.err), 2U) << two.err;
+  const std::string first_line = two.err.substr(0, two.err.find('\n'));
+  const std::string second_line = two.err.substr(two.err.find('\n') + 1);
+  EXPECT_NE(first_line.find("b.pcd"), std::string::npos) << first_line;
+  EXPECT_EQ(first_line.find("the two labellings"), std::string::npos) << first_line;
+  EXPECT_NE(second_line.find("c.pcd"), std::string::npos) << second_line;
+  EXPECT_NE(second_line.find("the two labellings"), std::string::npos) << second_line;
 }
 
 TEST_F(EvalTool, FrameWithoutTruthIsAnErrorLine) {

@@ -84,7 +84,7 @@ struct Options {
   std::string truth_field = "label";
   std::string pred_field = "label";
   pg::DepthBandEvaluation* depth_bands = nullptr;  ///< also filled when set
-  std::string versus_dir;                          ///< -versus with -pred_dir
+  std::string versus;                              ///< -versus: a file, or a dir with -pred_dir
   pg::Disagreement* disagreement = nullptr;        ///< also filled when set (-versus)
 };
 
@@ -102,15 +102,17 @@ bool evaluateFrame(const FramePaths& frame, const Options& options, pg::Confusio
     return false;
   std::string why;
   pg::ConfusionMatrix frame_matrix;
+  // -versus first: a frame that fails it must not have entered the depth bands either.
   pg::Disagreement frame_disagreement;
-  pg::PCDCloud versus;
-  if (options.disagreement != nullptr &&
-      (!pg::loadPCD(frame.versus, versus, error) ||
-       !pg::compareClouds(truth.blob, options.truth_field, options.truth_map, predicted.blob,
-                          versus.blob, options.pred_field, options.scheme, frame_disagreement,
-                          why))) {
-    if (error.empty()) error = frame.predicted + " vs " + frame.versus + ": " + why;
-    return false;
+  if (options.disagreement != nullptr) {
+    pg::PCDCloud versus;
+    if (!pg::loadPCD(frame.versus, versus, error)) return false;
+    if (!pg::compareClouds(truth.blob, options.truth_field, options.truth_map, predicted.blob,
+                           versus.blob, options.pred_field, options.scheme, frame_disagreement,
+                           why)) {
+      error = frame.predicted + " vs " + frame.versus + ": " + why;
+      return false;
+    }
   }
   if (!pg::evaluateClouds(truth.blob, options.truth_field, options.truth_map, predicted.blob,
                           options.pred_field, options.scheme, frame_matrix, why) ||
@@ -169,7 +171,7 @@ bool evaluateFolder(const std::string& pred_dir, const std::string& truth_dir,
   if (!listFrames(pred_dir, truth_dir, frames, frame_errors, error)) return false;
   for (FramePaths& frame : frames) {
     if (options.disagreement != nullptr)
-      frame.versus = (fs::path(options.versus_dir) / frame.name).string();
+      frame.versus = (fs::path(options.versus) / frame.name).string();
     pg::ConfusionMatrix matrix;
     if (!evaluateFrame(frame, options, matrix, error)) {
       frame_errors.push_back("frame " + frame.name + ": " + error);
@@ -353,7 +355,7 @@ int run(int argc, char** argv) {
     std::error_code ec;
     if (!pred_dir.empty() && !fs::is_directory(versus, ec))
       return tools::fail(kTool, "-versus " + versus + " is no directory (it goes with -pred_dir)");
-    options.versus_dir = versus;
+    options.versus = versus;
     options.disagreement = &disagreement;
   }
 

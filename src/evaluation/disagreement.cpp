@@ -72,11 +72,11 @@ bool compareClouds(const pcl::PCLPointCloud2& truth, const std::string& truth_fi
     return false;
   }
   if (!readLabelField(first, field, first_labels, why)) {
-    error = "predicted cloud: " + why;
+    error = "first cloud: " + why;
     return false;
   }
   if (!readLabelField(second, field, second_labels, why)) {
-    error = "-versus cloud: " + why;
+    error = "second cloud: " + why;
     return false;
   }
   return compareLabellings(truth_labels, first_labels, second_labels, truth_map, scheme, result,
