@@ -68,7 +68,9 @@ truth_pcd=""
 truth_frames=0 truth_candidate=0 truth_reference=0 truth_neither=0
 missed_candidate=0 missed_reference=0
 
-# "...: N (share), ... M (share), ... K (share)": the three counts of the -versus report.
+# The five counts of pcl_greenseg_eval's -versus report, read from its text: where the two
+# differ, the truth with the candidate, with the reference, with neither; then the truth
+# obstacles the candidate alone, the reference alone calls ground.
 #   arbitrate candidate.pcd reference.pcd truth.pcd eval-output-file
 arbitrate() {
   "$tools/pcl_greenseg_eval" "$1" "$3" -truth_map mosd -versus "$2" >"$4" 2>&1 || return 1

@@ -89,6 +89,22 @@ Transferred transfer(Cloud& cloud, const GreenSegResult& lattice,
 
 Label labelAt(const Cloud& cloud, int u, int v) { return labelFromValue(cloud.at(u, v).label); }
 
+/// What every transfer keeps: |P_ground^RG| is the ground pixels, and Eq. 21's obstacle list
+/// every obstacle and every rejected ground pixel (the noise too: on these grids the base
+/// stage makes none), in index order.
+void expectCountsAndObstacleList(const Cloud& cloud, const Transferred& out) {
+  std::size_t ground = 0;
+  pcl::Indices expected;
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const Label label = labelFromValue(cloud[i].label);
+    ground += label == Label::kGround ? 1 : 0;
+    if (label == Label::kObstacle || label == Label::kNoise)
+      expected.push_back(static_cast<pcl::index_t>(i));
+  }
+  EXPECT_EQ(out.counts.verified, ground);
+  EXPECT_EQ(out.obstacles, expected);
+}
+
 TEST(LabelUpsampler, EveryBaseGroundPixelTakesItsNearestGroundSample) {
   Cloud cloud = gridCloud();
   cloud.at(1, 0).x = 0.018F;  // nearer to sample B (pixel 2, 0) than to A (0, 0)
@@ -112,17 +128,7 @@ TEST(LabelUpsampler, EveryBaseGroundPixelTakesItsNearestGroundSample) {
   EXPECT_EQ(labelAt(cloud, 1, 3), Label::kObstacle);  // its base label
   EXPECT_EQ(labelAt(cloud, 3, 3), Label::kGround);    // D alone
   EXPECT_EQ(labelAt(cloud, 3, 2), Label::kUnknown);   // untouched
-  std::size_t ground = 0;
-  for (const auto& p : cloud) ground += labelFromValue(p.label) == Label::kGround ? 1 : 0;
-  EXPECT_EQ(out.counts.verified, ground);
-  // Eq. 21: every obstacle and every rejected ground pixel (the noise too), in index order.
-  pcl::Indices expected;
-  for (std::size_t i = 0; i < cloud.size(); ++i) {
-    const Label label = labelFromValue(cloud[i].label);
-    if (label == Label::kObstacle || label == Label::kNoise)
-      expected.push_back(static_cast<pcl::index_t>(i));
-  }
-  EXPECT_EQ(out.obstacles, expected);
+  expectCountsAndObstacleList(cloud, out);
   // The sample's surface, |N_i| scaled to every pixel (x 4); nothing off the base ground.
   const std::size_t d = 3 * 4 + 3, off = 3 * 4 + 1;
   EXPECT_FLOAT_EQ(out.normals[d].curvature, 0.03F);
@@ -262,16 +268,7 @@ TEST(LabelUpsampler, TheRingTestsTheGroundBesideRejectedGroundOnce) {
     EXPECT_EQ(labelAt(cloud, u, v), Label::kGround) << u << ", " << v;
   EXPECT_EQ(out.counts.boundary_tested, 2U + 3U);
   EXPECT_EQ(out.counts.boundary_rejected, 2U + 3U);
-  std::size_t ground = 0;
-  pcl::Indices expected;
-  for (std::size_t i = 0; i < cloud.size(); ++i) {
-    const Label label = labelFromValue(cloud[i].label);
-    ground += label == Label::kGround ? 1 : 0;
-    if (label == Label::kObstacle || label == Label::kNoise)
-      expected.push_back(static_cast<pcl::index_t>(i));
-  }
-  EXPECT_EQ(out.counts.verified, ground);
-  EXPECT_EQ(out.obstacles, expected);  // P_obs^RG in index order, the ring's merged in
+  expectCountsAndObstacleList(cloud, out);  // the ring's rejections merged in
   // A ring pixel carries its own surface, as a tested one does.
   EXPECT_NEAR(out.rho[1 * 4 + 0], std::cos(std::atan(0.7F)), 1e-4F);
   EXPECT_EQ(out.neighbours[1 * 4 + 0], 16U);

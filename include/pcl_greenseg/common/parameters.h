@@ -167,7 +167,8 @@ struct GreenSegParameters {
   /// at full resolution (BoundaryTest::ring): every ground pixel, not a sample and not tested,
   /// beside base ground the transfer rejected decides on its own sphere too: the foot of a
   /// stem whose samples all lie on the floor. On the greenhouse trials missed obstacles
-  /// within 0.04 points of the exact path (1 within 0.19), 2.5-3 ms more a greenhouse frame.
+  /// within 0.04 points of the exact path (with 1: within 0.19), 2.5-3 ms more a greenhouse
+  /// frame.
   /// 0 = off.
   int decimation_boundary = 0;
   /// Threads for the organized neighbourhood work of one frame (0 = one per hardware

@@ -82,8 +82,8 @@ class FullResolutionSphereRefinement {
 
  private:
   /// Row y of soa_x_, soa_y_, soa_z_ (copyRowByParity), made the first time a sphere reads
-  /// it: a frame's boundary tests read a few of its rows, and copying every row took 0.6 ms
-  /// at 640x480 (learn0) where they read under half of them.
+  /// it: a frame's boundary tests read some of its rows (every k-th of a window), and copying
+  /// every row cost learn0's -realtime upsampling 0.3 ms more (driver).
   void ensureRow(int y);
 
   const PointCloud* cloud_ = nullptr;
